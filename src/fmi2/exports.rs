@@ -5,24 +5,49 @@
 //! The safety contract of every function is that of the FMI 2.0 standard (§2.1, §4.2).
 #![allow(non_snake_case, clippy::missing_safety_doc)]
 
+use std::collections::BTreeSet;
 use std::ffi::{CStr, CString};
 use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::{Mutex, MutexGuard, PoisonError};
 
 use libc::{c_char, size_t};
 
 use super::instance::*;
 use super::types::*;
 
+/// The live instances of this process, by address. A component pointer is dereferenced only
+/// if [`fmi2Instantiate`] returned it and [`fmi2FreeInstance`] has not freed it since, so a
+/// host that frees twice or passes a stale, foreign or misaligned pointer gets `fmi2Error`
+/// instead of a read of freed or foreign memory. (A stale pointer whose address the allocator
+/// has since given to a new instance of ours cannot be told apart from that instance.)
+static LIVE: Mutex<BTreeSet<usize>> = Mutex::new(BTreeSet::new());
+
+fn live() -> MutexGuard<'static, BTreeSet<usize>> {
+    // A panic while the set was locked cannot leave it inconsistent (single insert/remove).
+    LIVE.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// Record `c` (a `Box::into_raw` of an [`Instance`]) as live; returns it.
+pub(super) fn register(c: fmi2Component) -> fmi2Component {
+    if !c.is_null() {
+        live().insert(c as usize);
+    }
+    c
+}
+
 /// The instance behind a component pointer, if it is one of ours and still alive.
 ///
 /// # Safety
-/// `c` must be NULL or a pointer returned by [`fmi2Instantiate`]. A freed pointer is caught
-/// by the cleared magic number only as long as the memory was not reused.
+/// `c` may be any value: only addresses in [`LIVE`] are dereferenced, and those point to an
+/// `Instance` boxed by [`fmi2Instantiate`] (or [`register`]ed by the unit tests).
 unsafe fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
-    if c.is_null() || (c as usize) % std::mem::align_of::<Instance>() != 0 {
+    if c.is_null()
+        || (c as usize) % std::mem::align_of::<Instance>() != 0
+        || !live().contains(&(c as usize))
+    {
         return None;
     }
-    // SAFETY: per the function contract `c` came from Box::into_raw in fmi2Instantiate.
+    // SAFETY: `c` is live, so it is a Box::into_raw of an Instance not yet freed.
     let inst = unsafe { &mut *(c as *mut Instance) };
     inst.is_valid().then_some(inst)
 }
@@ -229,7 +254,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             "fmi2Instantiate: '{name}' as {}",
             desc.model_identifier
         ));
-        Box::into_raw(inst) as fmi2Component
+        register(Box::into_raw(inst) as fmi2Component)
     });
     r.unwrap_or(std::ptr::null_mut())
 }
@@ -247,7 +272,11 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
             return;
         }
         inst.invalidate();
-        // SAFETY: `c` came from Box::into_raw and is freed exactly once (magic now cleared).
+        if !live().remove(&(c as usize)) {
+            return;
+        }
+        // SAFETY: `c` was live, so it came from Box::into_raw; it is no longer in LIVE, so no
+        // later call dereferences it and it is freed exactly once.
         drop(unsafe { Box::from_raw(c as *mut Instance) });
     });
 }

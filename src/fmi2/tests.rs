@@ -775,7 +775,7 @@ fn flaky_host(panic: bool) -> Host {
         false,
         flaky_desc(panic),
     );
-    let c = Box::into_raw(Box::new(inst)) as fmi2Component;
+    let c = super::exports::register(Box::into_raw(Box::new(inst)) as fmi2Component);
     Host { sink, c }
 }
 
@@ -827,4 +827,42 @@ fn a_panicking_model_returns_error_not_abort() {
 
 fn inst_state(inst: &Instance) -> u32 {
     inst.state_for_tests()
+}
+
+#[test]
+fn freed_stale_and_foreign_component_pointers_are_refused_without_being_read() {
+    let g = CString::new(sd::GUID).unwrap();
+    let c = unsafe {
+        fmi2Instantiate(
+            c"stale".as_ptr(),
+            fmi2CoSimulation,
+            g.as_ptr(),
+            std::ptr::null(),
+            std::ptr::null(),
+            0,
+            0,
+        )
+    };
+    assert!(!c.is_null());
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+        fmi2FreeInstance(c);
+        // The registry no longer holds `c`: every call refuses it (under valgrind or Miri a
+        // read of the freed box would be reported), and a second free is a no-op.
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Error);
+        assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 1), fmi2Error);
+        fmi2FreeInstance(c);
+    }
+    // A pointer to something that is not an instance at all (aligned, non-NULL).
+    let mut foreign = [0u64; 64];
+    let f = foreign.as_mut_ptr() as fmi2Component;
+    assert_eq!(
+        unsafe { fmi2SetupExperiment(f, 0, 0.0, 0.0, 0, 0.0) },
+        fmi2Error
+    );
+    unsafe { fmi2FreeInstance(f) };
+    assert!(
+        foreign.iter().all(|&w| w == 0),
+        "a foreign pointer was written to"
+    );
 }
