@@ -26,9 +26,15 @@ fn gl16() -> &'static GaussLegendre {
 
 /// `F_n(t)` (n > −1) by composite 16-point Gauss–Legendre quadrature in w = sqrt(s − t);
 /// panels of width ≤ 0.08 in w cover the Gaussian peak for any t (relative error ~1e-12).
+/// Below t = [`ASYMPTOTIC_T_MAX`] the moment expansion [`gw_integral_deep`] is used instead:
+/// the number of panels grows like sqrt(−t), which for the t ~ −1e60 of a wild iterate was
+/// a step that never ended.
 pub fn gw_integral_quadrature(n: f64, t: f64) -> f64 {
     if !t.is_finite() {
         return f64::NAN;
+    }
+    if t < ASYMPTOTIC_T_MAX {
+        return gw_integral_deep(n, t);
     }
     let w_max = (12.0 + (-t).max(0.0)).sqrt();
     let panels = (w_max / 0.08).ceil() as usize + 2;
@@ -44,6 +50,21 @@ pub fn gw_integral_quadrature(n: f64, t: f64) -> f64 {
         w_max,
         panels,
     )
+}
+
+/// Upper end of the deep-contact range of [`gw_integral_deep`].
+pub const ASYMPTOTIC_T_MAX: f64 = -40.0;
+
+/// `F_n(t) = E[(Z − t)ⁿ₊]` for t ≪ 0 (all asperities in contact): with a = −t,
+/// E[(Z + a)ⁿ] = aⁿ·Σ_k C(n, k)·E[Z^k]/a^k over even k (E[Z²] = 1, E[Z⁴] = 3, E[Z⁶] = 15),
+/// the part Z < −a left out (probability < 1e-340 at a ≥ 40). Truncated after k = 6: the
+/// next term is ~C(n, 8)·105/a⁸ < 1e-12 relative for n ≤ 2.5, a ≥ 40.
+pub fn gw_integral_deep(n: f64, t: f64) -> f64 {
+    let a = -t;
+    let binom = |k: i32| (0..k).fold(1.0, |c, i| c * (n - i as f64) / (i as f64 + 1.0));
+    let inv2 = 1.0 / (a * a);
+    let series = 1.0 + inv2 * (binom(2) + inv2 * (3.0 * binom(4) + inv2 * 15.0 * binom(6)));
+    a.powf(n) * series
 }
 
 /// Range of the interpolation table in t.
@@ -234,6 +255,33 @@ mod tests {
 
     /// Closed forms: F_0(t) = 1 − Φ(t), F_1(0) = φ(0) = 0.398942..., and for t → −∞
     /// F_{3/2}(t) → (−t)^{3/2}(1 + 3/(8 t²)) (moment expansion of E[(Z − t)^{3/2}]).
+    #[test]
+    fn gw_deep_expansion_matches_the_quadrature_and_ends_for_any_t() {
+        // The quadrature itself (forced below −40 here) is the reference: the two must agree
+        // where both are cheap; then an extreme argument must give a finite, monotone value.
+        for n in [0.0, 0.5, 1.0, 1.5, 2.5] {
+            for t in [-40.0, -41.0, -60.0, -200.0] {
+                let w_max = (12.0f64 - t).sqrt();
+                let panels = (w_max / 0.08).ceil() as usize + 2;
+                let q = gl16().integrate(
+                    |w| 2.0 * w.powf(2.0 * n + 1.0) * phi(t + w * w),
+                    0.0,
+                    w_max,
+                    panels,
+                );
+                let d = gw_integral_deep(n, t);
+                assert!((d / q - 1.0).abs() < 1e-10, "n={n} t={t}: {d} vs {q}");
+            }
+        }
+        // F_1(t) = −t exactly for t ≪ 0 (E[Z] = 0), F_0 = 1, F_2 = t² + 1.
+        assert_eq!(gw_integral_quadrature(1.0, -1e60), 1e60);
+        assert_eq!(gw_integral_quadrature(0.0, -1e60), 1.0);
+        let f2 = gw_integral_quadrature(2.0, -1e3);
+        assert!((f2 - 1e6 - 1.0).abs() < 1e-6, "{f2}");
+        let big = gw_integral_quadrature(1.5, -1.75e60);
+        assert!(big.is_finite() && big > gw_integral_quadrature(1.5, -1e59));
+    }
+
     #[test]
     fn gw_integrals_closed_forms_and_negative_t() {
         assert!((gw_integral_quadrature(0.0, 0.0) - 0.5).abs() < 1e-12);
