@@ -349,13 +349,22 @@ pub fn write_outputs(
     let _ = writeln!(
         md,
         "Verdict (paper §5.2 after QC/T 592-2013): drag when the piston relative displacement \
-         exceeds {} mm or the drag torque reaches {} N·m. Rows \"paper Table 6\" are the paper's \
+         exceeds {:.3} mm or the drag torque reaches {} N·m. Rows \"paper Table 6\" are the paper's \
          published values, quoted for comparison only.\n",
         setup.run.limits.single_side_clearance_m * 1e3,
         setup.run.limits.drag_torque_nm
     );
     md.push_str(&report::table_markdown(runs));
     md.push('\n');
+    let seal_c = setup.cosim.seal_temperature_k - crate::cosim::KELVIN_OFFSET;
+    let k_t = crate::seal::SealDrag::new(setup.seal.clone())
+        .map(|s| s.shear_stiffness_n_per_m(seal_c))
+        .unwrap_or(f64::NAN);
+    md.push_str(&report::retraction_markdown(
+        runs,
+        2.0 * setup.hydraulics.pad_clearance,
+        k_t,
+    ));
     for r in runs {
         let s = report::slug(&r.name);
         write(

@@ -410,3 +410,114 @@ pub fn slug(name: &str) -> String {
         .collect();
     if s.is_empty() { "condition".into() } else { s }
 }
+
+/// Where the piston ends after the last release, and what brought it back: the figures that
+/// explain the displacement column (docs/assessment.md, "Where the piston ends").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RetractionBudget {
+    /// Largest piston displacement of the run, relative to the start of the first apply [m].
+    pub peak_displacement_m: f64,
+    /// Displacement at the end of the run [m] (the Table 6 column).
+    pub end_displacement_m: f64,
+    /// Seal force on the piston when the last release begins [N], > 0 towards the disc: the
+    /// elastic force of the seal's stored deflection while it sticks.
+    pub seal_force_release_n: f64,
+    /// Seal force on the piston at the end [N], > 0 towards the disc.
+    pub seal_force_end_n: f64,
+    /// Inner pad contact force at the end [N].
+    pub pad_contact_force_end_n: f64,
+}
+
+/// The index of the sample at which the last release begins: walking back from the last
+/// sample with pedal travel > 0 while the travel keeps rising backwards (the release ramp),
+/// stopping at the end of the hold. None without any pedal travel.
+pub fn last_release_start(history: &[Sample]) -> Option<usize> {
+    let mut k = history.iter().rposition(|s| s.pedal_travel_m > 0.0)?;
+    while k > 0 && history[k - 1].pedal_travel_m > history[k].pedal_travel_m {
+        k -= 1;
+    }
+    Some(k)
+}
+
+/// The retraction budget of a run (None for an empty history or no pedal travel).
+pub fn retraction_budget(run: &ConditionRun) -> Option<RetractionBudget> {
+    let h = &run.history;
+    let k = last_release_start(h)?;
+    let last = h.last()?;
+    let rel = |s: &Sample| s.hydraulics.piston_displacement_m - run.reference_displacement_m;
+    Some(RetractionBudget {
+        peak_displacement_m: h.iter().map(rel).fold(f64::NEG_INFINITY, f64::max),
+        end_displacement_m: run.indices.piston_displacement_m,
+        seal_force_release_n: h[k].seal.friction_force_n,
+        seal_force_end_n: last.seal.friction_force_n,
+        pad_contact_force_end_n: last.hydraulics.pad_contact_force_n,
+    })
+}
+
+/// Markdown section with the retraction budget of every run. `both_pads_touch_m` is the piston
+/// displacement at which both pads touch the disc (2 × the pad clearance in the floating
+/// caliper), `shear_stiffness_n_per_m` the seal's k_t (rollback per newton of seal force).
+pub fn retraction_markdown(
+    runs: &[ConditionRun],
+    both_pads_touch_m: f64,
+    shear_stiffness_n_per_m: f64,
+) -> String {
+    let mut s = String::from("## Where the piston ends, and why\n\n");
+    let _ = writeln!(
+        s,
+        "Piston displacement is relative to the caliper housing (the seal's frame) and to the \
+         start of the first apply. In the floating caliper both pads touch the disc at {:.3} mm \
+         (inner and outer clearance). The seal can pull the piston back by its stored deflection \
+         only; at k_t = {:.3e} N/m a restoring force of F newtons stores F/k_t of rollback.\n",
+        both_pads_touch_m * 1e3,
+        shear_stiffness_n_per_m
+    );
+    let _ = writeln!(
+        s,
+        "| condition | peak displacement [mm] | end displacement [mm] | came back [mm] | rollback stored by the restoring force [mm] | seal force at release [N] | seal force at end [N] | pad contact force at end [N] |"
+    );
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|---:|");
+    let mut at_contact = Vec::new();
+    for r in runs {
+        let Some(b) = retraction_budget(r) else {
+            let _ = writeln!(s, "| {} | no pedal travel in the history ||||||| ", r.name);
+            continue;
+        };
+        let rollback = if shear_stiffness_n_per_m > 0.0 {
+            r.indices.restoring_force_n / shear_stiffness_n_per_m
+        } else {
+            f64::NAN
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {:.4} | {:.4} | {:.4} | {:.4} | {:.2} | {:.2} | {:.2} |",
+            r.name,
+            b.peak_displacement_m * 1e3,
+            b.end_displacement_m * 1e3,
+            (b.peak_displacement_m - b.end_displacement_m) * 1e3,
+            rollback * 1e3,
+            b.seal_force_release_n,
+            b.seal_force_end_n,
+            b.pad_contact_force_end_n
+        );
+        if b.end_displacement_m >= 0.99 * both_pads_touch_m && b.pad_contact_force_end_n > 0.0 {
+            at_contact.push(r.name.as_str());
+        }
+    }
+    if !at_contact.is_empty() {
+        let _ = writeln!(
+            s,
+            "\nEnded with both pads on the disc: {}. What came back is the caliper's elastic \
+             rebound, which pushes the piston back to the pad-contact point; the seal's stored \
+             rollback is used up inside that rebound (the seal slides back with the piston and \
+             ends deflected the other way: a seal force at the end > 0 pushes towards the disc), \
+             so nothing pulls the piston past the point where the pads touch. The displacement criterion then says drag \
+             although the torque (no residual pressure) stays small. The paper's restoring \
+             forces (58–63 N, against our breakaway at the pressure where the piston starts to \
+             move) would store several times more rollback.",
+            at_contact.join(", ")
+        );
+    }
+    s.push('\n');
+    s
+}
