@@ -42,6 +42,16 @@ fn solve_json_has_the_issue_keys() {
     ] {
         assert!(v.get(k).is_some(), "missing {k}");
     }
+    // Solver bookkeeping of `ContactSolution` (issue 2): counts are non-negative integers.
+    for k in ["continuation_steps", "reynolds_sweeps", "deflection_sweeps"] {
+        assert!(
+            v[k].as_u64().is_some(),
+            "{k} missing or not a count: {}",
+            v[k]
+        );
+    }
+    // At V = 0 the solver never continues in velocity (continuation starts from V = 0).
+    assert_eq!(v["continuation_steps"].as_u64(), Some(0));
     // V = 0, p = 0: friction = f_c × static contact force (analytical limit)
     let f = v["friction_n"].as_f64().unwrap();
     let fs = v["static_contact_force_n"].as_f64().unwrap();

@@ -70,6 +70,7 @@ pub fn run(args: SolveArgs) -> anyhow::Result<()> {
             "converged": s.converged,
             "reynolds_sweeps": s.reynolds_sweeps,
             "deflection_sweeps": s.deflection_sweeps,
+            "continuation_steps": s.continuation_steps,
             "temperature_clamped": s.temperature_clamped,
             "grid_nx": s.nx,
             "grid_ny": s.ny,
@@ -93,10 +94,11 @@ pub fn run(args: SolveArgs) -> anyhow::Result<()> {
             s.film_ratio_min, s.film_ratio_mean, s.contact_width_m
         );
         println!(
-            "iterations {}, residual {:.3e}, converged {}, SOR sweeps: Reynolds {}, deflection {}{}",
+            "iterations {}, residual {:.3e}, converged {}, continuation steps {}, SOR sweeps: Reynolds {}, deflection {}{}",
             s.iterations,
             s.residual,
             s.converged,
+            s.continuation_steps,
             s.reynolds_sweeps,
             s.deflection_sweeps,
             if s.temperature_clamped {
