@@ -102,40 +102,104 @@ fn reynolds_linear_for_uniform_film() {
     }
 }
 
-/// Grid study of the friction (Fast solver; 40×20 vs 80×40 here, 160×80 in the ignored test).
-/// Figures recorded in docs/physics.md: at (1 mm/s extension, 3 MPa, 23 °C) friction
-/// −54.45 N (40×20), −58.15 N (80×40), −56.81 N (160×80): not yet in the asymptotic range
-/// (differences +3.69, −1.34 N, no monotone order). The test bounds the change to 10 %.
-#[test]
-fn grid_refinement_40_to_80() {
-    let mut p = SealParams::default();
-    let a = solve_point(&p, &input(0.001, 3e6, 23.0))
-        .unwrap()
-        .friction_n;
-    p.grid_nx = 80.0;
-    p.grid_ny = 40.0;
-    let b = solve_point(&p, &input(0.001, 3e6, 23.0))
-        .unwrap()
-        .friction_n;
-    assert!(((b - a) / b).abs() < 0.10, "{a} vs {b}");
+/// Friction of the axisymmetric default seal on `ny` axial cells. The seal is axisymmetric
+/// (`roughness_realisation_scale` = 0: every field is uniform in x), so the circumferential
+/// count does not enter: nx = 1 gives the nx = 40 friction to ~5e-6 relative (40×20:
+/// −55.599239 N, 4×20: −55.598974 N, 1×20: −55.599048 N at 3 MPa; checked below), and a
+/// 1×ny grid is the cheap stand-in for ny/2 × ny.
+fn friction_on(p0: &SealParams, nx: usize, ny: usize, v: f64, pr: f64) -> (f64, Vec<f64>) {
+    let mut p = p0.clone();
+    p.grid_nx = nx as f64;
+    p.grid_ny = ny as f64;
+    let s = solve_point(&p, &input(v, pr, 23.0)).unwrap();
+    (s.friction_n, s.fluid_pressure_pa)
 }
 
+/// Observed order p = log(|f1 − f2| / |f2 − f3|) / log 2 of three grids refined by 2.
+fn observed_order(f: &[f64]) -> f64 {
+    ((f[0] - f[1]).abs() / (f[1] - f[2]).abs()).log2()
+}
+
+/// Grid convergence of the friction (issue 2) at (1 mm/s extension, 1 MPa, 23 °C), where the
+/// edge layers are resolved from ny ≈ 80 on. Expected order 2: the scheme is cell-centred
+/// finite volumes with central differences and midpoint quadrature (a second-order scheme;
+/// the half-cell Dirichlet faces of eq. 29 and of eq. 20 are second order too).
+/// Measured (tolerance 1e-7, docs/physics.md): ny = 20…1280: −28.92521, −29.59841, −29.66771,
+/// −29.69043, −29.69505, −29.69644, −29.69676 N; observed orders 3.28 (pre-asymptotic), 1.61,
+/// 2.30, 1.74, 2.10. Band asserted: 1.4 ≤ p ≤ 2.6 on the resolved triples, monotone from
+/// ny = 20, and the Richardson value of (160, 320, 640) within 5e-4 N of the ny = 1280 value.
+/// The iteration error is kept below the grid differences by tolerance = 1e-7 (at the default
+/// 1e-4 it is up to 1.5e-4 N, comparable to the 640 → 1280 difference 3.2e-4 N).
 #[test]
-#[ignore = "160x80 takes ~15 s; figures recorded in docs/physics.md"]
-fn grid_refinement_160() {
-    let mut p = SealParams::default();
-    let mut f = vec![];
-    for (nx, ny) in [(40.0, 20.0), (80.0, 40.0), (160.0, 80.0)] {
-        p.grid_nx = nx;
-        p.grid_ny = ny;
-        f.push(
-            solve_point(&p, &input(0.001, 3e6, 23.0))
-                .unwrap()
-                .friction_n,
+fn grid_convergence_order_at_1mpa() {
+    let p = SealParams {
+        tolerance: 1e-7,
+        ..SealParams::default()
+    };
+    let f: Vec<f64> = [20, 40, 80, 160, 320, 640, 1280]
+        .iter()
+        .map(|&ny| friction_on(&p, 1, ny, 0.001, 1e6).0)
+        .collect();
+    eprintln!("friction ny = 20..1280 at 1 MPa: {f:?}");
+    // Monotone: |friction| grows with every refinement (the issue's 40×20, 80×40, 160×80 are
+    // the first three).
+    for w in f.windows(2) {
+        assert!(w[1] < w[0], "not monotone: {f:?}");
+    }
+    for i in 1..=4 {
+        let order = observed_order(&f[i..i + 3]);
+        assert!(
+            (1.4..=2.6).contains(&order),
+            "order {order} at triple {i}: {f:?}"
         );
     }
-    eprintln!("friction on 40x20, 80x40, 160x80: {f:?}");
-    assert!(((f[2] - f[1]) / f[2]).abs() < 0.05);
+    let order = observed_order(&f[3..6]);
+    let rich = f[5] + (f[5] - f[4]) / (2f64.powf(order) - 1.0);
+    assert!(
+        (rich - f[6]).abs() < 5e-4,
+        "Richardson {rich} vs ny=1280 {}",
+        f[6]
+    );
+    // nx does not matter for the axisymmetric seal (the reason for nx = 1 above).
+    let (f4, _) = friction_on(&p, 4, 20, 0.001, 1e6);
+    assert!(((f4 - f[0]) / f[0]).abs() < 1e-4, "{f4} vs {}", f[0]);
+}
+
+/// The non-monotone study at (1 mm/s extension, 3 MPa, 23 °C) that docs/physics.md used to
+/// record, explained: at ≥ 3 MPa the film opens from the gap floor (0.01 σ) to ~σ only within
+/// ~80 µm of the air-side edge (p_sc → 0 there, eq. 19 profile), and on extension that
+/// diverging gap cavitates a ~30 µm strip at y ≈ 50–80 µm. 40×20 (dy = 170 µm) resolves
+/// neither (no cell opens, no cell cavitates), 80×40 puts the whole layer into its first cell,
+/// so the coarse grids are pre-asymptotic and the sequence is not monotone (measured, nx = 1:
+/// ny = 20, 40, 80, 160, 320, 640, 1280: −55.599, −58.148, −57.910, −57.776, −57.596, −57.585,
+/// −57.575 N). Asserted: the mechanism (no cavitated cell at ny = 20, cavitated cells within
+/// 0.1 mm of the air edge at ny = 1280), the issue grids within 4 % of ny = 1280 (measured
+/// 3.4 %, 1.0 %, 0.58 %) and ny = 320 within 0.1 % (measured 0.036 %).
+#[test]
+fn grid_study_3mpa_air_edge_layer() {
+    let p = SealParams::default();
+    let p_cav = p.cavitation_pressure_pa;
+    let (f_ref, pf_ref) = friction_on(&p, 1, 1280, 0.001, 3e6);
+    let (f20, pf20) = friction_on(&p, 1, 20, 0.001, 3e6);
+    assert!(pf20.iter().all(|&x| x > p_cav + 1.0), "{pf20:?}");
+    // Cells of the 1280 grid: dy = W_c/1280 ≈ 2.6 µm, so 0.1 mm ≈ 38 cells.
+    let cav: Vec<usize> = (0..1280).filter(|&j| pf_ref[j] <= p_cav + 1.0).collect();
+    assert!(
+        !cav.is_empty() && cav.iter().all(|&j| j < 38),
+        "cavitated cells {cav:?}"
+    );
+    for (ny, f) in [
+        (20, f20),
+        (40, friction_on(&p, 1, 40, 0.001, 3e6).0),
+        (80, friction_on(&p, 1, 80, 0.001, 3e6).0),
+    ] {
+        assert!(
+            ((f - f_ref) / f_ref).abs() < 0.04,
+            "ny={ny}: {f} vs {f_ref}"
+        );
+    }
+    let (f320, _) = friction_on(&p, 1, 320, 0.001, 3e6);
+    assert!(((f320 - f_ref) / f_ref).abs() < 1e-3, "{f320} vs {f_ref}");
 }
 
 /// Paper trends (§5.2, Fig. 18): friction magnitude rises with seal pressure; at condition-2-
