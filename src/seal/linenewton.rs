@@ -91,6 +91,10 @@ fn dense_solve(a: &mut [f64], b: &mut [f64], m: usize) -> bool {
 pub struct LineBuffers {
     a: Vec<f64>,
     b: Vec<f64>,
+    /// Diagnostics (docs/physics.md, convergence): when set, [`newton_step`] also estimates
+    /// the smallest singular value of every row-scaled column Jacobian (costly; tracing only).
+    pub diagnose: bool,
+    diag_a: Vec<f64>,
 }
 
 /// Residual norms of the iterate at which a Newton step was computed.
@@ -104,6 +108,44 @@ pub struct Residuals {
     /// natural (min) complementarity function of the cavitation condition with the Reynolds
     /// residual F_k scaled to pressure by its diagonal d_k, B_k the balance residual (eq. 20).
     pub merit: f64,
+    /// sign · log10|det| of the row-scaled column Jacobian with the smallest |det| (rows
+    /// scaled to unit largest entry), only when [`LineBuffers::diagnose`] is set, else 0.
+    pub min_singular: f64,
+}
+
+/// log10|det a| with its sign (LU with partial pivoting of a copy in `work`): along a
+/// solution branch the determinant changes sign at a fold (a simple limit point).
+fn log_det(a: &[f64], m: usize, work: &mut Vec<f64>) -> (f64, f64) {
+    work.clear();
+    work.extend_from_slice(a);
+    let (mut lg, mut sign) = (0.0f64, 1.0f64);
+    for col in 0..m {
+        let mut piv = col;
+        for r in col + 1..m {
+            if work[r * m + col].abs() > work[piv * m + col].abs() {
+                piv = r;
+            }
+        }
+        let d = work[piv * m + col];
+        if d == 0.0 || !d.is_finite() {
+            return (f64::NEG_INFINITY, 0.0);
+        }
+        if piv != col {
+            for c in 0..m {
+                work.swap(col * m + c, piv * m + c);
+            }
+            sign = -sign;
+        }
+        sign *= d.signum();
+        lg += d.abs().log10();
+        for r in col + 1..m {
+            let f = work[r * m + col] / d;
+            for c in col..m {
+                work[r * m + c] -= f * work[col * m + c];
+            }
+        }
+    }
+    (lg, sign)
 }
 
 /// Compute the semi-smooth Newton step (δp, δu) for all cells of the complementarity system
@@ -126,6 +168,7 @@ pub fn newton_step(
     // ∂(ρg³/12η)/∂p = flow·(ρ'/ρ − α) (η = η0·exp(αp), eq. 5).
     let dflow_p = |k: usize| r.flow[k] * (s.drho[k] / r.rho[k] - s.alpha);
     let (mut fmax, mut bmax, mut merit): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    let mut min_sing = f64::INFINITY;
     for i in 0..nx {
         buf.a.fill(0.0);
         let a = &mut buf.a;
@@ -233,6 +276,13 @@ pub fn newton_step(
                 b[row] /= d;
             }
         }
+        if buf.diagnose {
+            let (lg, sg) = log_det(a, m, &mut buf.diag_a);
+            if lg < min_sing.abs() {
+                min_sing = sg * lg;
+            }
+        }
+        let (a, b) = (&mut buf.a, &mut buf.b);
         if !dense_solve(a, b, m) {
             return None;
         }
@@ -246,5 +296,6 @@ pub fn newton_step(
         reynolds_max: fmax,
         balance_max: bmax,
         merit,
+        min_singular: if buf.diagnose { min_sing } else { 0.0 },
     })
 }

@@ -253,10 +253,19 @@ pub fn solve_contact(
     solve_contact_from(params, input, wear, film_mode, ws, Start::Cold)
 }
 
-/// The coupled solve from a cold or warm start. If the direct (Fast) solve does not converge,
-/// it is continued in velocity from the converged V = 0 state at the same pressure
-/// ([`ContactSolution::continuation_steps`] > 0); only if that fails too is the result
-/// `NotConverged`.
+/// The coupled solve from a cold or warm start (both solver kinds). If the direct solve does
+/// not converge:
+/// 1. it is continued in velocity from the converged V = 0 state at the same pressure (the
+///    branch connected to rest);
+/// 2. if that branch ends before the target velocity — a fold (limit point) of the solution
+///    branch, where the Jacobian's determinant changes sign and no solution of that branch
+///    exists beyond (docs/physics.md, convergence) — the solve is continued in pressure
+///    from the converged state at the cavitation-free pressure 0 Pa at the target velocity
+///    (the branch the contact is on when it is pressurised while moving).
+///
+/// [`ContactSolution::continuation_steps`] counts the continuation solves (0 = the direct
+/// solve converged) and `iterations` all Newton iterations spent; only if both continuations
+/// fail is the result `NotConverged`.
 pub fn solve_contact_from(
     params: &SealParams,
     input: &SealInput,
@@ -269,9 +278,8 @@ pub fn solve_contact_from(
     let first_err = match direct {
         Err(SolveError::NotConverged { .. })
             if matches!(film_mode, Film::Coupled)
-                && params.solver_kind() == SolverKind::Fast
                 && input.velocity_mps.is_finite()
-                && input.velocity_mps != 0.0 =>
+                && input.pressure_pa.is_finite() =>
         {
             direct.unwrap_err()
         }
@@ -281,33 +289,136 @@ pub fn solve_contact_from(
         SolveError::NotConverged { iterations, .. } => *iterations,
         _ => 0,
     };
+    let mut steps = 0u32;
+    let not_converged = |total: u32| match &first_err {
+        SolveError::NotConverged { residual, .. } => SolveError::NotConverged {
+            iterations: total,
+            residual: *residual,
+        },
+        e => e.clone(),
+    };
+    // 1. Velocity continuation from rest at the same pressure.
+    if let Some(sol) = from_rest(params, input, wear, film_mode, ws, &mut total, &mut steps)? {
+        return Ok(sol);
+    }
+    trace(|| "velocity continuation stalled: fold".into());
+    // 2. Pressure continuation at the target velocity from 0 Pa (itself solved directly or,
+    // failing that, from rest).
+    if input.pressure_pa != 0.0 {
+        let at = |lam: f64| SealInput {
+            pressure_pa: input.pressure_pa * lam,
+            ..*input
+        };
+        let started = match solve_once(params, &at(0.0), wear, film_mode, ws, Start::Cold) {
+            Ok(s0) => {
+                total += s0.iterations;
+                true
+            }
+            Err(SolveError::NotConverged { iterations, .. }) => {
+                total += iterations;
+                from_rest(
+                    params,
+                    &at(0.0),
+                    wear,
+                    film_mode,
+                    ws,
+                    &mut total,
+                    &mut steps,
+                )?
+                .is_some()
+            }
+            Err(e) => return Err(e),
+        };
+        if started {
+            if let Some(sol) =
+                continue_to(params, wear, film_mode, ws, &at, &mut total, &mut steps)?
+            {
+                return Ok(sol);
+            }
+            trace(|| "pressure continuation stalled".into());
+        }
+    }
+    Err(not_converged(total))
+}
+
+/// Velocity continuation from the V = 0 solution at the input's pressure (Ok(None) if the
+/// rest state does not converge or the branch folds before the target velocity).
+fn from_rest(
+    params: &SealParams,
+    input: &SealInput,
+    wear: Option<&[f64]>,
+    film_mode: Film,
+    ws: &mut Workspace,
+    total: &mut u32,
+    steps: &mut u32,
+) -> Result<Option<ContactSolution>, SolveError> {
+    if input.velocity_mps == 0.0 {
+        return Ok(None);
+    }
     let at = |lam: f64| SealInput {
         velocity_mps: input.velocity_mps * lam,
         ..*input
     };
-    let s0 = solve_once(params, &at(0.0), wear, film_mode, ws, Start::Cold)
-        .map_err(|_| first_err.clone())?;
-    total += s0.iterations;
-    let (mut lam, mut dl, mut steps) = (0.0f64, 0.125f64, 0u32);
-    while steps < 64 {
+    match solve_once(params, &at(0.0), wear, film_mode, ws, Start::Cold) {
+        Ok(s0) => {
+            *total += s0.iterations;
+            continue_to(params, wear, film_mode, ws, &at, total, steps)
+        }
+        Err(SolveError::NotConverged { iterations, .. }) => {
+            *total += iterations;
+            Ok(None)
+        }
+        Err(e) => Err(e),
+    }
+}
+
+fn trace(msg: impl FnOnce() -> String) {
+    if std::env::var_os("SEALDRAG_TRACE").is_some() {
+        eprintln!("{}", msg());
+    }
+}
+
+/// Natural-parameter continuation from the converged state in `ws` at λ = 0 to λ = 1 along
+/// `at(λ)`: each step warm-starts from the last converged state, doubles Δλ (≤ 0.5) on
+/// success and quarters it on failure; stalls (Ok(None)) when Δλ < 1e-3 or after 64 steps.
+/// On success the solution carries the iterations of the whole solve and the step count.
+fn continue_to(
+    params: &SealParams,
+    wear: Option<&[f64]>,
+    film_mode: Film,
+    ws: &mut Workspace,
+    at: &dyn Fn(f64) -> SealInput,
+    total: &mut u32,
+    steps: &mut u32,
+) -> Result<Option<ContactSolution>, SolveError> {
+    let (mut lam, mut dl, mut taken) = (0.0f64, 0.125f64, 0u32);
+    while taken < 64 {
         let mut c = std::mem::take(&mut ws.cont);
         ws.warm_state(&mut c);
         ws.cont = c;
         let next = (lam + dl).min(1.0);
-        steps += 1;
-        match solve_once(params, &at(next), wear, film_mode, ws, Start::Warm) {
+        taken += 1;
+        *steps += 1;
+        let r = solve_once(params, &at(next), wear, film_mode, ws, Start::Warm);
+        trace(|| {
+            format!(
+                "continuation lambda {next:.5}: {}",
+                if r.is_ok() { "ok" } else { "failed" }
+            )
+        });
+        match r {
             Ok(mut sol) => {
-                total += sol.iterations;
+                *total += sol.iterations;
                 lam = next;
                 if lam >= 1.0 {
-                    sol.iterations = total;
-                    sol.continuation_steps = steps;
-                    return Ok(sol);
+                    sol.iterations = *total;
+                    sol.continuation_steps = *steps;
+                    return Ok(Some(sol));
                 }
                 dl = (dl * 2.0).min(0.5);
             }
             Err(SolveError::NotConverged { iterations, .. }) => {
-                total += iterations;
+                *total += iterations;
                 let c = std::mem::take(&mut ws.cont);
                 let n = c.len() / 3;
                 ws.load_warm_state(&c, n);
@@ -320,13 +431,7 @@ pub fn solve_contact_from(
             Err(e) => return Err(e),
         }
     }
-    Err(match first_err {
-        SolveError::NotConverged { residual, .. } => SolveError::NotConverged {
-            iterations: total,
-            residual,
-        },
-        e => e,
-    })
+    Ok(None)
 }
 
 fn solve_once(
@@ -561,6 +666,7 @@ fn solve_once(
             iterations: it,
             residual: r,
         };
+        ws.lines.diagnose = std::env::var("SEALDRAG_TRACE").is_ok_and(|v| v == "2");
         let mut res0 = evaluate(ws).ok_or(nc(0, f64::INFINITY))?;
         let mut failed_searches = 0;
         let mut merit_mark = res0.merit;
@@ -628,11 +734,12 @@ fn solve_once(
             res0 = evaluate(ws).ok_or(nc(it, f64::INFINITY))?;
             if std::env::var_os("SEALDRAG_TRACE").is_some() {
                 eprintln!(
-                    "it {it}: step {s:.3e} film change {residual:.3e} sigma, dp {:.3e}, merit {:.3e}, F {:.2e} B {:.2e}",
+                    "it {it}: step {s:.3e} film change {residual:.3e} sigma, dp {:.3e}, merit {:.3e}, F {:.2e} B {:.2e} smin {:.3e}",
                     max_dp / pscale,
                     res0.merit,
                     res0.reynolds_max,
-                    res0.balance_max
+                    res0.balance_max,
+                    res0.min_singular
                 );
             }
         }

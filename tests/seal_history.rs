@@ -1,0 +1,162 @@
+//! The seal solver converges along input histories (issue 2's bounded, honest solver; issue 5's
+//! closed loop needs every step): the point that used to fail (step 96 of the python FMU table,
+//! −0.9 mm/s, 2.664 MPa, 40 °C, where the branch connected to rest folds, docs/physics.md
+//! "Convergence"), the python table itself and ramps through retraction stepped with
+//! `SealDrag::step` without a single failed step.
+
+use sealdrag::seal::solver::{self, Film, Start, Workspace};
+use sealdrag::seal::{SealDrag, SealInput, SealParams, solve_point};
+
+/// The python table's step 96 (python_tests/fmuhelp.py `seal_input_table` at t = 0.096 s:
+/// v = −3 mm/s·0.006/0.02, p = 3 MPa − 2.8 MPa·0.006/0.05).
+const REPRO: SealInput = SealInput {
+    velocity_mps: -0.0009,
+    pressure_pa: 2_664_000.0,
+    temperature_c: 40.0,
+};
+
+#[test]
+fn the_fold_point_converges_cold_with_a_consistent_friction() {
+    let s = solve_point(&SealParams::default(), &REPRO).expect("the reproducer converges");
+    assert!(s.converged);
+    // Issue 2's sign convention: on retraction (velocity < 0) the seal's force on the piston
+    // points towards the disc (> 0).
+    assert!(s.friction_n > 0.0, "friction {} N", s.friction_n);
+    // Eq. 32: asperity shear = f_c·∫p_c dA (f_c = 0.06, Table 3), an identity of the result.
+    let rel = (s.friction_asperity_n - 0.06 * s.asperity_load_n).abs() / s.friction_asperity_n;
+    assert!(rel < 1e-9, "asperity friction vs f_c*load: {rel}");
+    // The direct solve cannot reach it (the V = 0 branch folds at ~0.64 of the velocity):
+    // the answer came from the continuation, and the report says so.
+    assert!(s.continuation_steps > 0);
+}
+
+#[test]
+fn the_fold_point_is_the_branch_reached_by_a_fine_pressure_ramp() {
+    // Independent route to the same point: warm-started steps of 0.1332 MPa from 0 Pa at the
+    // same velocity (no continuation needed in any step). The continuation's answer must be
+    // this solution to within the solver tolerance (1e-4 of the film in σ → friction 1e-3).
+    let p = SealParams::default();
+    let mut ws = Workspace::default();
+    let mut start = Start::Cold;
+    let mut last = None;
+    for k in 0..=20 {
+        let inp = SealInput {
+            pressure_pa: REPRO.pressure_pa * k as f64 / 20.0,
+            ..REPRO
+        };
+        let s = solver::solve_contact_from(&p, &inp, None, Film::Coupled, &mut ws, start)
+            .unwrap_or_else(|e| panic!("ramp step {k}: {e:?}"));
+        assert_eq!(
+            s.continuation_steps, 0,
+            "ramp step {k} needed a continuation"
+        );
+        start = Start::Warm;
+        last = Some(s);
+    }
+    let ramp = last.unwrap().friction_n;
+    let cold = solve_point(&p, &REPRO).unwrap().friction_n;
+    assert!(
+        (cold - ramp).abs() <= 1e-3 * ramp.abs(),
+        "cold {cold} N vs ramp {ramp} N"
+    );
+}
+
+/// Step a history of (input, step) through `SealDrag::step`; every step must succeed.
+fn run_history(
+    params: SealParams,
+    inputs: impl Iterator<Item = (SealInput, f64)>,
+) -> Vec<(SealInput, sealdrag::seal::StepOutput)> {
+    let mut seal = SealDrag::new(params).unwrap();
+    inputs
+        .enumerate()
+        .map(|(k, (inp, dt))| {
+            let out = seal
+                .step(&inp, dt)
+                .unwrap_or_else(|e| panic!("step {k} at {inp:?} failed: {e:?}"));
+            assert!(out.friction_force_n.is_finite());
+            (inp, out)
+        })
+        .collect()
+}
+
+fn interp(t: f64, xs: &[f64], ys: &[f64]) -> f64 {
+    for w in 0..xs.len() - 1 {
+        if t <= xs[w + 1] {
+            let a = (t - xs[w]) / (xs[w + 1] - xs[w]);
+            return ys[w] + a * (ys[w + 1] - ys[w]);
+        }
+    }
+    ys[ys.len() - 1]
+}
+
+#[test]
+fn the_python_fmu_table_runs_to_the_end() {
+    // python_tests/fmuhelp.py `seal_input_table`, h = 1 ms, 200 steps, 40 °C: the input of
+    // python_tests/test_seal_fmpy.py::test_seal_table_runs_to_the_end. Step k uses the input
+    // at t_k (the FMU's inputs are set before the step from t_k).
+    let t_end = 0.2;
+    let tv = [0.0, 0.1, 0.35, 0.45, 0.55, 0.8, 0.9, 1.0].map(|f| f * t_end);
+    let vv = [0.0, 5e-3, 5e-3, 0.0, -3e-3, -3e-3, 0.0, 0.0];
+    let tp = [0.0, 0.3, 0.45, 0.7, 1.0].map(|f| f * t_end);
+    let pv = [0.0, 3e6, 3e6, 0.2e6, 0.2e6];
+    let inputs = (0..200).map(|k| {
+        let t = k as f64 * 1e-3;
+        let inp = SealInput {
+            velocity_mps: interp(t, &tv, &vv),
+            pressure_pa: interp(t, &tp, &pv),
+            temperature_c: 40.0,
+        };
+        (inp, 1e-3)
+    });
+    let h = run_history(SealParams::default(), inputs);
+    // The history did cross the former failure: sliding back at −0.9 mm/s and 2.664 MPa.
+    let (i96, o96) = &h[96];
+    assert!((i96.velocity_mps - REPRO.velocity_mps).abs() < 1e-12);
+    assert!((i96.pressure_pa - REPRO.pressure_pa).abs() < 1e-3);
+    assert!(!o96.stuck, "step 96 should slide");
+    // Pulled back by 3 mm/s over ~0.06 s after the release: the piston has retracted.
+    assert!(h[199].1.retraction_m > 0.0);
+}
+
+#[test]
+fn retraction_ramps_at_23_and_80_degc_never_fail_a_step() {
+    // Apply: 40 steps of 1 ms at +5 mm/s while the pressure ramps 0.1 → 3 MPa (0.2 mm out);
+    // retract 0.6 mm at the speeds of the brief (0.5, 1, 2, 5 mm/s) in 100 steps while the
+    // pressure falls back to 0.1 MPa: the retraction band of the closed loop (DESIGN §5), on
+    // the grid of the closed-loop tests (8 × 4) to stay fast, at 23 and 80 °C.
+    let mut grid = SealParams::default();
+    grid.set("grid_nx", 8.0).unwrap();
+    grid.set("grid_ny", 4.0).unwrap();
+    for t_c in [23.0, 80.0] {
+        for v_back in [0.5e-3, 1e-3, 2e-3, 5e-3] {
+            let dt_back = 0.6e-3 / v_back / 100.0;
+            let apply = (0..40).map(move |k| {
+                let inp = SealInput {
+                    velocity_mps: 5e-3,
+                    pressure_pa: 0.1e6 + 2.9e6 * k as f64 / 39.0,
+                    temperature_c: t_c,
+                };
+                (inp, 1e-3)
+            });
+            let back = (0..100).map(move |k| {
+                let inp = SealInput {
+                    velocity_mps: -v_back,
+                    pressure_pa: 3e6 - 2.9e6 * k as f64 / 99.0,
+                    temperature_c: t_c,
+                };
+                (inp, dt_back)
+            });
+            let h = run_history(grid.clone(), apply.chain(back));
+            // The seal's stick range is breakaway/k_t ≈ 50 N / 3.6e5 N/m ≈ 0.14 mm (k_t = G·A/b,
+            // G = E/(2(1+ν)) ≈ 2.3 MPa, A = π·50 mm·3.5 mm, docs/physics.md): reversing through
+            // twice that, 0.28 mm, is done well before the 0.6 mm of the retraction, so the last
+            // step slides back with the friction towards the disc (issue 2's sign convention).
+            let last = &h[h.len() - 1].1;
+            assert!(
+                !last.stuck && last.friction_force_n > 0.0,
+                "T {t_c}, v {v_back}: {last:?}"
+            );
+            assert!(last.retraction_m > 0.0);
+        }
+    }
+}
