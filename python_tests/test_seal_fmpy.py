@@ -26,16 +26,11 @@ def test_simulate_fmu_matches_hand_loop(seal_table, seal_hand, seal_simulated):
         np.testing.assert_allclose(res[name], ref[:, j], rtol=1e-12, atol=1e-300, err_msg=name)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known open defect (issue 2): the coupled seal solver does not converge on retraction "
-    "at about -0.9 mm/s, 2.7 MPa, 40 degC (step 96 of this table is discarded); strict, so the "
-    "suite flags it the day the solver converges here",
-)
 def test_seal_table_runs_to_the_end(seal_hand_run):
     """The physics converges along a plain apply/hold/release input (0-3 MPa, -3...+5 mm/s,
-    40 degC): no step of the table is discarded. (The mechanics tests around it compare the
-    masters up to a discarded step, so a solver failure shows here, once, by name.)"""
+    40 degC): no step of the table is discarded. Step 96 (-0.9 mm/s at 2.664 MPa) is where the
+    branch connected to rest folds (docs/physics.md, convergence). (The mechanics tests around it
+    compare the masters up to a discarded step, so a solver failure shows here, once, by name.)"""
     _, _, discard = seal_hand_run
     assert discard is None, str(discard)
 
