@@ -94,6 +94,10 @@ pub struct LineBuffers {
     /// Diagnostics (docs/physics.md, convergence): when set, [`newton_step`] also estimates
     /// the smallest singular value of every row-scaled column Jacobian (costly; tracing only).
     pub diagnose: bool,
+    /// Pseudo-transient regularisation ρ ≥ 0 of the balance rows (0 = Newton): the diagonal
+    /// ∂B/∂u (< 0) is scaled by 1 + ρ, i.e. the seal layer relaxes as ζ·u̇ = B with the
+    /// Reynolds equation a constraint, pseudo-time step Δτ = ζ/(ρ·|∂B/∂u|).
+    pub regularisation: f64,
     diag_a: Vec<f64>,
 }
 
@@ -169,6 +173,7 @@ pub fn newton_step(
     let dflow_p = |k: usize| r.flow[k] * (s.drho[k] / r.rho[k] - s.alpha);
     let (mut fmax, mut bmax, mut merit): (f64, f64, f64) = (0.0, 0.0, 0.0);
     let mut min_sing = f64::INFINITY;
+    let ptc = 1.0 + buf.regularisation.max(0.0);
     for i in 0..nx {
         buf.a.fill(0.0);
         let a = &mut buf.a;
@@ -255,7 +260,7 @@ pub fn newton_step(
             bmax = bmax.max(res.abs());
             merit += 0.5 * res * res;
             b[ru] = -res;
-            a[ru * m + ru] = s.k_layer * (-xon * 2.0 * idx2 - (bn + bs) * idy2) - s.c[k];
+            a[ru * m + ru] = (s.k_layer * (-xon * 2.0 * idx2 - (bn + bs) * idy2) - s.c[k]) * ptc;
             a[ru * m + rp] = 1.0;
             if !top {
                 a[ru * m + 2 * (j + 1) + 1] = s.k_layer * idy2;

@@ -632,6 +632,13 @@ fn solve_once(
             let prob = ws.reyn.problem(nx, ny, dx, dy, p_cyl);
             let info = sor::solve(&prob, None, &mut ws.pf, &rey_sp).ok()?;
             sor_sweeps.set(sor_sweeps.get() + info.iterations as u64);
+            // ρ(p), η(p) at the SOR pressure: the Newton step then sees the true residual
+            // (not the one of the coefficients lagged at the pre-SOR pressure).
+            for k in 0..n {
+                ws.drho[k] = fluid::density_derivative(params, ws.pf[k]);
+            }
+            ws.reyn
+                .assemble(params, nx, ny, dy, eta0, v, &ws.gap, &ws.pf);
         }
         linenewton::newton_step(
             &LineNewton {
@@ -666,16 +673,31 @@ fn solve_once(
             iterations: it,
             residual: r,
         };
+        let tracing = std::env::var_os("SEALDRAG_TRACE").is_some();
         ws.lines.diagnose = std::env::var("SEALDRAG_TRACE").is_ok_and(|v| v == "2");
+        // Pseudo-transient continuation (PTC, Kelley & Keyes 1998) when the line search finds
+        // no descent: ρ > 0 regularises the balance rows (linenewton::LineBuffers), the step
+        // is taken without the Armijo test and ρ follows the residual (switched evolution
+        // relaxation), back to plain Newton when ρ < PTC_OFF. The pseudo-dynamics ζ·u̇ = B is
+        // the seal layer relaxing under its force balance (stable: ∂B/∂u < 0), so from a
+        // non-zero local minimum of the merit (the ghost of a fold, docs/physics.md) it walks
+        // towards a stable solution instead of stalling.
+        const PTC_START: f64 = 1.0;
+        const PTC_OFF: f64 = 1e-3;
+        const PTC_MAX: f64 = 1e4;
+        const PTC_BUDGET: u32 = 120;
+        ws.lines.regularisation = 0.0;
         let mut res0 = evaluate(ws).ok_or(nc(0, f64::INFINITY))?;
-        let mut failed_searches = 0;
         let mut merit_mark = res0.merit;
+        let mut ptc_iterations = 0u32;
+        let mut ptc_entry_merit = f64::INFINITY;
         for it in 1..=max_it {
             iterations = it;
-            // Stagnation: a healthy globalised Newton run gains orders of magnitude in the
-            // merit within a few tens of steps; give up early (the caller continues).
+            let ptc = ws.lines.regularisation;
+            // Stagnation of plain Newton: a healthy globalised run gains orders of magnitude
+            // in the merit within a few tens of steps; give up early (the caller continues).
             if it % 25 == 0 {
-                if res0.merit > 0.1 * merit_mark {
+                if ptc == 0.0 && ptc_iterations == 0 && res0.merit > 0.1 * merit_mark {
                     return Err(nc(it, residual));
                 }
                 merit_mark = res0.merit;
@@ -685,9 +707,10 @@ fn solve_once(
             if !(max_du.is_finite() && max_dp.is_finite()) {
                 return Err(nc(it, f64::INFINITY));
             }
-            // Convergence: the undamped Newton step (so damping cannot fake it).
+            // Convergence: the undamped, unregularised Newton step (so neither damping nor
+            // the pseudo-time term can fake it).
             residual = max_du / sigma;
-            if residual < tol && max_dp / pscale < tol {
+            if ptc == 0.0 && residual < tol && max_dp / pscale < tol {
                 converged = true;
                 break;
             }
@@ -700,28 +723,45 @@ fn solve_once(
                 .min(0.5 * pscale / max_dp.max(1e-300))
                 .min(1.0)
                 * params.film_relaxation;
-            let mut accepted = false;
-            for _ in 0..30 {
+            if ptc > 0.0 {
+                ptc_iterations += 1;
+                // A pseudo-time walk that only climbs (the relaxation runs away, e.g. the seal
+                // lifting off) finds nothing: give up early, the caller continues.
+                if ptc_iterations > PTC_BUDGET || res0.merit > 100.0 * ptc_entry_merit {
+                    return Err(nc(it, residual));
+                }
                 for k in 0..n {
                     ws.u[k] = ws.u_save[k] + s * ws.du_save[k];
                     ws.pf[k] = (ws.p_save[k] + s * ws.dp_save[k]).max(p_cav);
                 }
-                if let Some(r) = evaluate(ws)
-                    && r.merit <= (1.0 - 1e-4 * s) * res0.merit
-                {
-                    accepted = true;
-                    break;
-                }
-                s *= 0.5;
-            }
-            if accepted {
-                failed_searches = 0;
+                let m1 = evaluate(ws).ok_or(nc(it, f64::INFINITY))?.merit;
+                // SER: Δτ ∝ 1/‖F‖, so ρ ∝ ‖F‖ (merit = ½‖F‖²), limited to ×/÷ 4 per step.
+                let f = (m1 / res0.merit.max(1e-300)).sqrt().clamp(0.25, 4.0);
+                let next = (ptc * f).min(PTC_MAX);
+                ws.lines.regularisation = if next < PTC_OFF { 0.0 } else { next };
             } else {
-                // No descent along the (block-line) Newton direction: keep the tiny step
-                // and give up after a few in a row (the caller may continue in velocity).
-                failed_searches += 1;
-                if failed_searches > 4 {
-                    return Err(nc(it, residual));
+                let mut accepted = false;
+                for _ in 0..30 {
+                    for k in 0..n {
+                        ws.u[k] = ws.u_save[k] + s * ws.du_save[k];
+                        ws.pf[k] = (ws.p_save[k] + s * ws.dp_save[k]).max(p_cav);
+                    }
+                    if let Some(r) = evaluate(ws)
+                        && r.merit <= (1.0 - 1e-4 * s) * res0.merit
+                    {
+                        accepted = true;
+                        break;
+                    }
+                    s *= 0.5;
+                }
+                if !accepted {
+                    // No descent along the Newton direction: back to the accepted iterate and
+                    // on in pseudo-time from there.
+                    ws.u.copy_from_slice(&ws.u_save);
+                    ws.pf.copy_from_slice(&ws.p_save);
+                    ws.lines.regularisation = PTC_START;
+                    ptc_entry_merit = ptc_entry_merit.min(res0.merit);
+                    s = 0.0;
                 }
             }
             def_sweeps += 1;
@@ -732,17 +772,19 @@ fn solve_once(
             }
             kernel.apply(&ws.tmp, &mut ws.w);
             res0 = evaluate(ws).ok_or(nc(it, f64::INFINITY))?;
-            if std::env::var_os("SEALDRAG_TRACE").is_some() {
+            if tracing {
                 eprintln!(
-                    "it {it}: step {s:.3e} film change {residual:.3e} sigma, dp {:.3e}, merit {:.3e}, F {:.2e} B {:.2e} smin {:.3e}",
+                    "it {it}: step {s:.3e} film change {residual:.3e} sigma, dp {:.3e}, merit {:.3e}, F {:.2e} B {:.2e} ptc {:.2e} det {:.3e}",
                     max_dp / pscale,
                     res0.merit,
                     res0.reynolds_max,
                     res0.balance_max,
+                    ws.lines.regularisation,
                     res0.min_singular
                 );
             }
         }
+        ws.lines.regularisation = 0.0;
     }
 
     rey_sweeps += sor_sweeps.get();
