@@ -43,8 +43,6 @@ fn run(step_s: f64) -> sealdrag::assess::ConditionRun {
 }
 
 #[test]
-#[ignore = "the seal solver does not yet converge at 1-5 mm/s and low pressure (docs/physics.md, \
-            convergence map): run with --ignored once it does"]
 fn halving_the_step_changes_drag_torque_and_clearance_by_less_than_2_percent() {
     let coarse = run(2e-4);
     let fine = run(1e-4);
