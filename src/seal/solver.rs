@@ -691,6 +691,7 @@ fn solve_once(
         let mut merit_mark = res0.merit;
         let mut ptc_iterations = 0u32;
         let mut ptc_entry_merit = f64::INFINITY;
+        let mut ptc_mark = f64::INFINITY;
         for it in 1..=max_it {
             iterations = it;
             let ptc = ws.lines.regularisation;
@@ -730,6 +731,13 @@ fn solve_once(
                 if ptc_iterations > PTC_BUDGET || res0.merit > 100.0 * ptc_entry_merit {
                     return Err(nc(it, residual));
                 }
+                // ... or one that wanders: it must halve the merit every 25 steps.
+                if ptc_iterations % 25 == 0 {
+                    if res0.merit > 0.5 * ptc_mark {
+                        return Err(nc(it, residual));
+                    }
+                    ptc_mark = res0.merit;
+                }
                 for k in 0..n {
                     ws.u[k] = ws.u_save[k] + s * ws.du_save[k];
                     ws.pf[k] = (ws.p_save[k] + s * ws.dp_save[k]).max(p_cav);
@@ -761,6 +769,7 @@ fn solve_once(
                     ws.pf.copy_from_slice(&ws.p_save);
                     ws.lines.regularisation = PTC_START;
                     ptc_entry_merit = ptc_entry_merit.min(res0.merit);
+                    ptc_mark = ptc_mark.min(res0.merit);
                     s = 0.0;
                 }
             }
