@@ -1,11 +1,499 @@
-//! `sealdrag bench`: speed figures of the seal solver and the FMU, measured in one run.
+//! `sealdrag bench`: speed figures of the seal solver and the FMU, measured in one run on the
+//! current machine (issue 4). Benchmarks, not tests: nothing here asserts a time.
 //!
-//! SKELETON (issue 4).
+//! 1. Cold point solves at 20 fixed (velocity, pressure, temperature) points spanning the
+//!    operating range, reference point-SOR solver vs the default solver: median time of each,
+//!    their ratio, and the largest relative friction difference.
+//! 2. A warm communication step (small input change from the previous step) vs a cold solve.
+//! 3. Default-solver time per cold solve on 40×20, 80×40, 160×80 and the growth factor.
+//! 4. SealDrag over 22 s of condition-2-like velocity/pressure input at 0.1 ms steps: wall time
+//!    and real-time factor (simulated seconds per wall second).
+//!
+//! Times are wall-clock medians (the machine is shared; the load average is printed with
+//! the figures so a reader can judge them).
+
+use std::time::Instant;
+
+use anyhow::Context;
+
+use crate::seal::{SealDrag, SealInput, SealParams, SolverKind, solve_point};
 
 /// Command-line arguments of `sealdrag bench`.
 #[derive(Debug, clap::Args)]
-pub struct BenchArgs {}
+pub struct BenchArgs {
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Repetitions per point for the default solver (the median is reported).
+    #[arg(long, default_value_t = 5)]
+    pub repeats: usize,
+    /// Simulated seconds of the condition-2-like run (item 4).
+    #[arg(long, default_value_t = 22.0)]
+    pub duration_s: f64,
+    /// The packaged FMU driven through its C ABI in item 4 (`sealdrag package` writes it);
+    /// if it does not exist, SealDrag is driven in-process and the output says so.
+    #[arg(long, default_value = "target/fmu/SealDrag.fmu")]
+    pub fmu: std::path::PathBuf,
+    /// Run only these items (comma separated, e.g. `1,4`; for profiling); default all.
+    #[arg(long, value_delimiter = ',')]
+    pub items: Vec<u32>,
+}
 
-pub fn run(_args: BenchArgs) -> anyhow::Result<()> {
-    anyhow::bail!("sealdrag bench is not implemented yet")
+/// The 20 operating points of item 1: velocity [m/s] (> 0 extension), pressure [Pa],
+/// temperature [°C]; both directions, 0.1–10 MPa, 23–135 °C.
+pub const BENCH_POINTS: [(f64, f64, f64); 20] = [
+    (0.001, 1e6, 23.0),
+    (0.001, 5e6, 23.0),
+    (0.01, 5e6, 80.0),
+    (-0.001, 1e6, 23.0),
+    (-0.01, 3e6, 23.0),
+    (0.0001, 0.1e6, 23.0),
+    (-0.0001, 0.1e6, 60.0),
+    (0.005, 2e6, 60.0),
+    (-0.005, 2e6, 100.0),
+    (0.02, 8e6, 23.0),
+    (-0.02, 8e6, 80.0),
+    (0.05, 10e6, 135.0),
+    (-0.05, 10e6, 23.0),
+    (0.001, 0.5e6, 135.0),
+    (-0.001, 0.5e6, 100.0),
+    (0.1, 4e6, 60.0),
+    (-0.1, 4e6, 23.0),
+    (0.0005, 6e6, 120.0),
+    (-0.002, 1.5e6, 40.0),
+    (0.003, 3e6, 135.0),
+];
+
+fn median(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(|a, b| a.total_cmp(b));
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn params_with(kind: SolverKind, nx: usize, ny: usize) -> anyhow::Result<SealParams> {
+    params_rough(kind, nx, ny, 0.0)
+}
+
+/// Parameters with a roughness realisation amplitude (0 = the axisymmetric default, whose
+/// solve is reduced to one column; 1 = the paper's node-level roughness of eq. 6, a 2-D solve).
+fn params_rough(
+    kind: SolverKind,
+    nx: usize,
+    ny: usize,
+    roughness_scale: f64,
+) -> anyhow::Result<SealParams> {
+    let mut p = SealParams::default();
+    p.set("roughness_realisation_scale", roughness_scale)
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    p.set_solver_kind(kind);
+    p.set("grid_nx", nx as f64)
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    p.set("grid_ny", ny as f64)
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    Ok(p)
+}
+
+fn input(point: (f64, f64, f64)) -> SealInput {
+    SealInput {
+        velocity_mps: point.0,
+        pressure_pa: point.1,
+        temperature_c: point.2,
+    }
+}
+
+/// Median wall time [s] of `repeats` cold solves and the friction of the last one.
+fn time_cold(params: &SealParams, inp: &SealInput, repeats: usize) -> anyhow::Result<(f64, f64)> {
+    let mut times = Vec::with_capacity(repeats);
+    let mut friction = f64::NAN;
+    for _ in 0..repeats.max(1) {
+        let t = Instant::now();
+        let sol = solve_point(params, inp)
+            .map_err(|e| anyhow::anyhow!("solve at {inp:?} failed: {e}"))?;
+        times.push(t.elapsed().as_secs_f64());
+        friction = sol.friction_n;
+    }
+    Ok((median(&mut times), friction))
+}
+
+/// Item 1.
+struct PointFigures {
+    /// Points where a solver did not converge (not in the figures).
+    failed: Vec<(f64, f64, f64)>,
+    reference_median_s: f64,
+    default_median_s: f64,
+    ratio: f64,
+    max_friction_rel_diff: f64,
+}
+
+fn point_solves(repeats: usize, roughness_scale: f64) -> anyhow::Result<PointFigures> {
+    let reference = params_rough(SolverKind::ReferenceSor, 40, 20, roughness_scale)?;
+    let default = params_rough(SolverKind::Fast, 40, 20, roughness_scale)?;
+    let (mut tr, mut tf) = (Vec::new(), Vec::new());
+    let mut max_rel: f64 = 0.0;
+    let mut failed = Vec::new();
+    for &pt in &BENCH_POINTS {
+        let inp = input(pt);
+        // A point where either solver does not converge is reported, not timed.
+        let (Ok((t_ref, f_ref)), Ok((t_fast, f_fast))) = (
+            time_cold(&reference, &inp, 1),
+            time_cold(&default, &inp, repeats),
+        ) else {
+            failed.push(pt);
+            continue;
+        };
+        tr.push(t_ref);
+        tf.push(t_fast);
+        let rel = (f_fast - f_ref).abs() / f_ref.abs().max(1e-12);
+        max_rel = max_rel.max(rel);
+    }
+    let (mr, mf) = (median(&mut tr), median(&mut tf));
+    Ok(PointFigures {
+        failed,
+        reference_median_s: mr,
+        default_median_s: mf,
+        ratio: mr / mf,
+        max_friction_rel_diff: max_rel,
+    })
+}
+
+/// Item 2: a sliding communication step after a small input change, vs a cold solve there.
+struct WarmFigures {
+    warm_step_s: f64,
+    cold_solve_s: f64,
+    ratio: f64,
+}
+
+fn warm_vs_cold(repeats: usize, roughness_scale: f64) -> anyhow::Result<WarmFigures> {
+    let params = params_rough(SolverKind::Fast, 40, 20, roughness_scale)?;
+    let dt = 1e-4;
+    let mut warm = Vec::new();
+    let mut cold = Vec::new();
+    for r in 0..repeats.max(3) {
+        let mut seal = SealDrag::new(params.clone()).map_err(|e| anyhow::anyhow!("{e}"))?;
+        // Slide at 5 mm/s under 2 MPa until steady, then nudge the pressure by 0.1 % (one
+        // 0.1 ms step of a 2 MPa/s ramp).
+        let mut inp = SealInput {
+            velocity_mps: 0.005,
+            pressure_pa: 2e6,
+            temperature_c: 60.0,
+        };
+        for _ in 0..20 {
+            seal.step(&inp, dt).map_err(|e| anyhow::anyhow!("{e}"))?;
+        }
+        inp.pressure_pa *= 1.0 + 1e-3 * (1.0 + r as f64 * 1e-3);
+        let t = Instant::now();
+        seal.step(&inp, dt).map_err(|e| anyhow::anyhow!("{e}"))?;
+        warm.push(t.elapsed().as_secs_f64());
+        let t = Instant::now();
+        solve_point(&params, &inp).map_err(|e| anyhow::anyhow!("{e}"))?;
+        cold.push(t.elapsed().as_secs_f64());
+    }
+    let (w, c) = (median(&mut warm), median(&mut cold));
+    Ok(WarmFigures {
+        warm_step_s: w,
+        cold_solve_s: c,
+        ratio: w / c,
+    })
+}
+
+/// Item 3.
+fn grid_growth(repeats: usize, roughness_scale: f64) -> anyhow::Result<Vec<(usize, usize, f64)>> {
+    let inp = input((0.001, 1e6, 23.0));
+    let mut out = Vec::new();
+    for (nx, ny) in [(40, 20), (80, 40), (160, 80)] {
+        let params = params_rough(SolverKind::Fast, nx, ny, roughness_scale)?;
+        let reps = if nx >= 160 { repeats.min(3) } else { repeats };
+        let (t, _) = time_cold(&params, &inp, reps)?;
+        out.push((nx, ny, t));
+    }
+    Ok(out)
+}
+
+/// Condition-2-like input (paper Fig. 17, two apply/release cycles): pressure ramps to 5 MPa
+/// in 1 s, holds, releases in 0.5 s, rests; the piston velocity follows the fluid volume
+/// pushed past the seal (extension while pressure rises, retraction on release), a few
+/// tenths of a mm/s.
+pub fn condition2_like(t: f64) -> SealInput {
+    let period = 11.0;
+    let tc = t % period;
+    let p_max = 5e6;
+    let (p, v) = if tc < 1.0 {
+        (p_max * tc, 1.2e-4)
+    } else if tc < 6.0 {
+        (p_max, 0.0)
+    } else if tc < 6.5 {
+        (p_max * (1.0 - (tc - 6.0) / 0.5), -2.4e-4)
+    } else {
+        (0.0, 0.0)
+    };
+    SealInput {
+        velocity_mps: v,
+        pressure_pa: p,
+        temperature_c: 60.0,
+    }
+}
+
+/// Item 4 (in-process: the FMU's C ABI importer is used when available, see `run`).
+struct LoopFigures {
+    steps: usize,
+    wall_s: f64,
+    real_time_factor: f64,
+    via: &'static str,
+}
+
+/// Item 4 through the FMU's C ABI: our own importer (`fmi2::import`) loads the packaged
+/// `.fmu` (unzips, dlopens the binary) and a Rust loop steps it.
+fn fmu_run(fmu: &std::path::Path, duration_s: f64) -> anyhow::Result<LoopFigures> {
+    use crate::fmi2::import::Fmu2Slave;
+    let mut s = Fmu2Slave::load(fmu, "bench").map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    let vv = s
+        .vr("piston_velocity")
+        .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    let vp = s
+        .vr("seal_pressure")
+        .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    let vt = s
+        .vr("seal_temperature")
+        .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    s.set_real(vt, 60.0 + crate::models::seal_drag::KELVIN_OFFSET)
+        .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    s.initialize(0.0).map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    let dt = 1e-4;
+    let steps = (duration_s / dt).round() as usize;
+    let t0 = Instant::now();
+    for k in 0..steps {
+        let inp = condition2_like(k as f64 * dt);
+        s.set_reals(&[vv, vp], &[inp.velocity_mps, inp.pressure_pa])
+            .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+        let st = s.do_step(dt).map_err(|e| anyhow::anyhow!("{e:?}"))?;
+        if st != crate::fmi2::types::fmi2OK {
+            anyhow::bail!("fmi2DoStep returned {st} at step {k}");
+        }
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    let _ = s.terminate();
+    Ok(LoopFigures {
+        steps,
+        wall_s: wall,
+        real_time_factor: duration_s / wall,
+        via: "packaged SealDrag.fmu through its C ABI (fmi2::import)",
+    })
+}
+
+fn closed_input_run(duration_s: f64) -> anyhow::Result<LoopFigures> {
+    let params = params_with(SolverKind::Fast, 40, 20)?;
+    let dt = 1e-4;
+    let steps = (duration_s / dt).round() as usize;
+    let mut seal = SealDrag::new(params).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let t0 = Instant::now();
+    for k in 0..steps {
+        let inp = condition2_like(k as f64 * dt);
+        seal.step(&inp, dt)
+            .map_err(|e| anyhow::anyhow!("step {k} at t = {} s: {e}", k as f64 * dt))?;
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    Ok(LoopFigures {
+        steps,
+        wall_s: wall,
+        real_time_factor: duration_s / wall,
+        via: "in-process SealDrag (no packaged FMU found; run `sealdrag package` first)",
+    })
+}
+
+fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|_| "unknown".into())
+}
+
+fn nan_points() -> PointFigures {
+    PointFigures {
+        failed: Vec::new(),
+        reference_median_s: f64::NAN,
+        default_median_s: f64::NAN,
+        ratio: f64::NAN,
+        max_friction_rel_diff: f64::NAN,
+    }
+}
+
+fn nan_warm() -> WarmFigures {
+    WarmFigures {
+        warm_step_s: f64::NAN,
+        cold_solve_s: f64::NAN,
+        ratio: f64::NAN,
+    }
+}
+
+fn nan_grids() -> Vec<(usize, usize, f64)> {
+    vec![(40, 20, f64::NAN), (80, 40, f64::NAN), (160, 80, f64::NAN)]
+}
+
+fn report<T>(item: &str, r: anyhow::Result<T>, fallback: impl FnOnce() -> T) -> T {
+    r.unwrap_or_else(|e| {
+        eprintln!("{item} failed: {e:#}");
+        fallback()
+    })
+}
+
+fn points_json(p: &PointFigures) -> serde_json::Value {
+    serde_json::json!({
+        "sor_over_default_ratio": p.ratio,
+        "max_friction_rel_diff": p.max_friction_rel_diff,
+        "reference_median_s": p.reference_median_s,
+        "default_median_s": p.default_median_s,
+        "points_not_converged": p.failed.len(),
+    })
+}
+
+fn grids_json(g: &[(usize, usize, f64)]) -> serde_json::Value {
+    serde_json::json!(
+        g.iter()
+            .map(|g| serde_json::json!({"nx": g.0, "ny": g.1, "s": g.2}))
+            .collect::<Vec<_>>()
+    )
+}
+
+fn print_points(title: &str, pts: &PointFigures) {
+    println!(
+        "{title}: cold point solves, 40x20, {} points ({} not converged by a solver, left out: {:?})",
+        BENCH_POINTS.len(),
+        pts.failed.len(),
+        pts.failed
+    );
+    println!(
+        "   reference SOR median {:>10.3} ms",
+        pts.reference_median_s * 1e3
+    );
+    println!(
+        "   default      median {:>10.3} ms",
+        pts.default_median_s * 1e3
+    );
+    println!("   ratio SOR/default     {:>10.1}", pts.ratio);
+    println!(
+        "   max friction rel. diff {:>9.2e}",
+        pts.max_friction_rel_diff
+    );
+}
+
+fn print_warm(title: &str, w: &WarmFigures) {
+    println!("{title}: warm communication step vs cold solve (40x20)");
+    println!("   warm step  {:>10.4} ms", w.warm_step_s * 1e3);
+    println!("   cold solve {:>10.4} ms", w.cold_solve_s * 1e3);
+    println!("   warm/cold  {:>10.4}", w.ratio);
+}
+
+fn print_grids(title: &str, g: &[(usize, usize, f64)]) {
+    println!("{title}: default solver per cold solve");
+    for (nx, ny, t) in g {
+        println!("   {nx:>4}x{ny:<4} {:>10.3} ms", t * 1e3);
+    }
+    println!(
+        "   growth 160x80 / 40x20 = {:.1} (16x the nodes)",
+        g[2].2 / g[0].2
+    );
+}
+
+pub fn run(args: BenchArgs) -> anyhow::Result<()> {
+    let want = |i: u32| args.items.is_empty() || args.items.contains(&i);
+    let load_before = load_average();
+    let reps = args.repeats;
+    // Axisymmetric default (roughness_realisation_scale = 0: the one-column solve) and the
+    // non-axisymmetric case (scale 1: the full 2-D solve), so neither figure misleads.
+    let (pts, pts_r) = if want(1) {
+        (
+            report("item 1", point_solves(reps, 0.0), nan_points),
+            report("item 1 (rough)", point_solves(reps, 1.0), nan_points),
+        )
+    } else {
+        (nan_points(), nan_points())
+    };
+    let (warm, warm_r) = if want(2) {
+        (
+            report("item 2", warm_vs_cold(reps, 0.0), nan_warm),
+            report("item 2 (rough)", warm_vs_cold(reps, 1.0), nan_warm),
+        )
+    } else {
+        (nan_warm(), nan_warm())
+    };
+    let (grids, grids_r) = if want(3) {
+        (
+            report("item 3", grid_growth(reps, 0.0), nan_grids),
+            report("item 3 (rough)", grid_growth(reps.min(3), 1.0), nan_grids),
+        )
+    } else {
+        (nan_grids(), nan_grids())
+    };
+    let nan_loop = || LoopFigures {
+        steps: 0,
+        wall_s: f64::NAN,
+        real_time_factor: f64::NAN,
+        via: "not run",
+    };
+    let lp = if want(4) {
+        let r = if args.fmu.exists() {
+            fmu_run(&args.fmu, args.duration_s).context("item 4 (FMU loop)")
+        } else {
+            closed_input_run(args.duration_s).context("item 4 (time loop)")
+        };
+        report("item 4", r, nan_loop)
+    } else {
+        nan_loop()
+    };
+    let growth = grids[2].2 / grids[0].2;
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    if args.json {
+        let j = serde_json::json!({
+            "sor_over_default_ratio": pts.ratio,
+            "max_friction_rel_diff": pts.max_friction_rel_diff,
+            "warm_over_cold_ratio": warm.ratio,
+            "growth_160x80_over_40x20": growth,
+            "fmu_real_time_factor": lp.real_time_factor,
+            "reference_median_s": pts.reference_median_s,
+            "default_median_s": pts.default_median_s,
+            "points_not_converged": pts.failed.len(),
+            "warm_step_s": warm.warm_step_s,
+            "cold_solve_s": warm.cold_solve_s,
+            "grid_times_s": grids_json(&grids),
+            "non_axisymmetric": {
+                "points": points_json(&pts_r),
+                "warm_over_cold_ratio": warm_r.ratio,
+                "warm_step_s": warm_r.warm_step_s,
+                "cold_solve_s": warm_r.cold_solve_s,
+                "grid_times_s": grids_json(&grids_r),
+                "growth_160x80_over_40x20": grids_r[2].2 / grids_r[0].2,
+            },
+            "loop_steps": lp.steps,
+            "loop_wall_s": lp.wall_s,
+            "loop_via": lp.via,
+            "cores": cores,
+            "load_average": load_before,
+        });
+        println!("{j}");
+        return Ok(());
+    }
+    println!("sealdrag bench ({cores} cores, load average {load_before})");
+    println!("axisymmetric default seal (roughness_realisation_scale = 0, one-column solve):");
+    print_points("1.", &pts);
+    print_warm("2.", &warm);
+    print_grids("3.", &grids);
+    println!("non-axisymmetric seal (roughness_realisation_scale = 1, full 2-D solve):");
+    print_points("1r.", &pts_r);
+    print_warm("2r.", &warm_r);
+    print_grids("3r.", &grids_r);
+    println!(
+        "4. condition-2-like input, {} s at 0.1 ms ({} steps), {}",
+        args.duration_s, lp.steps, lp.via
+    );
+    println!(
+        "   wall {:.3} s, real-time factor {:.1}",
+        lp.wall_s, lp.real_time_factor
+    );
+    Ok(())
 }

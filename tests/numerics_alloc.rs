@@ -83,3 +83,101 @@ fn multigrid_solve_and_dc_fft_apply_do_not_allocate() {
     }
     assert_eq!(allocations(), before);
 }
+
+/// A stroke of the seal at 0.1 ms steps: extension at 10 mm/s under a pressure ramp 0.5→2 MPa
+/// (stuck, then sliding), a hold, retraction at 10 mm/s with the pressure falling, a rest.
+/// (Speeds well above the condition-2 ones so the stroke slides within a few hundred steps.)
+fn stroke(k: usize) -> sealdrag::seal::SealInput {
+    let (v, p) = match k {
+        0..1000 => (1e-2, 0.5e6 + 1.5e6 * k as f64 / 1000.0),
+        1000..1200 => (0.0, 2e6),
+        1200..2200 => (-1e-2, 2e6 - 1.5e6 * (k - 1200) as f64 / 1000.0),
+        _ => (0.0, 0.5e6),
+    };
+    sealdrag::seal::SealInput {
+        velocity_mps: v,
+        pressure_pa: p,
+        temperature_c: 60.0,
+    }
+}
+const STROKE_STEPS: usize = 2400;
+
+/// Issue 4: no heap allocation in a communication step once the instance is initialised.
+/// The first stroke sizes every buffer (first static, sliding, warm and ping-pong solves);
+/// in the second stroke, with stuck steps, breakaway solves and reuse, warm sliding solves and
+/// skipped sliding steps, no step allocates except one whose direct solve failed and was
+/// continued in velocity (`SealDrag::last_step_continued`: the continuation drops its
+/// intermediate solutions' buffers; known, few steps, see the report of issue 4).
+#[test]
+fn seal_drag_steps_do_not_allocate() {
+    use sealdrag::seal::{SealDrag, SealParams};
+    let mut seal = SealDrag::new(SealParams::default()).unwrap();
+    let (mut stuck, mut sliding, mut solved) = (0, 0, 0);
+    for k in 0..STROKE_STEPS {
+        seal.step(&stroke(k), 1e-4).unwrap();
+    }
+    let (mut n, mut continued) = (0, 0);
+    for k in 0..STROKE_STEPS {
+        let before = allocations();
+        let out = seal.step(&stroke(k), 1e-4).unwrap();
+        if seal.last_step_continued() {
+            continued += 1;
+        } else {
+            n += allocations() - before;
+        }
+        if out.stuck {
+            stuck += 1;
+        } else {
+            sliding += 1;
+        }
+        if out.solver_iterations > 0 {
+            solved += 1;
+        }
+    }
+    // The history really has both phases and real solves in it.
+    assert!(
+        stuck > 100 && sliding > 100 && solved > 100,
+        "{stuck} {sliding} {solved}"
+    );
+    assert!(continued <= 5, "{continued} continued steps");
+    assert_eq!(n, 0, "{n} allocations in {STROKE_STEPS} steps");
+}
+
+/// The same through the FMU binding's doStep (backup by `clone_from`, inputs by set_real).
+#[test]
+fn fmu_model_do_step_does_not_allocate() {
+    use sealdrag::fmi2::{Diagnostics, Model};
+    use sealdrag::models::seal_drag::{SealDragModel, vars};
+    let mut m = SealDragModel::new();
+    let mut diag = Diagnostics::new(false);
+    // 60 °C as the stroke (at the 23 °C start value one 10 mm/s step does not converge).
+    m.set_real(vars::VR_SEAL_TEMPERATURE, 333.15, &mut diag)
+        .unwrap();
+    m.exit_initialization(&mut diag).unwrap();
+    let mut t = 0.0;
+    // Allocations outside continued steps (as above), and the number of continued steps.
+    let mut run = |m: &mut SealDragModel, diag: &mut Diagnostics| {
+        let (mut n, mut continued) = (0, 0);
+        for k in 0..STROKE_STEPS {
+            let i = stroke(k);
+            let before = allocations();
+            m.set_real(vars::VR_PISTON_VELOCITY, i.velocity_mps, diag)
+                .unwrap();
+            m.set_real(vars::VR_SEAL_PRESSURE, i.pressure_pa, diag)
+                .unwrap();
+            m.do_step(t, 1e-4, diag).unwrap();
+            t += 1e-4;
+            if m.seal().is_some_and(|s| s.last_step_continued()) {
+                continued += 1;
+            } else {
+                n += allocations() - before;
+            }
+        }
+        (n, continued)
+    };
+    run(&mut m, &mut diag);
+    let (n, continued) = run(&mut m, &mut diag);
+    assert!(diag.messages.is_empty());
+    assert!(continued <= 5, "{continued} continued steps");
+    assert_eq!(n, 0, "{n} allocations in {STROKE_STEPS} doStep calls");
+}

@@ -152,6 +152,11 @@ impl SealDragModel {
     pub fn output(&self) -> StepOutput {
         self.out
     }
+
+    /// The physics (None before exitInitializationMode).
+    pub fn seal(&self) -> Option<&SealDrag> {
+        self.seal.as_ref()
+    }
 }
 
 impl Model for SealDragModel {

@@ -41,11 +41,47 @@ pub struct PistonKernel {
 
 impl PistonKernel {
     pub fn new(nx: usize, ny: usize, dx: f64, dy: f64, e: f64, nu: f64) -> Self {
-        let ni = nx / 2 + 1;
-        let mut table = vec![0.0; ni * ny];
+        let mut k = Self {
+            nx: 0,
+            ny: 0,
+            ni: 0,
+            table: Vec::new(),
+            row_sums: Vec::new(),
+        };
+        k.rebuild(nx, nx, ny, dx, dy, e, nu);
+        k
+    }
+
+    /// The kernel of the x-invariant (axisymmetric) problem reduced to one circumferential
+    /// column: w_j = Σ_l S(|j − l|)·p_l with S the periodic row sum of the full `nx_full`-cell
+    /// grid's kernel, i.e. exactly what [`PistonKernel::apply`] of the full grid does for a
+    /// field uniform in x. Applies to fields with one value per row (nx = 1).
+    pub fn reduced(nx_full: usize, ny: usize, dx: f64, dy: f64, e: f64, nu: f64) -> Self {
+        let mut k = Self::new(1, 0, dx, dy, e, nu);
+        k.rebuild(1, nx_full, ny, dx, dy, e, nu);
+        k
+    }
+
+    /// Refill in place (no allocation once the buffers are large enough) for a kernel that
+    /// applies to `nx` columns and sums the periodic rows of an `nx_full`-cell grid (`nx` is
+    /// either `nx_full` or 1, see [`PistonKernel::reduced`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn rebuild(
+        &mut self,
+        nx: usize,
+        nx_full: usize,
+        ny: usize,
+        dx: f64,
+        dy: f64,
+        e: f64,
+        nu: f64,
+    ) {
+        let ni = nx_full / 2 + 1;
+        self.table.clear();
+        self.table.resize(ni * ny, 0.0);
         for dj in 0..ny {
             for di in 0..ni {
-                table[dj * ni + di] = influence_coefficient(
+                self.table[dj * ni + di] = influence_coefficient(
                     di as f64 * dx,
                     dj as f64 * dy,
                     0.5 * dy,
@@ -55,23 +91,19 @@ impl PistonKernel {
                 );
             }
         }
-        let row_sums = (0..ny)
-            .map(|dj| {
-                (0..nx)
-                    .map(|i| {
-                        let di = i.min(nx - i);
-                        table[dj * ni + di]
-                    })
-                    .sum()
-            })
-            .collect();
-        Self {
-            nx,
-            ny,
-            ni,
-            table,
-            row_sums,
+        self.row_sums.clear();
+        for dj in 0..ny {
+            let s = (0..nx_full)
+                .map(|i| {
+                    let di = i.min(nx_full - i);
+                    self.table[dj * ni + di]
+                })
+                .sum();
+            self.row_sums.push(s);
         }
+        self.nx = nx;
+        self.ny = ny;
+        self.ni = ni;
     }
 
     /// Does this kernel belong to this grid?
@@ -152,6 +184,31 @@ mod tests {
         k.apply(&p, &mut wd);
         for (a, b) in w.iter().zip(&wd) {
             assert!((a / b - 1.0).abs() < 1e-12, "{a} vs {b}");
+        }
+    }
+
+    /// The reduced (one-column) kernel of an x-uniform load gives, in every row, exactly the
+    /// full grid's answer (the same row sums; the full grid's own x-uniform path), and equals
+    /// the direct O(N²) sum of the full grid to rounding, 1e-12.
+    #[test]
+    fn reduced_kernel_matches_full_grid_for_uniform_load() {
+        let (nx, ny) = (8, 5);
+        let full = PistonKernel::new(nx, ny, 1e-3, 2e-4, 2.07e11, 0.3);
+        let red = PistonKernel::reduced(nx, ny, 1e-3, 2e-4, 2.07e11, 0.3);
+        let col: Vec<f64> = (0..ny).map(|j| 1e5 * (1.0 + j as f64)).collect();
+        let mut p: Vec<f64> = (0..nx * ny).map(|c| col[c / nx]).collect();
+        let (mut w, mut wr) = (vec![0.0; nx * ny], vec![0.0; ny]);
+        full.apply(&p, &mut w);
+        red.apply(&col, &mut wr);
+        for j in 0..ny {
+            for i in 0..nx {
+                assert_eq!(w[j * nx + i], wr[j]);
+            }
+        }
+        p[0] *= 1.0 + 1e-15; // the direct sum of the full grid
+        full.apply(&p, &mut w);
+        for j in 0..ny {
+            assert!((w[j * nx + 3] / wr[j] - 1.0).abs() < 1e-12);
         }
     }
 

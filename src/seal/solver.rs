@@ -40,7 +40,7 @@ use super::elastic::PistonKernel;
 use super::friction::{self, FrictionFields};
 use super::linenewton::{self, LineBuffers, LineNewton};
 use super::reynolds::ReynoldsSystem;
-use super::static_pressure::{self, T_ACCEPT_MAX_C, T_ACCEPT_MIN_C};
+use super::static_pressure::{self, StaticContact, T_ACCEPT_MAX_C, T_ACCEPT_MIN_C};
 use super::{SealInput, SealParams, SolveError, SolverKind, film, fluid};
 
 /// The paper's V from the API velocity (the single conversion of velocities).
@@ -137,7 +137,24 @@ pub struct Workspace {
     // continuation: the last converged (u, p_f, w)
     cont: Vec<f64>,
     lines: LineBuffers,
+    // Per-(params, grid, pressure, temperature) data, rebuilt in place (no allocation once
+    // sized): the static contact, the piston kernel and what it was built for, the roughness
+    // realisation and its key.
+    stat: Option<StaticContact>,
+    stat_edge: Vec<f64>,
+    kernel: Option<PistonKernel>,
+    kernel_key: Option<KernelKey>,
+    rough: Vec<f64>,
+    rough_key: Option<(f64, f64, f64, f64, usize)>,
+    /// The solution buffers: filled by the solve, swapped with the caller's in
+    /// [`solve_contact_into`] (ping-pong, so neither side allocates after the first solves).
+    sol: ContactSolution,
+    /// The last solve ran on one circumferential column (x-invariant inputs).
+    reduced: bool,
 }
+
+/// (columns applied, full grid columns, rows, dx, dy, E, ν) of the cached piston kernel.
+type KernelKey = (usize, usize, usize, f64, f64, f64, f64);
 
 /// How the coupled solve starts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -153,12 +170,15 @@ impl Workspace {
     /// The converged seal deflection u, fluid pressure p_f and piston deflection w of the last
     /// solve, packed as [u | p_f | w] (3·n values), for a warm start kept as state.
     pub fn warm_state(&self, out: &mut Vec<f64>) {
+        // (n is the solve's cell count: nx·ny, or ny for a one-column axisymmetric solve)
         out.clear();
         out.extend_from_slice(&self.u);
         out.extend_from_slice(&self.pf);
         out.extend_from_slice(&self.w);
     }
-    /// Load a warm state packed by [`Workspace::warm_state`]; false if it does not fit `n`.
+    /// Load a warm state packed by [`Workspace::warm_state`]; false if it does not fit `n`
+    /// cells (the solve itself falls back to cold if `n` is not its grid, e.g. a one-column
+    /// state offered to a 2-D solve).
     pub fn load_warm_state(&mut self, s: &[f64], n: usize) -> bool {
         if n == 0 || s.len() != 3 * n {
             return false;
@@ -337,6 +357,30 @@ fn solve_once(
     ws: &mut Workspace,
     start: Start,
 ) -> Result<ContactSolution, SolveError> {
+    // The kernel lives in the workspace but is borrowed beside it for the solve; it goes back
+    // on every path, so a failed solve does not cost a rebuild (or an allocation) later.
+    let mut kernel = match ws.kernel.take() {
+        Some(k) => k,
+        None => {
+            ws.kernel_key = None;
+            PistonKernel::new(1, 0, 1.0, 1.0, 1.0, 0.0)
+        }
+    };
+    let r = solve_once_with(params, input, wear, film_mode, ws, start, &mut kernel);
+    ws.kernel = Some(kernel);
+    r
+}
+
+#[allow(clippy::too_many_arguments)]
+fn solve_once_with(
+    params: &SealParams,
+    input: &SealInput,
+    wear: Option<&[f64]>,
+    film_mode: Film,
+    ws: &mut Workspace,
+    start: Start,
+    kernel: &mut PistonKernel,
+) -> Result<ContactSolution, SolveError> {
     params
         .validate()
         .map_err(|e| SolveError::InvalidInput(e.0))?;
@@ -357,15 +401,76 @@ fn solve_once(
     }
     let p_cyl = input.pressure_pa;
     let v = paper_velocity(input.velocity_mps);
-    let st = static_pressure::static_contact(params, p_cyl, input.temperature_c, ny);
-    let wc = st.contact_width_m;
-    let dx = std::f64::consts::PI * params.piston_diameter_m / nx as f64;
+    // Static contact (eq. 19, 33, 34) into the workspace's buffers.
+    let stat = ws.stat.get_or_insert_with(|| StaticContact {
+        seal_modulus_pa: 0.0,
+        temperature_clamped: false,
+        eps_z: 0.0,
+        mean_pa: 0.0,
+        y_c_m: 0.0,
+        contact_width_m: 0.0,
+        piston_expansion_m: 0.0,
+        profile_pa: Vec::new(),
+    });
+    static_pressure::static_contact_into(
+        params,
+        p_cyl,
+        input.temperature_c,
+        ny,
+        stat,
+        &mut ws.stat_edge,
+    );
+    let (wc, e_seal, u_rod, t_clamped) = (
+        stat.contact_width_m,
+        stat.seal_modulus_pa,
+        stat.piston_expansion_m,
+        stat.temperature_clamped,
+    );
+    let p_sc_max = stat.profile_pa.iter().cloned().fold(0.0, f64::max);
+    let nx_full = nx;
+    let dx_full = std::f64::consts::PI * params.piston_diameter_m / nx_full as f64;
     let dy = wc / ny as f64;
+    // Roughness realisation (eq. 6): depends on the parameters and the grid only.
+    let rough_key = (
+        params.roughness_seed,
+        params.roughness_realisation_scale,
+        params.seal_roughness_m,
+        params.piston_roughness_m,
+        n,
+    );
+    if ws.rough_key != Some(rough_key) {
+        ws.rough = film::roughness_realisation(params, n);
+        ws.rough_key = Some(rough_key);
+    }
+    // Axisymmetric reduction (Fast, coupled): if the film offset (roughness + wear) is the
+    // same in every column, every input of the discrete 2-D problem is x-invariant, so is its
+    // solution, and it is the solution of the one-column problem with the x terms dropped and
+    // the piston kernel summed over the periodic row (PistonKernel::reduced: exactly the full
+    // grid's x-uniform kernel). Detected exactly (bitwise equal columns); else the 2-D solve.
+    let rough = &ws.rough;
+    let x_invariant = (0..ny).all(|j| {
+        let row = j * nx_full;
+        let (r0, w0) = (rough[row], wear.map_or(0.0, |w| w[row]));
+        (1..nx_full).all(|i| rough[row + i] == r0 && wear.is_none_or(|w| w[row + i] == w0))
+    });
+    let reduce = nx_full > 1
+        && x_invariant
+        && matches!(film_mode, Film::Coupled)
+        && params.solver_kind() == SolverKind::Fast;
+    ws.reduced = reduce;
+    // The solve's grid: one column of the full circumference (dx = π·D, so cell areas and
+    // the integrals are those of the full band), or the full grid.
+    let (nx, dx) = if reduce {
+        (1, dx_full * nx_full as f64)
+    } else {
+        (nx_full, dx_full)
+    };
+    let n = nx * ny;
     let sigma = params.composite_roughness_m();
     let e_comp = Asperity::composite_modulus_pa(
         params.piston_youngs_modulus_pa,
         params.piston_poisson_ratio,
-        st.seal_modulus_pa,
+        e_seal,
         params.seal_poisson_ratio,
     );
     let asp = Asperity::new(
@@ -375,23 +480,36 @@ fn solve_once(
         params.asperity_radius_m,
     );
     let eta0 = fluid::viscosity0_pas(params, input.temperature_c);
-    let g_seal = static_pressure::seal_shear_modulus_pa(params, st.seal_modulus_pa);
+    let g_seal = static_pressure::seal_shear_modulus_pa(params, e_seal);
     // Eq. 20's layer thickness b + ū_rod − u − S − h: the µm terms are dropped against b.
-    let k_layer = g_seal * (params.radial_section_m() + st.piston_expansion_m);
-    let kernel = PistonKernel::new(
+    let k_layer = g_seal * (params.radial_section_m() + u_rod);
+    // Piston influence kernel (eqs. 12–14) for this cell size, rebuilt in place only when
+    // the contact width (so dy) or the grid changed.
+    let key: KernelKey = (
         nx,
+        nx_full,
         ny,
-        dx,
+        dx_full,
         dy,
         params.piston_youngs_modulus_pa,
         params.piston_poisson_ratio,
     );
+    if ws.kernel_key != Some(key) {
+        kernel.rebuild(
+            nx,
+            nx_full,
+            ny,
+            dx_full,
+            dy,
+            params.piston_youngs_modulus_pa,
+            params.piston_poisson_ratio,
+        );
+        ws.kernel_key = Some(key);
+    }
+    let kernel = &*kernel;
     let floor = params.film_gap_floor_ratio * sigma;
     let p_cav = params.cavitation_pressure_pa;
-    let pscale = p_cyl
-        .abs()
-        .max(st.profile_pa.iter().cloned().fold(0.0, f64::max))
-        .max(1.0);
+    let pscale = p_cyl.abs().max(p_sc_max).max(1.0);
 
     let warm = start == Start::Warm
         && matches!(film_mode, Film::Coupled)
@@ -436,13 +554,20 @@ fn solve_once(
     resize(&mut ws.layer_ky, nx * (ny + 1));
     ws.layer_kx.fill(k_layer);
     ws.layer_ky.fill(k_layer);
-    let rough = film::roughness_realisation(params, n);
-    for j in 0..ny {
+    let profile = match ws.stat.as_ref() {
+        Some(st) => &st.profile_pa,
+        None => &ws.stat_edge, // unreachable: filled above
+    };
+    for (j, &q) in profile.iter().enumerate().take(ny) {
+        // p_sc varies only across the width: one GW inversion per row.
+        let h_ref = sigma * asp.invert(q);
         for i in 0..nx {
             let k = j * nx + i;
-            ws.q[k] = st.profile_pa[j];
-            ws.h_ref[k] = sigma * asp.invert(ws.q[k]);
-            ws.offset[k] = rough[k] + wear.map_or(0.0, |w| w[k]);
+            // Cell (i, j) of the full grid; column 0 stands for all in the reduced solve.
+            let kf = j * nx_full + i;
+            ws.q[k] = q;
+            ws.h_ref[k] = h_ref;
+            ws.offset[k] = ws.rough[kf] + wear.map_or(0.0, |w| w[kf]);
             if !warm {
                 ws.pf[k] = p_cyl * (j as f64 + 0.5) / ny as f64;
             }
@@ -452,12 +577,7 @@ fn solve_once(
         Film::Coupled => {
             if params.solver_kind() == SolverKind::ReferenceSor && !warm {
                 for k in 0..n {
-                    let i = film::eq24_index(
-                        ws.q[k],
-                        st.seal_modulus_pa,
-                        params.seal_poisson_ratio,
-                        sigma,
-                    );
+                    let i = film::eq24_index(ws.q[k], e_seal, params.seal_poisson_ratio, sigma);
                     if let Ok(hs) = film::initial_film_ratio(i) {
                         ws.u[k] = (hs * sigma - ws.h_ref[k]).clamp(-10.0 * sigma, 10.0 * sigma);
                     }
@@ -837,7 +957,12 @@ fn solve_once(
     let da = dx * dy;
     let sum = |x: &[f64]| x.iter().sum::<f64>() * da;
     let (fc_load, ff_load, fsc) = (sum(&ws.pc), sum(&ws.pf), sum(&ws.q));
-    let lam: Vec<f64> = ws.gap.iter().map(|g| g / sigma).collect();
+    let (mut lam_min, mut lam_sum) = (f64::INFINITY, 0.0);
+    for g in &ws.gap {
+        let lam = g / sigma;
+        lam_min = lam_min.min(lam);
+        lam_sum += lam;
+    }
     let viscous = api_force(fr.couette_n + fr.poiseuille_n);
     let asperity = api_force(fr.asperity_n);
     let friction = if v == 0.0 {
@@ -845,41 +970,77 @@ fn solve_once(
     } else {
         viscous + asperity
     };
-    let sol = ContactSolution {
-        friction_n: friction,
-        friction_viscous_n: viscous,
-        friction_asperity_n: asperity,
-        breakaway_friction_n: fr.breakaway_n,
-        static_contact_force_n: fsc,
-        asperity_load_n: fc_load,
-        fluid_load_n: ff_load,
-        film_ratio_min: lam.iter().cloned().fold(f64::INFINITY, f64::min),
-        film_ratio_mean: lam.iter().sum::<f64>() / n as f64,
-        asperity_load_share: if fc_load + ff_load > 0.0 {
-            fc_load / (fc_load + ff_load.max(0.0))
-        } else {
-            0.0
-        },
-        contact_width_m: wc,
-        iterations,
-        residual,
-        converged,
-        reynolds_sweeps: rey_sweeps,
-        deflection_sweeps: def_sweeps,
-        temperature_clamped: st.temperature_clamped,
-        continuation_steps: 0,
-        nx,
-        ny,
-        fluid_pressure_pa: ws.pf.clone(),
-        asperity_pressure_pa: ws.pc.clone(),
-        static_pressure_pa: ws.q.clone(),
-        separation_m: ws.t.iter().map(|t| t * sigma).collect(),
-        film_m: ws.gap.clone(),
-        seal_deflection_m: ws.u.clone(),
-        piston_deflection_m: ws.w.clone(),
+    // Into the workspace's solution buffers (no allocation once sized); a one-column solve
+    // is broadcast to the full grid.
+    let sol = &mut ws.sol;
+    sol.friction_n = friction;
+    sol.friction_viscous_n = viscous;
+    sol.friction_asperity_n = asperity;
+    sol.breakaway_friction_n = fr.breakaway_n;
+    sol.static_contact_force_n = fsc;
+    sol.asperity_load_n = fc_load;
+    sol.fluid_load_n = ff_load;
+    sol.film_ratio_min = lam_min;
+    sol.film_ratio_mean = lam_sum / n as f64;
+    sol.asperity_load_share = if fc_load + ff_load > 0.0 {
+        fc_load / (fc_load + ff_load.max(0.0))
+    } else {
+        0.0
     };
-    check_finite(&sol)?;
-    Ok(sol)
+    sol.contact_width_m = wc;
+    sol.iterations = iterations;
+    sol.residual = residual;
+    sol.converged = converged;
+    sol.reynolds_sweeps = rey_sweeps;
+    sol.deflection_sweeps = def_sweeps;
+    sol.temperature_clamped = t_clamped;
+    sol.continuation_steps = 0;
+    sol.nx = nx_full;
+    sol.ny = ny;
+    let rep = nx_full / nx;
+    let fill = |dst: &mut Vec<f64>, src: &[f64], scale: f64| {
+        dst.clear();
+        for j in 0..ny {
+            for _ in 0..rep {
+                dst.extend(src[j * nx..j * nx + nx].iter().map(|v| v * scale));
+            }
+        }
+    };
+    fill(&mut sol.fluid_pressure_pa, &ws.pf, 1.0);
+    fill(&mut sol.asperity_pressure_pa, &ws.pc, 1.0);
+    fill(&mut sol.static_pressure_pa, &ws.q, 1.0);
+    fill(&mut sol.separation_m, &ws.t, sigma);
+    fill(&mut sol.film_m, &ws.gap, 1.0);
+    fill(&mut sol.seal_deflection_m, &ws.u, 1.0);
+    fill(&mut sol.piston_deflection_m, &ws.w, 1.0);
+    check_finite(sol)?;
+    Ok(std::mem::take(sol))
+}
+
+/// The coupled solve into `out`, whose buffers are reused (swapped with the workspace's):
+/// after the first two solves on a grid, neither allocates. Same result as
+/// [`solve_contact_from`].
+pub fn solve_contact_into(
+    params: &SealParams,
+    input: &SealInput,
+    wear: Option<&[f64]>,
+    film_mode: Film,
+    ws: &mut Workspace,
+    start: Start,
+    out: &mut ContactSolution,
+) -> Result<(), SolveError> {
+    let mut sol = solve_contact_from(params, input, wear, film_mode, ws, start)?;
+    std::mem::swap(out, &mut sol);
+    // `sol` now holds the caller's previous buffers: the next solve fills them.
+    ws.sol = sol;
+    Ok(())
+}
+
+impl Workspace {
+    /// Whether the last solve ran on one column (x-invariant inputs, see `solve_once_with`).
+    pub fn last_solve_reduced(&self) -> bool {
+        self.reduced
+    }
 }
 
 /// No NaN/inf may leave the solver.

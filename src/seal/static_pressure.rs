@@ -85,6 +85,30 @@ fn ramp(s: f64) -> f64 {
 /// with ℓ = chamfer radius and A chosen so that the band mean equals eq. 19 (the fluid-side
 /// edge carries the fluid pressure, the air-side edge falls to 0).
 pub fn static_contact(p: &SealParams, p_cyl: f64, t_c: f64, ny: usize) -> StaticContact {
+    let mut out = StaticContact {
+        seal_modulus_pa: 0.0,
+        temperature_clamped: false,
+        eps_z: 0.0,
+        mean_pa: 0.0,
+        y_c_m: 0.0,
+        contact_width_m: 0.0,
+        piston_expansion_m: 0.0,
+        profile_pa: Vec::new(),
+    };
+    static_contact_into(p, p_cyl, t_c, ny, &mut out, &mut Vec::new());
+    out
+}
+
+/// [`static_contact`] into reused buffers (`edge` is scratch): no allocation once the
+/// buffers hold `ny` values (the per-step path of the solver).
+pub fn static_contact_into(
+    p: &SealParams,
+    p_cyl: f64,
+    t_c: f64,
+    ny: usize,
+    out: &mut StaticContact,
+    edge: &mut Vec<f64>,
+) {
     let (e, clamped) = seal_modulus_pa(p, t_c);
     let nu = p.seal_poisson_ratio;
     let dth = t_c - p.reference_temperature_c;
@@ -107,8 +131,11 @@ pub fn static_contact(p: &SealParams, p_cyl: f64, t_c: f64, ny: usize) -> Static
     let ell = r;
     let dy = w_c / ny as f64;
     let pc_edge = p_cyl.max(0.0);
-    let mut raw = vec![0.0; ny];
-    let mut edge = vec![0.0; ny];
+    let raw = &mut out.profile_pa;
+    raw.clear();
+    raw.resize(ny, 0.0);
+    edge.clear();
+    edge.resize(ny, 0.0);
     for j in 0..ny {
         let y = (j as f64 + 0.5) * dy;
         let tilt = 1.0 + p.contact_pressure_tilt * (2.0 * y / w_c - 1.0);
@@ -122,17 +149,17 @@ pub fn static_contact(p: &SealParams, p_cyl: f64, t_c: f64, ny: usize) -> Static
     } else {
         0.0
     };
-    let profile_pa = (0..ny).map(|j| a * raw[j] + edge[j]).collect();
-    StaticContact {
-        seal_modulus_pa: e,
-        temperature_clamped: clamped,
-        eps_z,
-        mean_pa: mean,
-        y_c_m: y_c,
-        contact_width_m: w_c,
-        piston_expansion_m: u_rod,
-        profile_pa,
+    // The profile overwrites the raw shape in place (same arithmetic as before).
+    for (r, e) in raw.iter_mut().zip(edge.iter()) {
+        *r = a * *r + e;
     }
+    out.seal_modulus_pa = e;
+    out.temperature_clamped = clamped;
+    out.eps_z = eps_z;
+    out.mean_pa = mean;
+    out.y_c_m = y_c;
+    out.contact_width_m = w_c;
+    out.piston_expansion_m = u_rod;
 }
 
 #[cfg(test)]

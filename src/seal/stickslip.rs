@@ -20,6 +20,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::solver::{self, ContactSolution, Film, Start, Workspace};
+
 use super::static_pressure;
 use super::{ParamError, SealInput, SealParams, SolveError, StepOutput, wear};
 
@@ -63,9 +64,28 @@ struct BreakawayCache {
 /// Default of [`SealDrag::breakaway_reuse_tolerance_n`] [N].
 pub const DEFAULT_BREAKAWAY_REUSE_TOLERANCE_N: f64 = 0.05;
 
+/// The inputs of the last sliding solve, kept (with its solution) to skip the solves of the
+/// following steps while they change less than [`SealDrag::skip_tolerance_n`] allows.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+struct KineticCache {
+    pressure_pa: f64,
+    temperature_c: f64,
+    velocity_mps: f64,
+    /// Largest per-cell wear grown since the solve [m].
+    wear_drift_m: f64,
+}
+
+/// Default of [`SealDrag::skip_tolerance_n`] [N]: the same force bound as the breakaway reuse.
+pub const DEFAULT_SKIP_TOLERANCE_N: f64 = 0.05;
+/// A skipped sliding step must keep the velocity within this relative change of the solved
+/// one (the film's speed dependence is not covered by the force bound).
+pub const SKIP_VELOCITY_REL: f64 = 1e-3;
+/// ... and the wear grown since within this fraction of σ.
+pub const SKIP_WEAR_SIGMA: f64 = 1e-3;
+
 /// The stateful seal: parameters, stick/slip deflection, wear, the warm-start fields of the
 /// last converged solves (state: a restored copy continues bit-for-bit), solver workspace.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Serialize, Deserialize)]
 pub struct SealDrag {
     params: SealParams,
     last: StepOutput,
@@ -82,8 +102,29 @@ pub struct SealDrag {
     /// (A = π·D·W, the nominal band; ∂p_c/∂p_cyl ≤ 1), stays below this force [N]; 0 = off.
     #[serde(default = "default_reuse")]
     pub breakaway_reuse_tolerance_n: f64,
+    /// Skip the sliding solve of a step (reuse the last sliding solution, its fields feed the
+    /// wear) while the velocity is within [`SKIP_VELOCITY_REL`] of the solved one (same
+    /// sign), the wear grown since is below [`SKIP_WEAR_SIGMA`]·σ and the force bound of the
+    /// pressure/temperature change, f_c·A·(|Δp| + |∂p_sc/∂T|·|ΔT|) as for the breakaway
+    /// reuse, stays below this force [N]; 0 = solve every sliding step.
+    /// Default [`DEFAULT_SKIP_TOLERANCE_N`].
+    #[serde(default = "default_skip")]
+    pub skip_tolerance_n: f64,
+    #[serde(default)]
+    kinetic_cache: Option<KineticCache>,
+    /// The last sliding solution (state: skipped steps reuse it).
+    #[serde(default)]
+    kinetic: ContactSolution,
     #[serde(skip)]
     ws: Workspace,
+    /// Solution buffers of the step in progress (scratch).
+    #[serde(skip)]
+    sol_static: ContactSolution,
+    #[serde(skip)]
+    sol_kinetic: ContactSolution,
+    /// A solve of the last step needed velocity continuation (diagnostics).
+    #[serde(skip)]
+    continued: bool,
     /// Scratch for the new warm states of a step (committed only if the step succeeds).
     #[serde(skip)]
     scratch_static: Vec<f64>,
@@ -93,6 +134,115 @@ pub struct SealDrag {
 
 fn default_reuse() -> f64 {
     DEFAULT_BREAKAWAY_REUSE_TOLERANCE_N
+}
+
+fn default_skip() -> f64 {
+    DEFAULT_SKIP_TOLERANCE_N
+}
+
+impl Clone for SealDrag {
+    /// The state; the workspace and the scratch solutions are not copied (caches and scratch
+    /// only: every cached item is keyed by what it was built for).
+    fn clone(&self) -> Self {
+        let mut c = Self {
+            params: self.params.clone(),
+            last: self.last,
+            state: self.state,
+            wear_m: Vec::new(),
+            warm_static: Vec::new(),
+            warm_kinetic: Vec::new(),
+            breakaway_cache: None,
+            breakaway_reuse_tolerance_n: 0.0,
+            skip_tolerance_n: 0.0,
+            kinetic_cache: None,
+            kinetic: ContactSolution::default(),
+            ws: Workspace::default(),
+            sol_static: ContactSolution::default(),
+            sol_kinetic: ContactSolution::default(),
+            continued: false,
+            scratch_static: Vec::new(),
+            scratch_kinetic: Vec::new(),
+        };
+        c.clone_from(self);
+        c
+    }
+
+    /// Copy the state into this instance's buffers (no allocation once they are large
+    /// enough: the FMU's per-step backup).
+    fn clone_from(&mut self, src: &Self) {
+        self.params.clone_from(&src.params);
+        self.last = src.last;
+        self.state = src.state;
+        self.wear_m.clone_from(&src.wear_m);
+        self.warm_static.clone_from(&src.warm_static);
+        self.warm_kinetic.clone_from(&src.warm_kinetic);
+        self.breakaway_cache = src.breakaway_cache;
+        self.breakaway_reuse_tolerance_n = src.breakaway_reuse_tolerance_n;
+        self.skip_tolerance_n = src.skip_tolerance_n;
+        self.kinetic_cache = src.kinetic_cache;
+        clone_solution_into(&mut self.kinetic, &src.kinetic);
+    }
+}
+
+/// `dst = src.clone()` reusing dst's buffers. Every field is named (no `..`), so a field
+/// added to [`ContactSolution`] fails to compile here instead of being silently dropped.
+fn clone_solution_into(dst: &mut ContactSolution, src: &ContactSolution) {
+    let ContactSolution {
+        friction_n,
+        friction_viscous_n,
+        friction_asperity_n,
+        breakaway_friction_n,
+        static_contact_force_n,
+        asperity_load_n,
+        fluid_load_n,
+        film_ratio_min,
+        film_ratio_mean,
+        asperity_load_share,
+        contact_width_m,
+        iterations,
+        residual,
+        converged,
+        reynolds_sweeps,
+        deflection_sweeps,
+        temperature_clamped,
+        continuation_steps,
+        nx,
+        ny,
+        fluid_pressure_pa,
+        asperity_pressure_pa,
+        static_pressure_pa,
+        separation_m,
+        film_m,
+        seal_deflection_m,
+        piston_deflection_m,
+    } = src;
+    dst.friction_n = *friction_n;
+    dst.friction_viscous_n = *friction_viscous_n;
+    dst.friction_asperity_n = *friction_asperity_n;
+    dst.breakaway_friction_n = *breakaway_friction_n;
+    dst.static_contact_force_n = *static_contact_force_n;
+    dst.asperity_load_n = *asperity_load_n;
+    dst.fluid_load_n = *fluid_load_n;
+    dst.film_ratio_min = *film_ratio_min;
+    dst.film_ratio_mean = *film_ratio_mean;
+    dst.asperity_load_share = *asperity_load_share;
+    dst.contact_width_m = *contact_width_m;
+    dst.iterations = *iterations;
+    dst.residual = *residual;
+    dst.converged = *converged;
+    dst.reynolds_sweeps = *reynolds_sweeps;
+    dst.deflection_sweeps = *deflection_sweeps;
+    dst.temperature_clamped = *temperature_clamped;
+    dst.continuation_steps = *continuation_steps;
+    dst.nx = *nx;
+    dst.ny = *ny;
+    dst.fluid_pressure_pa.clone_from(fluid_pressure_pa);
+    dst.asperity_pressure_pa.clone_from(asperity_pressure_pa);
+    dst.static_pressure_pa.clone_from(static_pressure_pa);
+    dst.separation_m.clone_from(separation_m);
+    dst.film_m.clone_from(film_m);
+    dst.seal_deflection_m.clone_from(seal_deflection_m);
+    dst.piston_deflection_m.clone_from(piston_deflection_m);
 }
 
 impl SealDrag {
@@ -108,7 +258,13 @@ impl SealDrag {
             warm_kinetic: Vec::with_capacity(3 * n),
             breakaway_cache: None,
             breakaway_reuse_tolerance_n: DEFAULT_BREAKAWAY_REUSE_TOLERANCE_N,
+            skip_tolerance_n: DEFAULT_SKIP_TOLERANCE_N,
+            kinetic_cache: None,
+            kinetic: ContactSolution::default(),
             ws: Workspace::default(),
+            sol_static: ContactSolution::default(),
+            sol_kinetic: ContactSolution::default(),
+            continued: false,
             scratch_static: Vec::with_capacity(3 * n),
             scratch_kinetic: Vec::with_capacity(3 * n),
         })
@@ -125,6 +281,13 @@ impl SealDrag {
         &self.wear_m
     }
 
+    /// Whether a contact solve of the last step needed velocity continuation (the direct
+    /// solve did not converge). Such a step allocates: the continuation's intermediate
+    /// solutions are dropped with their buffers (`solver::solve_contact_from`).
+    pub fn last_step_continued(&self) -> bool {
+        self.continued
+    }
+
     /// Seal shear stiffness k_t [N/m] at temperature `t_c`.
     pub fn shear_stiffness_n_per_m(&self, t_c: f64) -> f64 {
         let p = &self.params;
@@ -139,46 +302,90 @@ impl SealDrag {
             / p.radial_section_m()
     }
 
-    /// Contact solve at velocity `v`, warm-started from the given packed state; the new
-    /// converged state is written to `new_warm` (the caller commits it only on success).
+    /// Contact solve at velocity `v` into `out` (buffers reused), warm-started from the given
+    /// packed state; the new converged state is written to `new_warm` (the caller commits it
+    /// only on success).
     fn solve(
         &mut self,
         input: &SealInput,
         v: f64,
         warm: &[f64],
         new_warm: &mut Vec<f64>,
-    ) -> Result<ContactSolution, SolveError> {
+        out: &mut ContactSolution,
+    ) -> Result<(), SolveError> {
         let inp = SealInput {
             velocity_mps: v,
             ..*input
         };
-        let n = self.params.nx() * self.params.ny();
-        let start = if self.ws.load_warm_state(warm, n) {
+        // A warm state holds 3 values per solved cell: nx·ny, or ny for the one-column
+        // (axisymmetric) solve; the solver starts cold if it does not fit its grid.
+        let start = if self.ws.load_warm_state(warm, warm.len() / 3) {
             Start::Warm
         } else {
             Start::Cold
         };
-        let mut r = solver::solve_contact_from(
+        let mut r = solver::solve_contact_into(
             &self.params,
             &inp,
             Some(&self.wear_m),
             Film::Coupled,
             &mut self.ws,
             start,
+            out,
         );
         if start == Start::Warm && matches!(r, Err(SolveError::NotConverged { .. })) {
-            r = solver::solve_contact_from(
+            r = solver::solve_contact_into(
                 &self.params,
                 &inp,
                 Some(&self.wear_m),
                 Film::Coupled,
                 &mut self.ws,
                 Start::Cold,
+                out,
             );
         }
-        let sol = r?;
+        r?;
+        self.continued |= out.continuation_steps > 0;
         self.ws.warm_state(new_warm);
-        Ok(sol)
+        Ok(())
+    }
+
+    /// The sliding contact at velocity `v`: the last sliding solution if the step may skip
+    /// (see [`SealDrag::skip_tolerance_n`]; `sliding` = Some(false)), else a solve into `out`
+    /// (Some(true)). Returns (iterations, friction, breakaway friction).
+    fn kinetic_solve(
+        &mut self,
+        input: &SealInput,
+        v: f64,
+        new_warm: &mut Vec<f64>,
+        out: &mut ContactSolution,
+        sliding: &mut Option<bool>,
+    ) -> Result<(u32, f64, f64), SolveError> {
+        let sigma = self.params.composite_roughness_m();
+        if self.skip_tolerance_n > 0.0
+            && let Some(c) = self.kinetic_cache
+            && c.velocity_mps.signum() == v.signum()
+            && (c.velocity_mps - v).abs() <= SKIP_VELOCITY_REL * c.velocity_mps.abs()
+            && c.wear_drift_m <= SKIP_WEAR_SIGMA * sigma
+            && self.kinetic.film_m.len() == self.wear_m.len()
+        {
+            let as_breakaway = BreakawayCache {
+                pressure_pa: c.pressure_pa,
+                temperature_c: c.temperature_c,
+                ..Default::default()
+            };
+            if self.breakaway_change_bound_n(&as_breakaway, input) <= self.skip_tolerance_n {
+                *sliding = Some(false);
+                let k = &self.kinetic;
+                return Ok((0, k.friction_n, k.breakaway_friction_n));
+            }
+        }
+        let warm = std::mem::take(&mut self.warm_kinetic);
+        let r = self.solve(input, v, &warm, new_warm, out);
+        self.warm_kinetic = warm;
+        r?;
+        *sliding = Some(true);
+        Ok((out.iterations, out.friction_n, out.breakaway_friction_n))
     }
 
     /// Bound on the change of the breakaway friction between the cached inputs and these.
@@ -219,6 +426,7 @@ impl SealDrag {
             ));
         }
         let kt = self.shear_stiffness_n_per_m(input.temperature_c);
+        self.continued = false;
         let dir: i8 = if v > VELOCITY_EPS_MPS {
             1
         } else if v < -VELOCITY_EPS_MPS {
@@ -255,8 +463,13 @@ impl SealDrag {
         let mut static_solved = false;
         let mut kinetic_solved = false;
         let mut new_cache = self.breakaway_cache;
-        let result = (|| -> Result<(f64, f64, Option<ContactSolution>), SolveError> {
-            let mut sliding_solution = None;
+        // The step's solutions go to scratch buffers too (swapped in on commit).
+        let mut sol_static = std::mem::take(&mut self.sol_static);
+        let mut sol_kinetic = std::mem::take(&mut self.sol_kinetic);
+        // Sliding this step: Some(true) = solved into `sol_kinetic`, Some(false) = the last
+        // sliding solution (`self.kinetic`) reused within the skip tolerance.
+        let mut sliding: Option<bool> = None;
+        let result = (|| -> Result<(f64, f64), SolveError> {
             let friction;
             let breakaway;
             if s.slip_dir == 0 {
@@ -269,9 +482,10 @@ impl SealDrag {
                     Some(c) => c,
                     None => {
                         let warm = std::mem::take(&mut self.warm_static);
-                        let r = self.solve(input, 0.0, &warm, &mut new_static);
+                        let r = self.solve(input, 0.0, &warm, &mut new_static, &mut sol_static);
                         self.warm_static = warm;
-                        let sol0 = r?;
+                        r?;
+                        let sol0 = &sol_static;
                         static_solved = true;
                         iterations += sol0.iterations;
                         let c = BreakawayCache {
@@ -297,30 +511,29 @@ impl SealDrag {
                     s.deflection_m = d_trial.signum() * breakaway / kt;
                     friction = -kt * s.deflection_m;
                 } else {
-                    let warm = std::mem::take(&mut self.warm_kinetic);
-                    let r = self.solve(input, v, &warm, &mut new_kinetic);
-                    self.warm_kinetic = warm;
-                    let sol = r?;
-                    kinetic_solved = true;
-                    iterations += sol.iterations;
+                    let sol = self.kinetic_solve(
+                        input,
+                        v,
+                        &mut new_kinetic,
+                        &mut sol_kinetic,
+                        &mut sliding,
+                    )?;
+                    kinetic_solved = sliding == Some(true);
+                    iterations += sol.0;
                     s.slip_dir = dir;
-                    friction = sol.friction_n;
+                    friction = sol.1;
                     s.deflection_m = -friction / kt;
-                    sliding_solution = Some(sol);
                 }
             } else {
-                let warm = std::mem::take(&mut self.warm_kinetic);
-                let r = self.solve(input, v, &warm, &mut new_kinetic);
-                self.warm_kinetic = warm;
-                let sol = r?;
-                kinetic_solved = true;
-                iterations += sol.iterations;
-                breakaway = sol.breakaway_friction_n;
-                friction = sol.friction_n;
+                let sol =
+                    self.kinetic_solve(input, v, &mut new_kinetic, &mut sol_kinetic, &mut sliding)?;
+                kinetic_solved = sliding == Some(true);
+                iterations += sol.0;
+                breakaway = sol.2;
+                friction = sol.1;
                 s.deflection_m = -friction / kt;
-                sliding_solution = Some(sol);
             }
-            Ok((friction, breakaway, sliding_solution))
+            Ok((friction, breakaway))
         })();
         let commit = |me: &mut Self, ok: bool, ns: Vec<f64>, nk: Vec<f64>| {
             let (mut ns, mut nk) = (ns, nk);
@@ -333,14 +546,17 @@ impl SealDrag {
             me.scratch_static = ns;
             me.scratch_kinetic = nk;
         };
-        let (friction, breakaway, sliding_solution) = match result {
+        self.sol_static = sol_static;
+        let (friction, breakaway) = match result {
             Ok(x) => x,
             Err(e) => {
+                self.sol_kinetic = sol_kinetic;
                 commit(self, false, new_static, new_kinetic);
                 return Err(e);
             }
         };
         if !(friction.is_finite() && s.deflection_m.is_finite()) {
+            self.sol_kinetic = sol_kinetic;
             commit(self, false, new_static, new_kinetic);
             return Err(SolveError::NotConverged {
                 iterations,
@@ -348,6 +564,17 @@ impl SealDrag {
             });
         }
         commit(self, true, new_static, new_kinetic);
+        if sliding == Some(true) {
+            // The fresh sliding solution becomes the one later steps may reuse.
+            std::mem::swap(&mut self.kinetic, &mut sol_kinetic);
+            self.kinetic_cache = Some(KineticCache {
+                pressure_pa: input.pressure_pa,
+                temperature_c: input.temperature_c,
+                velocity_mps: v,
+                wear_drift_m: 0.0,
+            });
+        }
+        self.sol_kinetic = sol_kinetic;
         self.breakaway_cache = new_cache;
         // Restoring force: breakaway during the stuck start of the extension.
         if s.phase == Phase::Extending && !s.restoring_locked {
@@ -363,17 +590,24 @@ impl SealDrag {
         }
         // Wear (eqs. 25–27) only while sliding: sliding distance |v|·Δt.
         let (mut lam_min, mut lam_mean, mut share) = film_outputs;
-        if let Some(sol) = &sliding_solution {
+        if sliding.is_some() {
+            let sol = &self.kinetic;
             let sigma = self.params.composite_roughness_m();
+            let mut grown: f64 = 0.0;
             for (k, w) in self.wear_m.iter_mut().enumerate() {
                 let lam = sol.film_m[k] / sigma;
-                *w += wear::wear_increment_m(
+                let inc = wear::wear_increment_m(
                     self.params.wear_coefficient,
                     lam,
                     sol.asperity_pressure_pa[k],
                     self.params.seal_hardness_pa,
                     v * dt_s,
                 );
+                *w += inc;
+                grown = grown.max(inc.abs());
+            }
+            if let Some(c) = self.kinetic_cache.as_mut() {
+                c.wear_drift_m += grown;
             }
             lam_min = sol.film_ratio_min;
             lam_mean = sol.film_ratio_mean;
