@@ -37,6 +37,18 @@ pub struct BenchArgs {
     /// Run only these items (comma separated, e.g. `1,4`; for profiling); default all.
     #[arg(long, value_delimiter = ',')]
     pub items: Vec<u32>,
+    /// Wall-time budget of one reference (SOR) point solve [s]: each runs in a child process
+    /// (`--reference-point`), killed and reported as unfinished past the budget (at some
+    /// points the reference's iterate leaves the GW table and each evaluation integrates).
+    #[arg(long, default_value_t = 60.0)]
+    pub reference_budget_s: f64,
+    /// Internal: time one reference cold solve of BENCH_POINTS[i] in this process and print
+    /// `{"s": seconds, "friction_n": F}` (or `{"error": ...}`).
+    #[arg(long, hide = true)]
+    pub reference_point: Option<usize>,
+    /// Internal, with `--reference-point`: roughness_realisation_scale.
+    #[arg(long, hide = true, default_value_t = 0.0)]
+    pub roughness: f64,
 }
 
 /// The 20 operating points of item 1: velocity [m/s] (> 0 extension), pressure [Pa],
@@ -124,32 +136,102 @@ fn time_cold(params: &SealParams, inp: &SealInput, repeats: usize) -> anyhow::Re
 
 /// Item 1.
 struct PointFigures {
-    /// Points where a solver did not converge (not in the figures).
-    failed: Vec<(f64, f64, f64)>,
+    /// Points where a solver did not converge (not in the figures), and why.
+    failed: Vec<((f64, f64, f64), String)>,
     reference_median_s: f64,
     default_median_s: f64,
     ratio: f64,
     max_friction_rel_diff: f64,
 }
 
-fn point_solves(repeats: usize, roughness_scale: f64) -> anyhow::Result<PointFigures> {
-    let reference = params_rough(SolverKind::ReferenceSor, 40, 20, roughness_scale)?;
+/// One reference cold solve in a child process with a wall-time budget: Ok(Some((s, F))),
+/// Ok(None) if it did not converge, Err if it ran out of budget or the child failed.
+fn reference_in_child(
+    i: usize,
+    roughness_scale: f64,
+    budget_s: f64,
+) -> anyhow::Result<Option<(f64, f64)>> {
+    use std::io::Read;
+    let exe = std::env::current_exe().context("own executable")?;
+    let mut child = std::process::Command::new(exe)
+        .args([
+            "bench",
+            "--reference-point",
+            &i.to_string(),
+            "--roughness",
+            &roughness_scale.to_string(),
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .context("spawn the reference child")?;
+    let t0 = Instant::now();
+    loop {
+        if child.try_wait()?.is_some() {
+            break;
+        }
+        if t0.elapsed().as_secs_f64() > budget_s {
+            let _ = child.kill();
+            let _ = child.wait();
+            anyhow::bail!("reference solve not finished within {budget_s} s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let mut out = String::new();
+    if let Some(mut so) = child.stdout.take() {
+        so.read_to_string(&mut out)?;
+    }
+    let v: serde_json::Value = serde_json::from_str(out.trim()).context("child output")?;
+    match (v["s"].as_f64(), v["friction_n"].as_f64()) {
+        (Some(s), Some(f)) => Ok(Some((s, f))),
+        _ => Ok(None),
+    }
+}
+
+/// The child side of [`reference_in_child`].
+fn reference_point_child(i: usize, roughness_scale: f64) -> anyhow::Result<()> {
+    let pt = *BENCH_POINTS.get(i).context("point index")?;
+    let params = params_rough(SolverKind::ReferenceSor, 40, 20, roughness_scale)?;
+    // Build the process-wide GW table outside the timing (the parent's solves have it).
+    let _ = crate::seal::contact::GwTable::get();
+    let j = match time_cold(&params, &input(pt), 1) {
+        Ok((s, f)) => serde_json::json!({"s": s, "friction_n": f}),
+        Err(e) => serde_json::json!({"error": format!("{e:#}")}),
+    };
+    println!("{j}");
+    Ok(())
+}
+
+fn point_solves(
+    repeats: usize,
+    roughness_scale: f64,
+    budget_s: f64,
+) -> anyhow::Result<PointFigures> {
     let default = params_rough(SolverKind::Fast, 40, 20, roughness_scale)?;
     let (mut tr, mut tf) = (Vec::new(), Vec::new());
     let mut max_rel: f64 = 0.0;
     let mut failed = Vec::new();
-    for &pt in &BENCH_POINTS {
+    for (i, &pt) in BENCH_POINTS.iter().enumerate() {
         let inp = input(pt);
-        // A point where either solver does not converge is reported, not timed.
-        let (Ok((t_ref, f_ref)), Ok((t_fast, f_fast))) = (
-            time_cold(&reference, &inp, 1),
-            time_cold(&default, &inp, repeats),
-        ) else {
-            failed.push(pt);
+        let fast = time_cold(&default, &inp, repeats);
+        let reference = reference_in_child(i, roughness_scale, budget_s);
+        // A point where either solver does not converge (or the reference runs out of its
+        // budget) is reported, not timed.
+        let (Ok(Some((t_ref, f_ref))), Ok((t_fast, f_fast))) = (&reference, &fast) else {
+            let why = |r: String| r.chars().take(60).collect::<String>();
+            failed.push((
+                pt,
+                match (&reference, &fast) {
+                    (Err(e), _) => why(format!("reference: {e}")),
+                    (Ok(None), _) => "reference: not converged".into(),
+                    (_, Err(e)) => why(format!("default: {e}")),
+                    _ => String::new(),
+                },
+            ));
             continue;
         };
-        tr.push(t_ref);
-        tf.push(t_fast);
+        tr.push(*t_ref);
+        tf.push(*t_fast);
         let rel = (f_fast - f_ref).abs() / f_ref.abs().max(1e-12);
         max_rel = max_rel.max(rel);
     }
@@ -243,6 +325,9 @@ pub fn condition2_like(t: f64) -> SealInput {
 /// Item 4 (in-process: the FMU's C ABI importer is used when available, see `run`).
 struct LoopFigures {
     steps: usize,
+    /// Steps that ran a contact solve (solver_iterations > 0); the others reused the
+    /// breakaway solve while stuck or skipped within the tolerance.
+    solved_steps: usize,
     wall_s: f64,
     real_time_factor: f64,
     via: &'static str,
@@ -264,9 +349,13 @@ fn fmu_run(fmu: &std::path::Path, duration_s: f64) -> anyhow::Result<LoopFigures
         .map_err(|e| anyhow::anyhow!("{e:?}"))?;
     s.set_real(vt, 60.0 + crate::models::seal_drag::KELVIN_OFFSET)
         .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    let vi = s
+        .vr("solver_iterations")
+        .map_err(|e| anyhow::anyhow!("{e:?}"))?;
     s.initialize(0.0).map_err(|e| anyhow::anyhow!("{e:?}"))?;
     let dt = 1e-4;
     let steps = (duration_s / dt).round() as usize;
+    let mut solved_steps = 0;
     let t0 = Instant::now();
     for k in 0..steps {
         let inp = condition2_like(k as f64 * dt);
@@ -276,11 +365,15 @@ fn fmu_run(fmu: &std::path::Path, duration_s: f64) -> anyhow::Result<LoopFigures
         if st != crate::fmi2::types::fmi2OK {
             anyhow::bail!("fmi2DoStep returned {st} at step {k}");
         }
+        if s.get_integer(vi).map_err(|e| anyhow::anyhow!("{e:?}"))? > 0 {
+            solved_steps += 1;
+        }
     }
     let wall = t0.elapsed().as_secs_f64();
     let _ = s.terminate();
     Ok(LoopFigures {
         steps,
+        solved_steps,
         wall_s: wall,
         real_time_factor: duration_s / wall,
         via: "packaged SealDrag.fmu through its C ABI (fmi2::import)",
@@ -292,15 +385,22 @@ fn closed_input_run(duration_s: f64) -> anyhow::Result<LoopFigures> {
     let dt = 1e-4;
     let steps = (duration_s / dt).round() as usize;
     let mut seal = SealDrag::new(params).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let _ = crate::seal::contact::GwTable::get();
+    let mut solved_steps = 0;
     let t0 = Instant::now();
     for k in 0..steps {
         let inp = condition2_like(k as f64 * dt);
-        seal.step(&inp, dt)
+        let out = seal
+            .step(&inp, dt)
             .map_err(|e| anyhow::anyhow!("step {k} at t = {} s: {e}", k as f64 * dt))?;
+        if out.solver_iterations > 0 {
+            solved_steps += 1;
+        }
     }
     let wall = t0.elapsed().as_secs_f64();
     Ok(LoopFigures {
         steps,
+        solved_steps,
         wall_s: wall,
         real_time_factor: duration_s / wall,
         via: "in-process SealDrag (no packaged FMU found; run `sealdrag package` first)",
@@ -362,11 +462,14 @@ fn grids_json(g: &[(usize, usize, f64)]) -> serde_json::Value {
 
 fn print_points(title: &str, pts: &PointFigures) {
     println!(
-        "{title}: cold point solves, 40x20, {} points ({} not converged by a solver, left out: {:?})",
+        "{title}: cold point solves, 40x20, {} points, {} compared ({} left out: a solver did not converge)",
         BENCH_POINTS.len(),
+        BENCH_POINTS.len() - pts.failed.len(),
         pts.failed.len(),
-        pts.failed
     );
+    for ((v, p, t), why) in &pts.failed {
+        println!("   left out: v = {v} m/s, p = {p} Pa, T = {t} degC: {why}");
+    }
     println!(
         "   reference SOR median {:>10.3} ms",
         pts.reference_median_s * 1e3
@@ -401,15 +504,23 @@ fn print_grids(title: &str, g: &[(usize, usize, f64)]) {
 }
 
 pub fn run(args: BenchArgs) -> anyhow::Result<()> {
+    if let Some(i) = args.reference_point {
+        return reference_point_child(i, args.roughness);
+    }
     let want = |i: u32| args.items.is_empty() || args.items.contains(&i);
+    let budget = args.reference_budget_s;
     let load_before = load_average();
     let reps = args.repeats;
     // Axisymmetric default (roughness_realisation_scale = 0: the one-column solve) and the
     // non-axisymmetric case (scale 1: the full 2-D solve), so neither figure misleads.
     let (pts, pts_r) = if want(1) {
         (
-            report("item 1", point_solves(reps, 0.0), nan_points),
-            report("item 1 (rough)", point_solves(reps, 1.0), nan_points),
+            report("item 1", point_solves(reps, 0.0, budget), nan_points),
+            report(
+                "item 1 (rough)",
+                point_solves(reps, 1.0, budget),
+                nan_points,
+            ),
         )
     } else {
         (nan_points(), nan_points())
@@ -432,6 +543,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     };
     let nan_loop = || LoopFigures {
         steps: 0,
+        solved_steps: 0,
         wall_s: f64::NAN,
         real_time_factor: f64::NAN,
         via: "not run",
@@ -470,6 +582,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
                 "growth_160x80_over_40x20": grids_r[2].2 / grids_r[0].2,
             },
             "loop_steps": lp.steps,
+            "loop_solved_steps": lp.solved_steps,
             "loop_wall_s": lp.wall_s,
             "loop_via": lp.via,
             "cores": cores,
@@ -492,8 +605,11 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         args.duration_s, lp.steps, lp.via
     );
     println!(
-        "   wall {:.3} s, real-time factor {:.1}",
-        lp.wall_s, lp.real_time_factor
+        "   wall {:.3} s ({:.2} us per step), real-time factor {:.1}; {} steps ran a contact solve",
+        lp.wall_s,
+        lp.wall_s / lp.steps.max(1) as f64 * 1e6,
+        lp.real_time_factor,
+        lp.solved_steps
     );
     Ok(())
 }

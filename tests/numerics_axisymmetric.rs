@@ -134,7 +134,8 @@ fn rough_seal_takes_the_2d_solve() {
         solver::solve_contact(&p, &input(0.001, 5e6, 23.0), None, Film::Coupled, &mut ws).unwrap();
     assert!(!ws.last_solve_reduced());
     let (nx, ny) = (p.nx(), p.ny());
-    // The roughness makes the film vary along x.
-    let row = &s.film_m[(ny / 2) * nx..(ny / 2) * nx + nx];
-    assert!(row.iter().any(|v| (v - row[0]).abs() > 1e-3 * row[0]));
+    // The roughness (σ-sized node heights) makes the separation vary along x.
+    let sigma = p.composite_roughness_m();
+    let row = &s.separation_m[(ny / 2) * nx..(ny / 2) * nx + nx];
+    assert!(row.iter().any(|v| (v - row[0]).abs() > 0.1 * sigma));
 }

@@ -233,6 +233,9 @@ impl Model for SealDragModel {
     fn exit_initialization(&mut self, _diag: &mut Diagnostics) -> Result<(), ModelError> {
         let seal = SealDrag::new(self.params.clone())
             .map_err(|e| ModelError::Error(format!("inconsistent seal parameters: {e}")))?;
+        // Build the process-wide GW integral table now, not inside the first doStep (a
+        // one-off ~0.3 s that a real-time master would see as one very late step).
+        let _ = crate::seal::contact::GwTable::get();
         self.out = seal.output();
         self.seal = Some(seal);
         Ok(())

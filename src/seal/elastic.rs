@@ -54,8 +54,9 @@ impl PistonKernel {
 
     /// The kernel of the x-invariant (axisymmetric) problem reduced to one circumferential
     /// column: w_j = Σ_l S(|j − l|)·p_l with S the periodic row sum of the full `nx_full`-cell
-    /// grid's kernel, i.e. exactly what [`PistonKernel::apply`] of the full grid does for a
-    /// field uniform in x. Applies to fields with one value per row (nx = 1).
+    /// grid's kernel, i.e. what [`PistonKernel::apply`] of the full grid does for a
+    /// field uniform in x (to rounding, 1e-9: see `rebuild`). Applies to fields with one value
+    /// per row (nx = 1).
     pub fn reduced(nx_full: usize, ny: usize, dx: f64, dy: f64, e: f64, nu: f64) -> Self {
         let mut k = Self::new(1, 0, dx, dy, e, nu);
         k.rebuild(1, nx_full, ny, dx, dy, e, nu);
@@ -78,6 +79,30 @@ impl PistonKernel {
     ) {
         let ni = nx_full / 2 + 1;
         self.table.clear();
+        self.row_sums.clear();
+        if nx == 1 && nx_full > 1 {
+            // Reduced: the periodic row sum Σ_i G(min(i, nx − i)·dx, ȳ) is the deflection
+            // under the union of the row's rectangles (eq. 12 is linear in the loaded area),
+            // one rectangle of length nx·dx: centred on the cell for odd nx; for even nx the
+            // images run from −(nx/2 − 1) to nx/2, i.e. centred half a cell off (the kernel
+            // is even in x̄). One eq. 14 evaluation per row instead of nx/2 + 1.
+            let xbar = if nx_full % 2 == 0 { 0.5 * dx } else { 0.0 };
+            let half = 0.5 * nx_full as f64 * dx;
+            for dj in 0..ny {
+                self.row_sums.push(influence_coefficient(
+                    xbar,
+                    dj as f64 * dy,
+                    0.5 * dy,
+                    half,
+                    e,
+                    nu,
+                ));
+            }
+            self.nx = nx;
+            self.ny = ny;
+            self.ni = 0;
+            return;
+        }
         self.table.resize(ni * ny, 0.0);
         for dj in 0..ny {
             for di in 0..ni {
@@ -91,7 +116,6 @@ impl PistonKernel {
                 );
             }
         }
-        self.row_sums.clear();
         for dj in 0..ny {
             let s = (0..nx_full)
                 .map(|i| {
@@ -187,28 +211,37 @@ mod tests {
         }
     }
 
-    /// The reduced (one-column) kernel of an x-uniform load gives, in every row, exactly the
-    /// full grid's answer (the same row sums; the full grid's own x-uniform path), and equals
-    /// the direct O(N²) sum of the full grid to rounding, 1e-12.
+    /// The reduced (one-column) kernel of an x-uniform load (one long rectangle per row)
+    /// gives, in every row, the full grid's answer (its row sums of nx/2+1 rectangles) to
+    /// rounding, 1e-9, for even and odd nx; and the full grid's x-uniform path equals its
+    /// direct O(N²) sum to 1e-12.
     #[test]
     fn reduced_kernel_matches_full_grid_for_uniform_load() {
-        let (nx, ny) = (8, 5);
-        let full = PistonKernel::new(nx, ny, 1e-3, 2e-4, 2.07e11, 0.3);
-        let red = PistonKernel::reduced(nx, ny, 1e-3, 2e-4, 2.07e11, 0.3);
-        let col: Vec<f64> = (0..ny).map(|j| 1e5 * (1.0 + j as f64)).collect();
-        let mut p: Vec<f64> = (0..nx * ny).map(|c| col[c / nx]).collect();
-        let (mut w, mut wr) = (vec![0.0; nx * ny], vec![0.0; ny]);
-        full.apply(&p, &mut w);
-        red.apply(&col, &mut wr);
-        for j in 0..ny {
-            for i in 0..nx {
-                assert_eq!(w[j * nx + i], wr[j]);
+        // (8, 5) and the default seal grid: 40 × 20 over π·50 mm × 3.5 mm.
+        for (nx, ny, dx, dy) in [
+            (8, 5, 1e-3, 2e-4),
+            (7, 5, 1e-3, 2e-4),
+            (40, 20, std::f64::consts::PI * 0.05 / 40.0, 3.5e-3 / 20.0),
+        ] {
+            let full = PistonKernel::new(nx, ny, dx, dy, 2.07e11, 0.3);
+            let red = PistonKernel::reduced(nx, ny, dx, dy, 2.07e11, 0.3);
+            let col: Vec<f64> = (0..ny).map(|j| 1e5 * (1.0 + j as f64)).collect();
+            let mut p: Vec<f64> = (0..nx * ny).map(|c| col[c / nx]).collect();
+            let (mut w, mut wr) = (vec![0.0; nx * ny], vec![0.0; ny]);
+            full.apply(&p, &mut w);
+            red.apply(&col, &mut wr);
+            for j in 0..ny {
+                for i in 0..nx {
+                    let r = w[j * nx + i] / wr[j] - 1.0;
+                    assert!(r.abs() < 1e-9, "nx {nx} row {j}: {r}");
+                }
             }
-        }
-        p[0] *= 1.0 + 1e-15; // the direct sum of the full grid
-        full.apply(&p, &mut w);
-        for j in 0..ny {
-            assert!((w[j * nx + 3] / wr[j] - 1.0).abs() < 1e-12);
+            let wu = w.clone();
+            p[0] *= 1.0 + 1e-15; // the direct sum of the full grid
+            full.apply(&p, &mut w);
+            for j in 0..ny {
+                assert!((w[j * nx + 3] / wu[j * nx + 3] - 1.0).abs() < 1e-12);
+            }
         }
     }
 

@@ -9,6 +9,7 @@
 //! (p_f ∝ 1/h²): an update that ignores dp_f/dh has a gain of ~100 and diverges.
 
 use super::reynolds::ReynoldsSystem;
+use crate::numerics::banded::BandedLu;
 
 /// Inputs of one Newton step (all cell fields row-major, x fastest).
 pub struct LineNewton<'a> {
@@ -91,6 +92,45 @@ fn dense_solve(a: &mut [f64], b: &mut [f64], m: usize) -> bool {
 pub struct LineBuffers {
     a: Vec<f64>,
     b: Vec<f64>,
+    /// The column matrix as a band (kl = 2, ku = 3 in the interleaved (p_j, u_j) order).
+    band: Option<BandedLu>,
+}
+
+/// Band widths of a column system: row 2j (Reynolds) couples to 2j−2 … 2j+3, row 2j+1
+/// (balance) to 2j−1 … 2j+3.
+const KL: usize = 2;
+const KU: usize = 3;
+
+/// Solve the (row-scaled) dense column system `a x = b` in place by banded LU with partial
+/// pivoting (LAPACK dgbtf2/dgbtrs, `numerics::banded`): O(m) instead of the O(m²) of the
+/// dense elimination. The dense matrix is checked to be zero outside the band; if it is
+/// not, the dense elimination is used. Returns false for a singular or non-finite system.
+fn column_solve(a: &mut [f64], b: &mut [f64], m: usize, band: &mut Option<BandedLu>) -> bool {
+    let outside = (0..m).any(|r| {
+        let row = &a[r * m..r * m + m];
+        let lo = r.saturating_sub(KL);
+        let hi = (r + KU + 1).min(m);
+        row[..lo].iter().chain(&row[hi..]).any(|&v| v != 0.0)
+    });
+    if outside {
+        return dense_solve(a, b, m);
+    }
+    if band.as_ref().is_none_or(|lu| lu.n() != m) {
+        *band = Some(BandedLu::new(m, KL, KU));
+    }
+    let Some(lu) = band.as_mut() else {
+        return false;
+    };
+    lu.clear();
+    for r in 0..m {
+        for c in r.saturating_sub(KL)..(r + KU + 1).min(m) {
+            let v = a[r * m + c];
+            if v != 0.0 && lu.add(r, c, v).is_err() {
+                return false;
+            }
+        }
+    }
+    lu.factor().is_ok() && lu.solve(b).is_ok() && b.iter().all(|v| v.is_finite())
 }
 
 /// Residual norms of the iterate at which a Newton step was computed.
@@ -233,7 +273,7 @@ pub fn newton_step(
                 b[row] /= d;
             }
         }
-        if !dense_solve(a, b, m) {
+        if !column_solve(a, b, m, &mut buf.band) {
             return None;
         }
         for j in 0..ny {

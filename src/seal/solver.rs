@@ -445,8 +445,8 @@ fn solve_once_with(
     // Axisymmetric reduction (Fast, coupled): if the film offset (roughness + wear) is the
     // same in every column, every input of the discrete 2-D problem is x-invariant, so is its
     // solution, and it is the solution of the one-column problem with the x terms dropped and
-    // the piston kernel summed over the periodic row (PistonKernel::reduced: exactly the full
-    // grid's x-uniform kernel). Detected exactly (bitwise equal columns); else the 2-D solve.
+    // the piston kernel summed over the periodic row (PistonKernel::reduced: the full grid's
+    // x-uniform kernel, to rounding). Detected exactly (bitwise equal columns); else 2-D.
     let rough = &ws.rough;
     let x_invariant = (0..ny).all(|j| {
         let row = j * nx_full;
@@ -997,12 +997,15 @@ fn solve_once_with(
     sol.continuation_steps = 0;
     sol.nx = nx_full;
     sol.ny = ny;
-    let rep = nx_full / nx;
     let fill = |dst: &mut Vec<f64>, src: &[f64], scale: f64| {
         dst.clear();
-        for j in 0..ny {
-            for _ in 0..rep {
-                dst.extend(src[j * nx..j * nx + nx].iter().map(|v| v * scale));
+        if nx == nx_full {
+            dst.extend(src.iter().map(|v| v * scale));
+        } else {
+            // One-column solve: each row's value over the full circumference.
+            dst.resize(nx_full * ny, 0.0);
+            for (row, v) in dst.chunks_exact_mut(nx_full).zip(src) {
+                row.fill(v * scale);
             }
         }
     };

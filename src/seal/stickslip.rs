@@ -125,6 +125,10 @@ pub struct SealDrag {
     /// A solve of the last step needed velocity continuation (diagnostics).
     #[serde(skip)]
     continued: bool,
+    /// max(wear_m), kept up to date (wear only grows) instead of a scan of every cell in
+    /// every step; None = to be recomputed (after a restore).
+    #[serde(skip)]
+    wear_max_m: Option<f64>,
     /// Scratch for the new warm states of a step (committed only if the step succeeds).
     #[serde(skip)]
     scratch_static: Vec<f64>,
@@ -160,6 +164,7 @@ impl Clone for SealDrag {
             sol_static: ContactSolution::default(),
             sol_kinetic: ContactSolution::default(),
             continued: false,
+            wear_max_m: None,
             scratch_static: Vec::new(),
             scratch_kinetic: Vec::new(),
         };
@@ -180,6 +185,7 @@ impl Clone for SealDrag {
         self.breakaway_reuse_tolerance_n = src.breakaway_reuse_tolerance_n;
         self.skip_tolerance_n = src.skip_tolerance_n;
         self.kinetic_cache = src.kinetic_cache;
+        self.wear_max_m = src.wear_max_m;
         clone_solution_into(&mut self.kinetic, &src.kinetic);
     }
 }
@@ -265,6 +271,7 @@ impl SealDrag {
             sol_static: ContactSolution::default(),
             sol_kinetic: ContactSolution::default(),
             continued: false,
+            wear_max_m: Some(0.0),
             scratch_static: Vec::with_capacity(3 * n),
             scratch_kinetic: Vec::with_capacity(3 * n),
         })
@@ -594,6 +601,7 @@ impl SealDrag {
             let sol = &self.kinetic;
             let sigma = self.params.composite_roughness_m();
             let mut grown: f64 = 0.0;
+            let mut wmax = self.wear_max_m.unwrap_or(0.0);
             for (k, w) in self.wear_m.iter_mut().enumerate() {
                 let lam = sol.film_m[k] / sigma;
                 let inc = wear::wear_increment_m(
@@ -605,6 +613,10 @@ impl SealDrag {
                 );
                 *w += inc;
                 grown = grown.max(inc.abs());
+                wmax = wmax.max(*w);
+            }
+            if self.wear_max_m.is_some() {
+                self.wear_max_m = Some(wmax);
             }
             if let Some(c) = self.kinetic_cache.as_mut() {
                 c.wear_drift_m += grown;
@@ -626,7 +638,14 @@ impl SealDrag {
             film_ratio_mean: lam_mean,
             asperity_load_share: share,
             stuck: s.slip_dir == 0,
-            wear_depth_max_m: self.wear_m.iter().cloned().fold(0.0, f64::max),
+            wear_depth_max_m: match self.wear_max_m {
+                Some(m) => m,
+                None => {
+                    let m = self.wear_m.iter().cloned().fold(0.0, f64::max);
+                    self.wear_max_m = Some(m);
+                    m
+                }
+            },
             solver_iterations: iterations,
             breakaway_friction_n: breakaway,
             seal_deflection_m: s.deflection_m,
