@@ -40,7 +40,7 @@ pub struct BenchArgs {
     /// Wall-time budget of one reference (SOR) point solve [s]: each runs in a child process
     /// (`--reference-point`), killed and reported as unfinished past the budget (at some
     /// points the reference's iterate leaves the GW table and each evaluation integrates).
-    #[arg(long, default_value_t = 60.0)]
+    #[arg(long, default_value_t = 30.0)]
     pub reference_budget_s: f64,
     /// Internal: time one reference cold solve of BENCH_POINTS[i] in this process and print
     /// `{"s": seconds, "friction_n": F}` (or `{"error": ...}`).

@@ -73,10 +73,16 @@ struct KineticCache {
     velocity_mps: f64,
     /// Largest per-cell wear grown since the solve [m].
     wear_drift_m: f64,
+    /// Friction of that solve [N] and the measured |dF/dp| between it and the sliding solve
+    /// before it at the same velocity [N/Pa] (NaN: none yet, no skipping).
+    friction_n: f64,
+    slope_n_per_pa: f64,
 }
 
-/// Default of [`SealDrag::skip_tolerance_n`] [N]: the same force bound as the breakaway reuse.
+/// Default of [`SealDrag::skip_tolerance_n`] [N] (as the breakaway reuse).
 pub const DEFAULT_SKIP_TOLERANCE_N: f64 = 0.05;
+/// Safety factor on the measured friction–pressure slope of the skip test.
+pub const SKIP_SLOPE_FACTOR: f64 = 2.0;
 /// A skipped sliding step must keep the velocity within this relative change of the solved
 /// one (the film's speed dependence is not covered by the force bound).
 pub const SKIP_VELOCITY_REL: f64 = 1e-3;
@@ -104,10 +110,13 @@ pub struct SealDrag {
     pub breakaway_reuse_tolerance_n: f64,
     /// Skip the sliding solve of a step (reuse the last sliding solution, its fields feed the
     /// wear) while the velocity is within [`SKIP_VELOCITY_REL`] of the solved one (same
-    /// sign), the wear grown since is below [`SKIP_WEAR_SIGMA`]·σ and the force bound of the
-    /// pressure/temperature change, f_c·A·(|Δp| + |∂p_sc/∂T|·|ΔT|) as for the breakaway
-    /// reuse, stays below this force [N]; 0 = solve every sliding step.
-    /// Default [`DEFAULT_SKIP_TOLERANCE_N`].
+    /// sign), the wear grown since is below [`SKIP_WEAR_SIGMA`]·σ and the estimated friction
+    /// change stays below this force [N]; 0 = solve every sliding step. The estimate is
+    /// max(f_c·A, [`SKIP_SLOPE_FACTOR`]·|dF/dp|)·|Δp| + f_c·A·|∂p_sc/∂T|·|ΔT|, with |dF/dp|
+    /// measured between the last two sliding solves at the same velocity (f_c·A alone is not
+    /// a bound while sliding: the hydrodynamic lift falls as the pressure rises, so the
+    /// asperities take more than the added load); no skip before a slope is measured.
+    /// Default [`DEFAULT_SKIP_TOLERANCE_N`]; tests/numerics_step.rs checks the outputs.
     #[serde(default = "default_skip")]
     pub skip_tolerance_n: f64,
     #[serde(default)]
@@ -371,17 +380,28 @@ impl SealDrag {
         let sigma = self.params.composite_roughness_m();
         if self.skip_tolerance_n > 0.0
             && let Some(c) = self.kinetic_cache
+            && c.slope_n_per_pa.is_finite()
             && c.velocity_mps.signum() == v.signum()
             && (c.velocity_mps - v).abs() <= SKIP_VELOCITY_REL * c.velocity_mps.abs()
             && c.wear_drift_m <= SKIP_WEAR_SIGMA * sigma
             && self.kinetic.film_m.len() == self.wear_m.len()
         {
-            let as_breakaway = BreakawayCache {
-                pressure_pa: c.pressure_pa,
+            // The temperature part of the breakaway bound, plus the pressure part with the
+            // larger of f_c·A and the measured slope.
+            let t_only = BreakawayCache {
+                pressure_pa: input.pressure_pa,
                 temperature_c: c.temperature_c,
                 ..Default::default()
             };
-            if self.breakaway_change_bound_n(&as_breakaway, input) <= self.skip_tolerance_n {
+            let p = &self.params;
+            let fa = p.dry_friction_coefficient
+                * std::f64::consts::PI
+                * p.piston_diameter_m
+                * p.seal_width_m;
+            let estimate = self.breakaway_change_bound_n(&t_only, input)
+                + fa.max(SKIP_SLOPE_FACTOR * c.slope_n_per_pa)
+                    * (input.pressure_pa - c.pressure_pa).abs();
+            if estimate <= self.skip_tolerance_n {
                 *sliding = Some(false);
                 let k = &self.kinetic;
                 return Ok((0, k.friction_n, k.breakaway_friction_n));
@@ -574,11 +594,25 @@ impl SealDrag {
         if sliding == Some(true) {
             // The fresh sliding solution becomes the one later steps may reuse.
             std::mem::swap(&mut self.kinetic, &mut sol_kinetic);
+            let f = self.kinetic.friction_n;
+            // |dF/dp| from the previous sliding solve at the same velocity and temperature.
+            let slope = match self.kinetic_cache {
+                Some(c)
+                    if c.velocity_mps == v
+                        && c.temperature_c == input.temperature_c
+                        && c.pressure_pa != input.pressure_pa =>
+                {
+                    (f - c.friction_n).abs() / (input.pressure_pa - c.pressure_pa).abs()
+                }
+                _ => f64::NAN,
+            };
             self.kinetic_cache = Some(KineticCache {
                 pressure_pa: input.pressure_pa,
                 temperature_c: input.temperature_c,
                 velocity_mps: v,
                 wear_drift_m: 0.0,
+                friction_n: f,
+                slope_n_per_pa: slope,
             });
         }
         self.sol_kinetic = sol_kinetic;
