@@ -247,7 +247,11 @@ fn point_solves(
 
 /// Item 2: a sliding communication step after a small input change, vs a cold solve there.
 struct WarmFigures {
+    /// Mean communication step of the ramp with the default skip tolerance (a mix of
+    /// skipped steps and warm solves, as the product runs).
     warm_step_s: f64,
+    /// The same with skipping off: every step a warm-started solve.
+    warm_solve_s: f64,
     cold_solve_s: f64,
     ratio: f64,
 }
@@ -255,31 +259,54 @@ struct WarmFigures {
 fn warm_vs_cold(repeats: usize, roughness_scale: f64) -> anyhow::Result<WarmFigures> {
     let params = params_rough(SolverKind::Fast, 40, 20, roughness_scale)?;
     let dt = 1e-4;
-    let mut warm = Vec::new();
-    let mut cold = Vec::new();
-    for r in 0..repeats.max(3) {
+    // Sliding at 5 mm/s under 2 MPa, 60 °C (the rough seal: 1 mm/s, 5 MPa, 23 °C, where its
+    // 2-D solve converges), then 0.1 ms steps of a 5 MPa/s ramp (500 Pa per step).
+    let base = if roughness_scale == 0.0 {
+        (0.005, 2e6, 60.0)
+    } else {
+        (0.001, 5e6, 23.0)
+    };
+    let (mut warm, mut solve, mut cold) = (Vec::new(), Vec::new(), Vec::new());
+    for skip in [true, false] {
         let mut seal = SealDrag::new(params.clone()).map_err(|e| anyhow::anyhow!("{e}"))?;
-        // Slide at 5 mm/s under 2 MPa until steady, then nudge the pressure by 0.1 % (one
-        // 0.1 ms step of a 2 MPa/s ramp).
-        let mut inp = SealInput {
-            velocity_mps: 0.005,
-            pressure_pa: 2e6,
-            temperature_c: 60.0,
-        };
-        for _ in 0..20 {
-            seal.step(&inp, dt).map_err(|e| anyhow::anyhow!("{e}"))?;
+        if !skip {
+            seal.skip_tolerance_n = 0.0;
         }
-        inp.pressure_pa *= 1.0 + 1e-3 * (1.0 + r as f64 * 1e-3);
-        let t = Instant::now();
-        seal.step(&inp, dt).map_err(|e| anyhow::anyhow!("{e}"))?;
-        warm.push(t.elapsed().as_secs_f64());
-        let t = Instant::now();
-        solve_point(&params, &inp).map_err(|e| anyhow::anyhow!("{e}"))?;
-        cold.push(t.elapsed().as_secs_f64());
+        let mut inp = input(base);
+        // Until the seal has broken away and slides (then a few steady steps).
+        let mut sliding_for = 0;
+        for _ in 0..20_000 {
+            let out = seal.step(&inp, dt).map_err(|e| anyhow::anyhow!("{e}"))?;
+            if !out.stuck {
+                sliding_for += 1;
+                if sliding_for >= 5 {
+                    break;
+                }
+            }
+        }
+        anyhow::ensure!(sliding_for >= 5, "the seal did not break away");
+        for _ in 0..(10 * repeats.max(3)) {
+            inp.pressure_pa += 500.0;
+            let t = Instant::now();
+            seal.step(&inp, dt).map_err(|e| anyhow::anyhow!("{e}"))?;
+            let e = t.elapsed().as_secs_f64();
+            if skip { warm.push(e) } else { solve.push(e) }
+        }
+        if !skip {
+            for _ in 0..repeats.max(3) {
+                let t = Instant::now();
+                solve_point(&params, &inp).map_err(|e| anyhow::anyhow!("{e}"))?;
+                cold.push(t.elapsed().as_secs_f64());
+            }
+        }
     }
-    let (w, c) = (median(&mut warm), median(&mut cold));
+    // The step: the mean (skipped and solved steps mixed, what a master pays on average);
+    // the solves: medians.
+    let w = warm.iter().sum::<f64>() / warm.len().max(1) as f64;
+    let (ws, c) = (median(&mut solve), median(&mut cold));
     Ok(WarmFigures {
         warm_step_s: w,
+        warm_solve_s: ws,
         cold_solve_s: c,
         ratio: w / c,
     })
@@ -287,7 +314,12 @@ fn warm_vs_cold(repeats: usize, roughness_scale: f64) -> anyhow::Result<WarmFigu
 
 /// Item 3.
 fn grid_growth(repeats: usize, roughness_scale: f64) -> anyhow::Result<Vec<(usize, usize, f64)>> {
-    let inp = input((0.001, 1e6, 23.0));
+    // (The rough seal's 2-D solve does not converge at 1 MPa: 5 MPa there.)
+    let inp = input(if roughness_scale == 0.0 {
+        (0.001, 1e6, 23.0)
+    } else {
+        (0.001, 5e6, 23.0)
+    });
     let mut out = Vec::new();
     for (nx, ny) in [(40, 20), (80, 40), (160, 80)] {
         let params = params_rough(SolverKind::Fast, nx, ny, roughness_scale)?;
@@ -407,6 +439,52 @@ fn closed_input_run(duration_s: f64) -> anyhow::Result<LoopFigures> {
     })
 }
 
+/// A sliding-heavy history (the condition-2-like one never leaves the stuck phase: 0.12 mm
+/// of travel is below the breakaway deflection): strokes of 0.24 s, extension at 10 mm/s
+/// under a pressure ramp 0.5→2 MPa, hold, retraction at 10 mm/s, rest, at 60 °C (as in
+/// tests/numerics_alloc.rs).
+pub fn sliding_strokes(t: f64) -> SealInput {
+    let k = ((t / 1e-4).round() as usize) % 2400;
+    let (v, p) = match k {
+        0..1000 => (1e-2, 0.5e6 + 1.5e6 * k as f64 / 1000.0),
+        1000..1200 => (0.0, 2e6),
+        1200..2200 => (-1e-2, 2e6 - 1.5e6 * (k - 1200) as f64 / 1000.0),
+        _ => (0.0, 0.5e6),
+    };
+    SealInput {
+        velocity_mps: v,
+        pressure_pa: p,
+        temperature_c: 60.0,
+    }
+}
+
+/// Item 4s: SealDrag in-process over `duration_s` of [`sliding_strokes`].
+fn sliding_run(duration_s: f64) -> anyhow::Result<LoopFigures> {
+    let params = params_with(SolverKind::Fast, 40, 20)?;
+    let dt = 1e-4;
+    let steps = (duration_s / dt).round() as usize;
+    let mut seal = SealDrag::new(params).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let _ = crate::seal::contact::GwTable::get();
+    let mut solved_steps = 0;
+    let t0 = Instant::now();
+    for k in 0..steps {
+        let out = seal
+            .step(&sliding_strokes(k as f64 * dt), dt)
+            .map_err(|e| anyhow::anyhow!("step {k}: {e}"))?;
+        if out.solver_iterations > 0 {
+            solved_steps += 1;
+        }
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    Ok(LoopFigures {
+        steps,
+        solved_steps,
+        wall_s: wall,
+        real_time_factor: duration_s / wall,
+        via: "in-process SealDrag, sliding strokes at 10 mm/s",
+    })
+}
+
 fn load_average() -> String {
     std::fs::read_to_string("/proc/loadavg")
         .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
@@ -426,6 +504,7 @@ fn nan_points() -> PointFigures {
 fn nan_warm() -> WarmFigures {
     WarmFigures {
         warm_step_s: f64::NAN,
+        warm_solve_s: f64::NAN,
         cold_solve_s: f64::NAN,
         ratio: f64::NAN,
     }
@@ -486,8 +565,18 @@ fn print_points(title: &str, pts: &PointFigures) {
 }
 
 fn print_warm(title: &str, w: &WarmFigures) {
-    println!("{title}: warm communication step vs cold solve (40x20)");
-    println!("   warm step  {:>10.4} ms", w.warm_step_s * 1e3);
+    println!(
+        "{title}: warm communication steps (0.1 ms of a 5 MPa/s ramp while sliding) vs cold solve (40x20)"
+    );
+    println!(
+        "   warm step  {:>10.4} ms (mean, default skip tolerance)",
+        w.warm_step_s * 1e3
+    );
+    println!(
+        "   warm solve {:>10.4} ms (median, skipping off: warm-started solve every step; {:.3} of cold)",
+        w.warm_solve_s * 1e3,
+        w.warm_solve_s / w.cold_solve_s
+    );
     println!("   cold solve {:>10.4} ms", w.cold_solve_s * 1e3);
     println!("   warm/cold  {:>10.4}", w.ratio);
 }
@@ -558,8 +647,20 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     } else {
         nan_loop()
     };
+    let lps = if want(4) {
+        report("item 4s", sliding_run(args.duration_s), nan_loop)
+    } else {
+        nan_loop()
+    };
     let growth = grids[2].2 / grids[0].2;
     let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    let summary = serde_json::json!({
+        "sor_over_default_ratio": pts.ratio,
+        "max_friction_rel_diff": pts.max_friction_rel_diff,
+        "warm_over_cold_ratio": warm.ratio,
+        "growth_160x80_over_40x20": growth,
+        "fmu_real_time_factor": lp.real_time_factor,
+    });
     if args.json {
         let j = serde_json::json!({
             "sor_over_default_ratio": pts.ratio,
@@ -571,12 +672,14 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             "default_median_s": pts.default_median_s,
             "points_not_converged": pts.failed.len(),
             "warm_step_s": warm.warm_step_s,
+            "warm_solve_s": warm.warm_solve_s,
             "cold_solve_s": warm.cold_solve_s,
             "grid_times_s": grids_json(&grids),
             "non_axisymmetric": {
                 "points": points_json(&pts_r),
                 "warm_over_cold_ratio": warm_r.ratio,
                 "warm_step_s": warm_r.warm_step_s,
+                "warm_solve_s": warm_r.warm_solve_s,
                 "cold_solve_s": warm_r.cold_solve_s,
                 "grid_times_s": grids_json(&grids_r),
                 "growth_160x80_over_40x20": grids_r[2].2 / grids_r[0].2,
@@ -585,6 +688,13 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             "loop_solved_steps": lp.solved_steps,
             "loop_wall_s": lp.wall_s,
             "loop_via": lp.via,
+            "sliding_history": {
+                "real_time_factor": lps.real_time_factor,
+                "steps": lps.steps,
+                "solved_steps": lps.solved_steps,
+                "wall_s": lps.wall_s,
+                "via": lps.via,
+            },
             "cores": cores,
             "load_average": load_before,
         });
@@ -611,5 +721,17 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         lp.real_time_factor,
         lp.solved_steps
     );
+    println!(
+        "4s. sliding-heavy history (strokes at 10 mm/s), {} s at 0.1 ms, {}",
+        args.duration_s, lps.via
+    );
+    println!(
+        "   wall {:.3} s ({:.2} us per step), real-time factor {:.1}; {} steps ran a contact solve",
+        lps.wall_s,
+        lps.wall_s / lps.steps.max(1) as f64 * 1e6,
+        lps.real_time_factor,
+        lps.solved_steps
+    );
+    println!("summary (the --json keys): {summary}");
     Ok(())
 }
