@@ -136,6 +136,9 @@ fn time_cold(params: &SealParams, inp: &SealInput, repeats: usize) -> anyhow::Re
 
 /// Item 1.
 struct PointFigures {
+    /// Points where the default solver converged, and its median time over them.
+    default_converged: usize,
+    default_median_all_s: f64,
     /// Points where a solver did not converge (not in the figures), and why.
     failed: Vec<((f64, f64, f64), String)>,
     reference_median_s: f64,
@@ -208,12 +211,15 @@ fn point_solves(
     budget_s: f64,
 ) -> anyhow::Result<PointFigures> {
     let default = params_rough(SolverKind::Fast, 40, 20, roughness_scale)?;
-    let (mut tr, mut tf) = (Vec::new(), Vec::new());
-    let mut max_rel: f64 = 0.0;
+    let (mut tr, mut tf, mut tf_all) = (Vec::new(), Vec::new(), Vec::new());
+    let mut max_rel: f64 = f64::NAN;
     let mut failed = Vec::new();
     for (i, &pt) in BENCH_POINTS.iter().enumerate() {
         let inp = input(pt);
         let fast = time_cold(&default, &inp, repeats);
+        if let Ok((t, _)) = &fast {
+            tf_all.push(*t);
+        }
         let reference = reference_in_child(i, roughness_scale, budget_s);
         // A point where either solver does not converge (or the reference runs out of its
         // budget) is reported, not timed.
@@ -233,10 +239,16 @@ fn point_solves(
         tr.push(*t_ref);
         tf.push(*t_fast);
         let rel = (f_fast - f_ref).abs() / f_ref.abs().max(1e-12);
-        max_rel = max_rel.max(rel);
+        max_rel = if max_rel.is_nan() {
+            rel
+        } else {
+            max_rel.max(rel)
+        };
     }
     let (mr, mf) = (median(&mut tr), median(&mut tf));
     Ok(PointFigures {
+        default_converged: tf_all.len(),
+        default_median_all_s: median(&mut tf_all),
         failed,
         reference_median_s: mr,
         default_median_s: mf,
@@ -324,7 +336,14 @@ fn grid_growth(repeats: usize, roughness_scale: f64) -> anyhow::Result<Vec<(usiz
     for (nx, ny) in [(40, 20), (80, 40), (160, 80)] {
         let params = params_rough(SolverKind::Fast, nx, ny, roughness_scale)?;
         let reps = if nx >= 160 { repeats.min(3) } else { repeats };
-        let (t, _) = time_cold(&params, &inp, reps)?;
+        // A grid where the solve does not converge is reported (NaN), not fatal.
+        let t = match time_cold(&params, &inp, reps) {
+            Ok((t, _)) => t,
+            Err(e) => {
+                eprintln!("item 3 ({nx}x{ny}, roughness {roughness_scale}): {e:#}");
+                f64::NAN
+            }
+        };
         out.push((nx, ny, t));
     }
     Ok(out)
@@ -493,6 +512,8 @@ fn load_average() -> String {
 
 fn nan_points() -> PointFigures {
     PointFigures {
+        default_converged: 0,
+        default_median_all_s: f64::NAN,
         failed: Vec::new(),
         reference_median_s: f64::NAN,
         default_median_s: f64::NAN,
@@ -528,6 +549,8 @@ fn points_json(p: &PointFigures) -> serde_json::Value {
         "reference_median_s": p.reference_median_s,
         "default_median_s": p.default_median_s,
         "points_not_converged": p.failed.len(),
+        "default_converged": p.default_converged,
+        "default_median_all_s": p.default_median_all_s,
     })
 }
 
@@ -559,6 +582,12 @@ fn print_points(title: &str, pts: &PointFigures) {
     );
     println!("   ratio SOR/default     {:>10.1}", pts.ratio);
     println!(
+        "   default alone: converged at {} of {} points, median {:.3} ms",
+        pts.default_converged,
+        BENCH_POINTS.len(),
+        pts.default_median_all_s * 1e3
+    );
+    println!(
         "   max friction rel. diff {:>9.2e}",
         pts.max_friction_rel_diff
     );
@@ -587,7 +616,7 @@ fn print_grids(title: &str, g: &[(usize, usize, f64)]) {
         println!("   {nx:>4}x{ny:<4} {:>10.3} ms", t * 1e3);
     }
     println!(
-        "   growth 160x80 / 40x20 = {:.1} (16x the nodes)",
+        "   growth 160x80 / 40x20 = {:.1} (16x the nodes; NaN: a grid did not converge)",
         g[2].2 / g[0].2
     );
 }
