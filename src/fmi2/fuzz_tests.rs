@@ -15,14 +15,13 @@
 
 use std::collections::HashMap;
 use std::ffi::{CStr, CString};
-use std::sync::Mutex;
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::exports::*;
 use super::model::*;
-use super::tests::{Sink, callbacks};
+use super::tests::{SinkPtr, callbacks};
 use super::types::*;
 use crate::models::{brake_hydraulics, seal_drag};
 
@@ -123,7 +122,7 @@ struct Fuzz {
     rng: ChaCha8Rng,
     seed: u64,
     trace: Vec<String>,
-    sink: Box<Sink>,
+    sink: SinkPtr,
     // The current instance.
     desc: &'static ModelDescriptor,
     c: fmi2Component,
@@ -157,7 +156,7 @@ impl Fuzz {
             rng: ChaCha8Rng::seed_from_u64(seed),
             seed,
             trace: Vec::new(),
-            sink: Box::new(Mutex::new(Vec::new())),
+            sink: SinkPtr::new(),
             desc: &seal_drag::DESCRIPTOR,
             c: std::ptr::null_mut(),
             o: Oracle::new(),

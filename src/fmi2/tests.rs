@@ -14,6 +14,33 @@ use crate::models::seal_drag::vars as sd;
 /// Raw messages as the host logger receives them: (status, category or None, text).
 pub(super) type Sink = Mutex<Vec<(fmi2Status, Option<String>, String)>>;
 
+/// The log sink of a test host, at a fixed address that the instance keeps as its
+/// componentEnvironment. Owned through a raw pointer, not a `Box`: moving a `Box` asserts
+/// unique access (Stacked Borrows), which invalidates the pointer the instance holds (Miri
+/// reported exactly that for `Host { sink, c }`).
+pub(super) struct SinkPtr(*mut Sink);
+
+impl SinkPtr {
+    pub(super) fn new() -> Self {
+        Self(Box::into_raw(Box::new(Mutex::new(Vec::new()))))
+    }
+}
+
+impl std::ops::Deref for SinkPtr {
+    type Target = Sink;
+    fn deref(&self) -> &Sink {
+        // SAFETY: from Box::into_raw in `new`, freed only in `drop`.
+        unsafe { &*self.0 }
+    }
+}
+
+impl Drop for SinkPtr {
+    fn drop(&mut self) {
+        // SAFETY: from Box::into_raw in `new`, dropped once.
+        drop(unsafe { Box::from_raw(self.0) });
+    }
+}
+
 // Non-variadic definition of the variadic logger type: see import.rs `collect_log` for why this
 // is sound on linux x86_64/aarch64 when no variadic arguments are passed (ours never are).
 unsafe extern "C" fn raw_logger(
@@ -80,13 +107,14 @@ pub(super) fn callbacks(sink: &Sink) -> fmi2CallbackFunctions {
 }
 
 struct Host {
-    sink: Box<Sink>,
+    // Host::drop frees the instance before its fields (the sink) are dropped.
+    sink: SinkPtr,
     c: fmi2Component,
 }
 
 impl Host {
     fn new(guid: &str) -> Self {
-        let sink: Box<Sink> = Box::new(Mutex::new(Vec::new()));
+        let sink = SinkPtr::new();
         let cb = callbacks(&sink);
         let name = CString::new("test").unwrap();
         let g = CString::new(guid).unwrap();
@@ -165,7 +193,7 @@ fn wrong_guid_or_fmu_type_returns_null_and_logs() {
     assert_eq!(m[0].0, fmi2Error);
     assert!(m[0].2.contains("GUID"), "{m:?}");
 
-    let sink: Box<Sink> = Box::new(Mutex::new(Vec::new()));
+    let sink = SinkPtr::new();
     let cb = callbacks(&sink);
     let g = CString::new(sd::GUID).unwrap();
     let c = unsafe {
@@ -738,8 +766,24 @@ static FLAKY_VARS: &[VarInfo] = &[
     },
 ];
 
-fn flaky_desc(panic: bool) -> &'static ModelDescriptor {
-    Box::leak(Box::new(ModelDescriptor {
+/// The flaky model's descriptors: statics, not leaked boxes (Miri's leak check).
+static FLAKY_DISCARD: ModelDescriptor = flaky_descriptor(|| {
+    Box::new(Flaky {
+        x: 0.0,
+        fail_at_or_above: 1.0,
+        panic: false,
+    })
+});
+static FLAKY_PANIC: ModelDescriptor = flaky_descriptor(|| {
+    Box::new(Flaky {
+        x: 0.0,
+        fail_at_or_above: 1.0,
+        panic: true,
+    })
+});
+
+const fn flaky_descriptor(create: fn() -> Box<dyn Model>) -> ModelDescriptor {
+    ModelDescriptor {
         guid: "flaky",
         model_identifier: "Flaky",
         description: "",
@@ -747,28 +791,16 @@ fn flaky_desc(panic: bool) -> &'static ModelDescriptor {
         variables: FLAKY_VARS,
         log_categories: &[],
         documentation_html: "",
-        create: if panic {
-            || {
-                Box::new(Flaky {
-                    x: 0.0,
-                    fail_at_or_above: 1.0,
-                    panic: true,
-                })
-            }
-        } else {
-            || {
-                Box::new(Flaky {
-                    x: 0.0,
-                    fail_at_or_above: 1.0,
-                    panic: false,
-                })
-            }
-        },
-    }))
+        create,
+    }
+}
+
+fn flaky_desc(panic: bool) -> &'static ModelDescriptor {
+    if panic { &FLAKY_PANIC } else { &FLAKY_DISCARD }
 }
 
 fn flaky_host(panic: bool) -> Host {
-    let sink: Box<Sink> = Box::new(Mutex::new(Vec::new()));
+    let sink = SinkPtr::new();
     let inst = Instance::new(
         CString::new("f").unwrap(),
         callbacks(&sink),
