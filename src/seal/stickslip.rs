@@ -74,9 +74,11 @@ struct KineticCache {
     /// Largest per-cell wear grown since the solve [m].
     wear_drift_m: f64,
     /// Friction of that solve [N] and the measured |dF/dp| between it and the sliding solve
-    /// before it at the same velocity [N/Pa] (NaN: none yet, no skipping).
+    /// before it at the same velocity [N/Pa] (None: none yet, no skipping). An Option, not a
+    /// NaN sentinel: the FMU state is JSON, where a NaN is written as null and does not
+    /// load back as an f64.
     friction_n: f64,
-    slope_n_per_pa: f64,
+    slope_n_per_pa: Option<f64>,
 }
 
 /// Default of [`SealDrag::skip_tolerance_n`] [N] (as the breakaway reuse).
@@ -380,11 +382,14 @@ impl SealDrag {
         let sigma = self.params.composite_roughness_m();
         if self.skip_tolerance_n > 0.0
             && let Some(c) = self.kinetic_cache
-            && c.slope_n_per_pa.is_finite()
+            && let Some(slope) = c.slope_n_per_pa.filter(|s| s.is_finite())
             && c.velocity_mps.signum() == v.signum()
             && (c.velocity_mps - v).abs() <= SKIP_VELOCITY_REL * c.velocity_mps.abs()
             && c.wear_drift_m <= SKIP_WEAR_SIGMA * sigma
+            // The wear update of a skipped step reads these per cell (a restored state is
+            // host input: never index past them).
             && self.kinetic.film_m.len() == self.wear_m.len()
+            && self.kinetic.asperity_pressure_pa.len() == self.wear_m.len()
         {
             // The temperature part of the breakaway bound, plus the pressure part with the
             // larger of f_c·A and the measured slope.
@@ -399,8 +404,7 @@ impl SealDrag {
                 * p.piston_diameter_m
                 * p.seal_width_m;
             let estimate = self.breakaway_change_bound_n(&t_only, input)
-                + fa.max(SKIP_SLOPE_FACTOR * c.slope_n_per_pa)
-                    * (input.pressure_pa - c.pressure_pa).abs();
+                + fa.max(SKIP_SLOPE_FACTOR * slope) * (input.pressure_pa - c.pressure_pa).abs();
             if estimate <= self.skip_tolerance_n {
                 *sliding = Some(false);
                 let k = &self.kinetic;
@@ -602,9 +606,9 @@ impl SealDrag {
                         && c.temperature_c == input.temperature_c
                         && c.pressure_pa != input.pressure_pa =>
                 {
-                    (f - c.friction_n).abs() / (input.pressure_pa - c.pressure_pa).abs()
+                    Some((f - c.friction_n).abs() / (input.pressure_pa - c.pressure_pa).abs())
                 }
-                _ => f64::NAN,
+                _ => None,
             };
             self.kinetic_cache = Some(KineticCache {
                 pressure_pa: input.pressure_pa,

@@ -1,0 +1,114 @@
+//! The seal's state survives the FMU state paths: `Clone`/`clone_from` (fmi2Get/SetFMUstate
+//! and the per-step backup) and the JSON of fmi2SerializeFMUstate. A restored copy continues
+//! bit-for-bit like the original (the module doc of `seal::stickslip`: "a restored copy
+//! continues bit-for-bit"); these are identities, no physics numbers.
+
+use sealdrag::seal::{SealDrag, SealInput, SealParams, StepOutput};
+
+fn input(v: f64, p: f64) -> SealInput {
+    SealInput {
+        velocity_mps: v,
+        pressure_pa: p,
+        temperature_c: 60.0,
+    }
+}
+
+/// Extension at 10 mm/s under a pressure ramp (stuck, then sliding), 0.1 ms steps, as
+/// tests/numerics_step.rs `stroke`, but with the velocity changing slightly every step (as
+/// in a closed loop), so no friction–pressure slope is measured (a NaN in the state).
+fn history(k: usize) -> SealInput {
+    input(1e-2 * (1.0 + 1e-6 * k as f64), 0.5e6 + 1.5e3 * k as f64)
+}
+
+fn assert_same(a: &StepOutput, b: &StepOutput, what: &str) {
+    // Bitwise (NaN-free outputs): `==` on every field.
+    assert_eq!(a, b, "{what}");
+}
+
+/// Slide, then take the state (clone, clone_from into a used instance, JSON); every copy
+/// then steps exactly like the original.
+#[test]
+fn sliding_state_round_trips_through_clone_and_json() {
+    let mut seal = SealDrag::new(SealParams::default()).unwrap();
+    let mut k = 0;
+    // Until it has slid for a few steps.
+    let mut slid = 0;
+    while slid < 3 {
+        let o = seal.step(&history(k), 1e-4).unwrap();
+        if !o.stuck {
+            slid += 1;
+        }
+        k += 1;
+        assert!(k < 2000, "the seal never slides");
+    }
+    // A used instance (other state, warm buffers) overwritten with clone_from.
+    let mut reused = SealDrag::new(SealParams::default()).unwrap();
+    reused.step(&input(-1e-3, 3e6), 1e-3).unwrap();
+    reused.clone_from(&seal);
+    let mut cloned = seal.clone();
+    let json = serde_json::to_vec(&seal).unwrap();
+    let mut restored: SealDrag = serde_json::from_slice(&json)
+        .unwrap_or_else(|e| panic!("the JSON state does not load back: {e}"));
+    assert_eq!(restored.output(), seal.output());
+    for s in k..k + 20 {
+        let o = seal.step(&history(s), 1e-4).unwrap();
+        assert_same(&cloned.step(&history(s), 1e-4).unwrap(), &o, "clone");
+        assert_same(&reused.step(&history(s), 1e-4).unwrap(), &o, "clone_from");
+        assert_same(&restored.step(&history(s), 1e-4).unwrap(), &o, "json");
+        assert_eq!(restored.wear_depth_m(), seal.wear_depth_m());
+    }
+}
+
+/// tests/numerics_step.rs `stroke`'s extension: 10 mm/s (constant, so the friction–pressure
+/// slope of the skip test gets measured) under a pressure ramp 0.5→2 MPa in 0.1 s.
+fn ramp(k: usize) -> SealInput {
+    input(1e-2, 0.5e6 + 1.5e3 * k as f64)
+}
+
+/// Slide at constant speed until a sliding step is skipped: the seal just before that step
+/// (the skip state is live) and the step's index.
+fn skipping_seal() -> (SealDrag, usize) {
+    let mut seal = SealDrag::new(SealParams::default()).unwrap();
+    for k in 0..1000 {
+        let before = seal.clone();
+        let o = seal.step(&ramp(k), 1e-4).unwrap();
+        if !o.stuck && o.solver_iterations == 0 {
+            return (before, k);
+        }
+    }
+    panic!("no sliding step was skipped");
+}
+
+/// A state with a measured slope (the skip is live) round-trips through JSON too.
+#[test]
+fn skipping_state_round_trips_through_json() {
+    let (mut seal, k) = skipping_seal();
+    let json = serde_json::to_vec(&seal).unwrap();
+    let mut restored: SealDrag = serde_json::from_slice(&json).unwrap();
+    for s in k..k + 20 {
+        let o = seal.step(&ramp(s), 1e-4).unwrap();
+        assert_same(&restored.step(&ramp(s), 1e-4).unwrap(), &o, "json");
+    }
+}
+
+/// fmi2DeSerializeFMUstate takes bytes from the host: a state whose last sliding solution has
+/// fields of the wrong length must give an error or a solve, never a panic (an index out of
+/// bounds in the wear update of a skipped step).
+#[test]
+fn inconsistent_sliding_solution_in_a_state_does_not_panic() {
+    let (seal, k) = skipping_seal();
+    for field in ["asperity_pressure_pa", "film_m"] {
+        let mut v = serde_json::to_value(&seal).unwrap();
+        v["kinetic"][field] = serde_json::json!([]);
+        let Ok(mut bad) = serde_json::from_value::<SealDrag>(v) else {
+            continue; // refused at load: fine
+        };
+        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            bad.step(&ramp(k), 1e-4).map(|_| ())
+        }));
+        assert!(
+            r.is_ok(),
+            "a step on a state with an empty kinetic.{field} panics"
+        );
+    }
+}
