@@ -50,7 +50,8 @@ fn solve_json_has_the_issue_keys() {
             v[k]
         );
     }
-    // At V = 0 the solver never continues in velocity (continuation starts from V = 0).
+    // At V = 0 and p = 0 neither continuation applies (the velocity continuation starts from
+    // V = 0, the pressure continuation from 0 Pa): the direct solve is the answer.
     assert_eq!(v["continuation_steps"].as_u64(), Some(0));
     // V = 0, p = 0: friction = f_c × static contact force (analytical limit)
     let f = v["friction_n"].as_f64().unwrap();
@@ -94,4 +95,39 @@ fn bad_set_names_parameter_and_range() {
         .unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("no_such_thing"));
+}
+
+/// `continuation_steps` is the solver's count, not a constant: at the fold point of
+/// tests/seal_history.rs (step 96 of the python FMU table, −0.9 mm/s, 2.664 MPa, 40 °C) the
+/// direct solve cannot converge (the branch from rest folds, docs/physics.md "Convergence"),
+/// so the JSON must report a continuation (> 0), and `iterations` includes its solves.
+#[test]
+fn solve_json_reports_the_continuation_at_the_fold_point() {
+    let out = sealdrag()
+        .args([
+            "solve",
+            "--velocity",
+            "-0.0009",
+            "--pressure",
+            "2664000",
+            "--temperature",
+            "40",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let steps = v["continuation_steps"].as_u64().unwrap_or(0);
+    assert!(
+        steps > 0,
+        "continuation_steps = {}",
+        v["continuation_steps"]
+    );
+    let it = v["iterations"].as_u64().unwrap_or(0);
+    assert!(it > steps, "iterations {it} vs continuation steps {steps}");
 }

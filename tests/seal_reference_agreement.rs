@@ -5,8 +5,9 @@
 //!
 //! Coarse on purpose, to stay under a minute in release: the reference re-solves the Reynolds
 //! equation by point SOR at every evaluated film, 2–50 s per point on the default 40 × 20
-//! grid, so both solvers run here on 4 × 20 (the main command's grid, README: the seal is
-//! axisymmetric up to the roughness realisation; the agreement is a property of the two
+//! grid, so both solvers run here on 4 × 20 (the seal is axisymmetric up to the roughness
+//! realisation, README; the Fast solver takes its one-column solve here, the reference the
+//! 4-column 2-D one; the agreement is a property of the two
 //! solvers on one discretisation, not of the grid). All 105 points of the grid are kept
 //! (~25–50 s in release on the shared 2-core machine). Both solvers run the same continuation
 //! when the direct solve fails, so both must converge wherever the default does.
