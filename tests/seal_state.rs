@@ -112,3 +112,41 @@ fn inconsistent_sliding_solution_in_a_state_does_not_panic() {
         );
     }
 }
+
+/// The FMU binding's state (what fmi2SerializeFMUstate writes: `Model::save_state`, as JSON
+/// bytes) of a sliding seal loads into a fresh instance (`Model::load_state`, what
+/// fmi2DeSerializeFMUstate does) and both then step alike.
+#[test]
+fn fmu_model_state_of_a_sliding_seal_deserializes() {
+    use sealdrag::fmi2::{Diagnostics, Model};
+    use sealdrag::models::seal_drag::{SealDragModel, vars};
+    let mut diag = Diagnostics::new(false);
+    let mut m = SealDragModel::new();
+    m.set_real(vars::VR_SEAL_TEMPERATURE, 333.15, &mut diag)
+        .unwrap();
+    m.exit_initialization(&mut diag).unwrap();
+    let step = |m: &mut SealDragModel, k: usize, diag: &mut Diagnostics| {
+        let i = history(k);
+        m.set_real(vars::VR_PISTON_VELOCITY, i.velocity_mps, diag)
+            .unwrap();
+        m.set_real(vars::VR_SEAL_PRESSURE, i.pressure_pa, diag)
+            .unwrap();
+        m.do_step(k as f64 * 1e-4, 1e-4, diag).unwrap();
+        m.output()
+    };
+    let mut k = 0;
+    while step(&mut m, k, &mut diag).stuck {
+        k += 1;
+        assert!(k < 2000, "the seal never slides");
+    }
+    k += 1;
+    let bytes = serde_json::to_vec(&m.save_state().unwrap()).unwrap();
+    let mut restored = SealDragModel::new();
+    restored
+        .load_state(serde_json::from_slice(&bytes).unwrap())
+        .unwrap_or_else(|e| panic!("the FMU state of a sliding seal does not load: {e}"));
+    for s in k..k + 10 {
+        let o = step(&mut m, s, &mut diag);
+        assert_same(&step(&mut restored, s, &mut diag), &o, "FMU state");
+    }
+}
