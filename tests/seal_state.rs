@@ -150,3 +150,32 @@ fn fmu_model_state_of_a_sliding_seal_deserializes() {
         assert_same(&step(&mut restored, s, &mut diag), &o, "FMU state");
     }
 }
+
+/// `Model::load_state` must reject an inconsistent state without changing the instance
+/// (src/fmi2/model.rs): a wear field that does not fit the grid, or seal parameters that
+/// differ from the FMU's (fixed after initialisation), are refused at load, not left to make
+/// every later step fail.
+#[test]
+fn fmu_model_refuses_an_inconsistent_seal_state() {
+    use sealdrag::fmi2::{Diagnostics, Model};
+    use sealdrag::models::seal_drag::SealDragModel;
+    let mut diag = Diagnostics::new(false);
+    let mut m = SealDragModel::new();
+    m.exit_initialization(&mut diag).unwrap();
+    let good = m.save_state().unwrap();
+    assert!(SealDragModel::new().load_state(good.clone()).is_ok());
+    let mut short_wear = good.clone();
+    short_wear["seal"]["wear_m"] = serde_json::json!([0.0]);
+    let mut neg_wear = good.clone();
+    neg_wear["seal"]["wear_m"][0] = serde_json::json!(-1.0);
+    let mut other_params = good.clone();
+    other_params["seal"]["params"]["dry_friction_coefficient"] = serde_json::json!(0.5);
+    for (what, v) in [
+        ("short wear", short_wear),
+        ("negative wear", neg_wear),
+        ("other params", other_params),
+    ] {
+        let mut fresh = SealDragModel::new();
+        assert!(fresh.load_state(v).is_err(), "{what} accepted");
+    }
+}

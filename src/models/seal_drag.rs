@@ -298,6 +298,22 @@ impl Model for SealDragModel {
         {
             return Err("state has non-finite inputs".into());
         }
+        // The physics' own copy: the parameters are fixed after initialisation, so they must be
+        // the binding's (else get_real reports values the physics does not use), and the wear
+        // field must fit their grid (else every later step is refused).
+        if let Some(seal) = &m.seal {
+            if seal.params() != &m.params {
+                return Err("state's seal parameters differ from the FMU's parameters".into());
+            }
+            let n = m.params.nx() * m.params.ny();
+            let w = seal.wear_depth_m();
+            if w.len() != n || !w.iter().all(|x| x.is_finite() && *x >= 0.0) {
+                return Err(format!(
+                    "state's wear field has {} cells (finite, >= 0 required), the grid {n}",
+                    w.len()
+                ));
+            }
+        }
         *self = m;
         Ok(())
     }
