@@ -160,3 +160,24 @@ fn retraction_ramps_at_23_and_80_degc_never_fail_a_step() {
         }
     }
 }
+
+/// Found in review (2026-12-13): extension at 10 mm/s under a 5 MPa/s pressure ramp at 60 °C
+/// (0.1 ms steps of 500 Pa from 0.5 MPa) folds the sliding branch near 0.5915 MPa (friction
+/// −17.55, −17.60, −17.67 N over the last three steps) and no route converges there: the
+/// cold solve fails too for 0.592–0.594 MPa (`sealdrag solve --velocity 0.01 --pressure
+/// 593000 --temperature 60`), while 0.591 MPa (−17.67 N) and 0.595 MPa (−21.07 N, another
+/// branch) converge. The FMU returns fmi2Discard at step 183, with or without skipping.
+#[test]
+#[ignore = "known failure: the 10 mm/s, 0.592-0.594 MPa, 60 degC hole of the solver (review2 report)"]
+fn extension_ramp_at_10_mm_s_and_60_degc_never_fails_a_step() {
+    let mut s = SealDrag::new(SealParams::default()).unwrap();
+    for k in 0..400usize {
+        let inp = SealInput {
+            velocity_mps: 1e-2,
+            pressure_pa: 0.5e6 + 500.0 * k as f64,
+            temperature_c: 60.0,
+        };
+        s.step(&inp, 1e-4)
+            .unwrap_or_else(|e| panic!("step {k} at {inp:?}: {e}"));
+    }
+}
