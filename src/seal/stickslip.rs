@@ -186,18 +186,41 @@ impl Clone for SealDrag {
     /// Copy the state into this instance's buffers (no allocation once they are large
     /// enough: the FMU's per-step backup).
     fn clone_from(&mut self, src: &Self) {
-        self.params.clone_from(&src.params);
-        self.last = src.last;
-        self.state = src.state;
-        self.wear_m.clone_from(&src.wear_m);
-        self.warm_static.clone_from(&src.warm_static);
-        self.warm_kinetic.clone_from(&src.warm_kinetic);
-        self.breakaway_cache = src.breakaway_cache;
-        self.breakaway_reuse_tolerance_n = src.breakaway_reuse_tolerance_n;
-        self.skip_tolerance_n = src.skip_tolerance_n;
-        self.kinetic_cache = src.kinetic_cache;
-        self.wear_max_m = src.wear_max_m;
-        clone_solution_into(&mut self.kinetic, &src.kinetic);
+        // Every field is named (no `..`), so a field added to SealDrag fails to compile here
+        // until it is either copied or listed as scratch.
+        let Self {
+            params,
+            last,
+            state,
+            wear_m,
+            warm_static,
+            warm_kinetic,
+            breakaway_cache,
+            breakaway_reuse_tolerance_n,
+            skip_tolerance_n,
+            kinetic_cache,
+            kinetic,
+            wear_max_m,
+            // Caches keyed by what they were built for, scratch and diagnostics.
+            ws: _,
+            sol_static: _,
+            sol_kinetic: _,
+            continued: _,
+            scratch_static: _,
+            scratch_kinetic: _,
+        } = src;
+        self.params.clone_from(params);
+        self.last = *last;
+        self.state = *state;
+        self.wear_m.clone_from(wear_m);
+        self.warm_static.clone_from(warm_static);
+        self.warm_kinetic.clone_from(warm_kinetic);
+        self.breakaway_cache = *breakaway_cache;
+        self.breakaway_reuse_tolerance_n = *breakaway_reuse_tolerance_n;
+        self.skip_tolerance_n = *skip_tolerance_n;
+        self.kinetic_cache = *kinetic_cache;
+        self.wear_max_m = *wear_max_m;
+        clone_solution_into(&mut self.kinetic, kinetic);
     }
 }
 
