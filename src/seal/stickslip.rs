@@ -74,9 +74,11 @@ struct KineticCache {
     /// Largest per-cell wear grown since the solve [m].
     wear_drift_m: f64,
     /// Friction of that solve [N] and the measured |dF/dp| between it and the sliding solve
-    /// before it at the same velocity [N/Pa] (NaN: none yet, no skipping).
+    /// before it at the same velocity [N/Pa] (None: none yet, no skipping). An Option, not a
+    /// NaN sentinel: the FMU state is JSON, where a NaN is written as null and does not
+    /// load back as an f64.
     friction_n: f64,
-    slope_n_per_pa: f64,
+    slope_n_per_pa: Option<f64>,
 }
 
 /// Default of [`SealDrag::skip_tolerance_n`] [N] (as the breakaway reuse).
@@ -184,18 +186,41 @@ impl Clone for SealDrag {
     /// Copy the state into this instance's buffers (no allocation once they are large
     /// enough: the FMU's per-step backup).
     fn clone_from(&mut self, src: &Self) {
-        self.params.clone_from(&src.params);
-        self.last = src.last;
-        self.state = src.state;
-        self.wear_m.clone_from(&src.wear_m);
-        self.warm_static.clone_from(&src.warm_static);
-        self.warm_kinetic.clone_from(&src.warm_kinetic);
-        self.breakaway_cache = src.breakaway_cache;
-        self.breakaway_reuse_tolerance_n = src.breakaway_reuse_tolerance_n;
-        self.skip_tolerance_n = src.skip_tolerance_n;
-        self.kinetic_cache = src.kinetic_cache;
-        self.wear_max_m = src.wear_max_m;
-        clone_solution_into(&mut self.kinetic, &src.kinetic);
+        // Every field is named (no `..`), so a field added to SealDrag fails to compile here
+        // until it is either copied or listed as scratch.
+        let Self {
+            params,
+            last,
+            state,
+            wear_m,
+            warm_static,
+            warm_kinetic,
+            breakaway_cache,
+            breakaway_reuse_tolerance_n,
+            skip_tolerance_n,
+            kinetic_cache,
+            kinetic,
+            wear_max_m,
+            // Caches keyed by what they were built for, scratch and diagnostics.
+            ws: _,
+            sol_static: _,
+            sol_kinetic: _,
+            continued: _,
+            scratch_static: _,
+            scratch_kinetic: _,
+        } = src;
+        self.params.clone_from(params);
+        self.last = *last;
+        self.state = *state;
+        self.wear_m.clone_from(wear_m);
+        self.warm_static.clone_from(warm_static);
+        self.warm_kinetic.clone_from(warm_kinetic);
+        self.breakaway_cache = *breakaway_cache;
+        self.breakaway_reuse_tolerance_n = *breakaway_reuse_tolerance_n;
+        self.skip_tolerance_n = *skip_tolerance_n;
+        self.kinetic_cache = *kinetic_cache;
+        self.wear_max_m = *wear_max_m;
+        clone_solution_into(&mut self.kinetic, kinetic);
     }
 }
 
@@ -380,11 +405,14 @@ impl SealDrag {
         let sigma = self.params.composite_roughness_m();
         if self.skip_tolerance_n > 0.0
             && let Some(c) = self.kinetic_cache
-            && c.slope_n_per_pa.is_finite()
+            && let Some(slope) = c.slope_n_per_pa.filter(|s| s.is_finite())
             && c.velocity_mps.signum() == v.signum()
             && (c.velocity_mps - v).abs() <= SKIP_VELOCITY_REL * c.velocity_mps.abs()
             && c.wear_drift_m <= SKIP_WEAR_SIGMA * sigma
+            // The wear update of a skipped step reads these per cell (a restored state is
+            // host input: never index past them).
             && self.kinetic.film_m.len() == self.wear_m.len()
+            && self.kinetic.asperity_pressure_pa.len() == self.wear_m.len()
         {
             // The temperature part of the breakaway bound, plus the pressure part with the
             // larger of f_c·A and the measured slope.
@@ -399,8 +427,7 @@ impl SealDrag {
                 * p.piston_diameter_m
                 * p.seal_width_m;
             let estimate = self.breakaway_change_bound_n(&t_only, input)
-                + fa.max(SKIP_SLOPE_FACTOR * c.slope_n_per_pa)
-                    * (input.pressure_pa - c.pressure_pa).abs();
+                + fa.max(SKIP_SLOPE_FACTOR * slope) * (input.pressure_pa - c.pressure_pa).abs();
             if estimate <= self.skip_tolerance_n {
                 *sliding = Some(false);
                 let k = &self.kinetic;
@@ -602,9 +629,9 @@ impl SealDrag {
                         && c.temperature_c == input.temperature_c
                         && c.pressure_pa != input.pressure_pa =>
                 {
-                    (f - c.friction_n).abs() / (input.pressure_pa - c.pressure_pa).abs()
+                    Some((f - c.friction_n).abs() / (input.pressure_pa - c.pressure_pa).abs())
                 }
-                _ => f64::NAN,
+                _ => None,
             };
             self.kinetic_cache = Some(KineticCache {
                 pressure_pa: input.pressure_pa,

@@ -1,0 +1,181 @@
+//! The seal's state survives the FMU state paths: `Clone`/`clone_from` (fmi2Get/SetFMUstate
+//! and the per-step backup) and the JSON of fmi2SerializeFMUstate. A restored copy continues
+//! bit-for-bit like the original (the module doc of `seal::stickslip`: "a restored copy
+//! continues bit-for-bit"); these are identities, no physics numbers.
+
+use sealdrag::seal::{SealDrag, SealInput, SealParams, StepOutput};
+
+fn input(v: f64, p: f64) -> SealInput {
+    SealInput {
+        velocity_mps: v,
+        pressure_pa: p,
+        temperature_c: 60.0,
+    }
+}
+
+/// Extension at 10 mm/s under a pressure ramp (stuck, then sliding), 0.1 ms steps, as
+/// tests/numerics_step.rs `stroke`, but with the velocity changing slightly every step (as
+/// in a closed loop), so no friction–pressure slope is measured (a NaN in the state).
+fn history(k: usize) -> SealInput {
+    input(1e-2 * (1.0 + 1e-6 * k as f64), 0.5e6 + 1.5e3 * k as f64)
+}
+
+fn assert_same(a: &StepOutput, b: &StepOutput, what: &str) {
+    // Bitwise (NaN-free outputs): `==` on every field.
+    assert_eq!(a, b, "{what}");
+}
+
+/// Slide, then take the state (clone, clone_from into a used instance, JSON); every copy
+/// then steps exactly like the original.
+#[test]
+fn sliding_state_round_trips_through_clone_and_json() {
+    let mut seal = SealDrag::new(SealParams::default()).unwrap();
+    let mut k = 0;
+    // Until it has slid for a few steps.
+    let mut slid = 0;
+    while slid < 3 {
+        let o = seal.step(&history(k), 1e-4).unwrap();
+        if !o.stuck {
+            slid += 1;
+        }
+        k += 1;
+        assert!(k < 2000, "the seal never slides");
+    }
+    // A used instance (other state, warm buffers) overwritten with clone_from.
+    let mut reused = SealDrag::new(SealParams::default()).unwrap();
+    reused.step(&input(-1e-3, 3e6), 1e-3).unwrap();
+    reused.clone_from(&seal);
+    let mut cloned = seal.clone();
+    let json = serde_json::to_vec(&seal).unwrap();
+    let mut restored: SealDrag = serde_json::from_slice(&json)
+        .unwrap_or_else(|e| panic!("the JSON state does not load back: {e}"));
+    assert_eq!(restored.output(), seal.output());
+    for s in k..k + 20 {
+        let o = seal.step(&history(s), 1e-4).unwrap();
+        assert_same(&cloned.step(&history(s), 1e-4).unwrap(), &o, "clone");
+        assert_same(&reused.step(&history(s), 1e-4).unwrap(), &o, "clone_from");
+        assert_same(&restored.step(&history(s), 1e-4).unwrap(), &o, "json");
+        assert_eq!(restored.wear_depth_m(), seal.wear_depth_m());
+    }
+}
+
+/// tests/numerics_step.rs `stroke`'s extension: 10 mm/s (constant, so the friction–pressure
+/// slope of the skip test gets measured) under a pressure ramp 0.5→2 MPa in 0.1 s.
+fn ramp(k: usize) -> SealInput {
+    input(1e-2, 0.5e6 + 1.5e3 * k as f64)
+}
+
+/// Slide at constant speed until a sliding step is skipped: the seal just before that step
+/// (the skip state is live) and the step's index.
+fn skipping_seal() -> (SealDrag, usize) {
+    let mut seal = SealDrag::new(SealParams::default()).unwrap();
+    for k in 0..1000 {
+        let before = seal.clone();
+        let o = seal.step(&ramp(k), 1e-4).unwrap();
+        if !o.stuck && o.solver_iterations == 0 {
+            return (before, k);
+        }
+    }
+    panic!("no sliding step was skipped");
+}
+
+/// A state with a measured slope (the skip is live) round-trips through JSON too.
+#[test]
+fn skipping_state_round_trips_through_json() {
+    let (mut seal, k) = skipping_seal();
+    let json = serde_json::to_vec(&seal).unwrap();
+    let mut restored: SealDrag = serde_json::from_slice(&json).unwrap();
+    for s in k..k + 20 {
+        let o = seal.step(&ramp(s), 1e-4).unwrap();
+        assert_same(&restored.step(&ramp(s), 1e-4).unwrap(), &o, "json");
+    }
+}
+
+/// fmi2DeSerializeFMUstate takes bytes from the host: a state whose last sliding solution has
+/// fields of the wrong length must give an error or a solve, never a panic (an index out of
+/// bounds in the wear update of a skipped step).
+#[test]
+fn inconsistent_sliding_solution_in_a_state_does_not_panic() {
+    let (seal, k) = skipping_seal();
+    for field in ["asperity_pressure_pa", "film_m"] {
+        let mut v = serde_json::to_value(&seal).unwrap();
+        v["kinetic"][field] = serde_json::json!([]);
+        let Ok(mut bad) = serde_json::from_value::<SealDrag>(v) else {
+            continue; // refused at load: fine
+        };
+        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            bad.step(&ramp(k), 1e-4).map(|_| ())
+        }));
+        assert!(
+            r.is_ok(),
+            "a step on a state with an empty kinetic.{field} panics"
+        );
+    }
+}
+
+/// The FMU binding's state (what fmi2SerializeFMUstate writes: `Model::save_state`, as JSON
+/// bytes) of a sliding seal loads into a fresh instance (`Model::load_state`, what
+/// fmi2DeSerializeFMUstate does) and both then step alike.
+#[test]
+fn fmu_model_state_of_a_sliding_seal_deserializes() {
+    use sealdrag::fmi2::{Diagnostics, Model};
+    use sealdrag::models::seal_drag::{SealDragModel, vars};
+    let mut diag = Diagnostics::new(false);
+    let mut m = SealDragModel::new();
+    m.set_real(vars::VR_SEAL_TEMPERATURE, 333.15, &mut diag)
+        .unwrap();
+    m.exit_initialization(&mut diag).unwrap();
+    let step = |m: &mut SealDragModel, k: usize, diag: &mut Diagnostics| {
+        let i = history(k);
+        m.set_real(vars::VR_PISTON_VELOCITY, i.velocity_mps, diag)
+            .unwrap();
+        m.set_real(vars::VR_SEAL_PRESSURE, i.pressure_pa, diag)
+            .unwrap();
+        m.do_step(k as f64 * 1e-4, 1e-4, diag).unwrap();
+        m.output()
+    };
+    let mut k = 0;
+    while step(&mut m, k, &mut diag).stuck {
+        k += 1;
+        assert!(k < 2000, "the seal never slides");
+    }
+    k += 1;
+    let bytes = serde_json::to_vec(&m.save_state().unwrap()).unwrap();
+    let mut restored = SealDragModel::new();
+    restored
+        .load_state(serde_json::from_slice(&bytes).unwrap())
+        .unwrap_or_else(|e| panic!("the FMU state of a sliding seal does not load: {e}"));
+    for s in k..k + 10 {
+        let o = step(&mut m, s, &mut diag);
+        assert_same(&step(&mut restored, s, &mut diag), &o, "FMU state");
+    }
+}
+
+/// `Model::load_state` must reject an inconsistent state without changing the instance
+/// (src/fmi2/model.rs): a wear field that does not fit the grid, or seal parameters that
+/// differ from the FMU's (fixed after initialisation), are refused at load, not left to make
+/// every later step fail.
+#[test]
+fn fmu_model_refuses_an_inconsistent_seal_state() {
+    use sealdrag::fmi2::{Diagnostics, Model};
+    use sealdrag::models::seal_drag::SealDragModel;
+    let mut diag = Diagnostics::new(false);
+    let mut m = SealDragModel::new();
+    m.exit_initialization(&mut diag).unwrap();
+    let good = m.save_state().unwrap();
+    assert!(SealDragModel::new().load_state(good.clone()).is_ok());
+    let mut short_wear = good.clone();
+    short_wear["seal"]["wear_m"] = serde_json::json!([0.0]);
+    let mut neg_wear = good.clone();
+    neg_wear["seal"]["wear_m"][0] = serde_json::json!(-1.0);
+    let mut other_params = good.clone();
+    other_params["seal"]["params"]["dry_friction_coefficient"] = serde_json::json!(0.5);
+    for (what, v) in [
+        ("short wear", short_wear),
+        ("negative wear", neg_wear),
+        ("other params", other_params),
+    ] {
+        let mut fresh = SealDragModel::new();
+        assert!(fresh.load_state(v).is_err(), "{what} accepted");
+    }
+}
