@@ -134,3 +134,82 @@ fn row_equilibration_keeps_the_solution_and_handles_mixed_units() {
     }
     assert!(m.equilibrate_rows(&mut [0.0; 3]).is_err());
 }
+
+/// log10|det| and its sign from the banded factors against nalgebra's dense determinant
+/// (random banded matrices with a weak diagonal, so row interchanges flip the sign), and
+/// the closed form det = n + 1 of the tridiagonal (−1, 2, −1) matrix (a second difference).
+#[test]
+fn log10_det_matches_dense_determinant() {
+    for &(n, kl, ku) in &[(40, 2, 3), (9, 3, 1), (12, 1, 2)] {
+        let mut rng = Rng(n as u64 * 13 + ku as u64);
+        let mut m = BandedLu::new(n, kl, ku);
+        let mut dense = nalgebra::DMatrix::<f64>::zeros(n, n);
+        for r in 0..n {
+            for c in r.saturating_sub(kl)..=(r + ku).min(n - 1) {
+                let mut v = rng.next_f64() - 0.5;
+                if r == c {
+                    v *= 1e-3;
+                }
+                m.add(r, c, v).unwrap();
+                dense[(r, c)] = v;
+            }
+        }
+        assert_eq!(m.log10_det(), None, "before factoring");
+        m.factor().unwrap();
+        let (lg, sign) = m.log10_det().unwrap();
+        let det = dense.determinant();
+        assert_eq!(sign, det.signum(), "n={n}: sign");
+        assert!(
+            (lg - det.abs().log10()).abs() < 1e-9,
+            "n={n}: {lg} vs {det}"
+        );
+    }
+    let n = 30;
+    let mut m = BandedLu::new(n, 1, 1);
+    for r in 0..n {
+        m.add(r, r, 2.0).unwrap();
+        if r + 1 < n {
+            m.add(r, r + 1, -1.0).unwrap();
+            m.add(r + 1, r, -1.0).unwrap();
+        }
+    }
+    m.factor().unwrap();
+    let (lg, sign) = m.log10_det().unwrap();
+    assert_eq!(sign, 1.0);
+    assert!((lg - 31f64.log10()).abs() < 1e-12, "{lg}");
+}
+
+/// Row division by the largest magnitude: each row of the result has largest |entry| 1 and
+/// the solution of the scaled system is that of the original (scaling rows of A and b alike).
+#[test]
+fn divide_rows_by_max_keeps_the_solution() {
+    let n = 10;
+    let mut rng = Rng(99);
+    let mut a = BandedLu::new(n, 2, 3);
+    let mut plain = BandedLu::new(n, 2, 3);
+    let mut b = vec![0.0; n];
+    for (r, br) in b.iter_mut().enumerate() {
+        // Rows in wildly different units, as the Reynolds and balance rows are.
+        let unit = if r % 2 == 0 { 1e12 } else { 1e-3 };
+        for c in r.saturating_sub(2)..=(r + 3).min(n - 1) {
+            let v = unit * (rng.next_f64() - 0.5 + if r == c { 3.0 } else { 0.0 });
+            a.add(r, c, v).unwrap();
+            plain.add(r, c, v).unwrap();
+        }
+        *br = unit * (rng.next_f64() - 0.5);
+    }
+    let mut b_plain = b.clone();
+    a.divide_rows_by_max(&mut b).unwrap();
+    for r in 0..n {
+        let mx = (0..n).fold(0.0f64, |m, c| m.max(a.get(r, c).abs()));
+        assert_eq!(mx, 1.0, "row {r}");
+    }
+    assert!(a.divide_rows_by_max(&mut [0.0; 3]).is_err());
+    a.factor().unwrap();
+    a.solve(&mut b).unwrap();
+    plain.factor().unwrap();
+    plain.solve(&mut b_plain).unwrap();
+    for (x, y) in b.iter().zip(&b_plain) {
+        assert!((x - y).abs() < 1e-10 * (1.0 + y.abs()), "{x} vs {y}");
+    }
+}

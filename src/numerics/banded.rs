@@ -130,6 +130,47 @@ impl BandedLu {
         Ok(())
     }
 
+    /// Divide each row of the (unfactored) matrix and the matching entry of `b` by the row's
+    /// largest magnitude, by division (as a dense row scaling `a[r][c] / d` does, so a band
+    /// assembled directly gives the bits of the dense path). Rows of zeros are left alone.
+    pub fn divide_rows_by_max(&mut self, b: &mut [f64]) -> Result<(), BandedError> {
+        if b.len() != self.n {
+            return Err(BandedError::Shape(format!(
+                "right-hand side has length {}, matrix is {}×{}",
+                b.len(),
+                self.n,
+                self.n
+            )));
+        }
+        for (row, br) in self.ab.chunks_exact_mut(self.w).zip(b.iter_mut()) {
+            let d = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if d > 0.0 {
+                row.iter_mut().for_each(|v| *v /= d);
+                *br /= d;
+            }
+        }
+        self.factored = false;
+        Ok(())
+    }
+
+    /// (log10|det A|, sign of det A) from the factors of [`factor`](Self::factor): the
+    /// product of U's diagonal and one sign flip per row interchange. None before factoring.
+    pub fn log10_det(&self) -> Option<(f64, f64)> {
+        if !self.factored {
+            return None;
+        }
+        let (mut lg, mut sign) = (0.0f64, 1.0f64);
+        for k in 0..self.n {
+            let d = self.ab[self.pos(k, k)];
+            lg += d.abs().log10();
+            sign *= d.signum();
+            if self.piv[k] != k {
+                sign = -sign;
+            }
+        }
+        Some((lg, sign))
+    }
+
     /// LU-factor in place with partial pivoting. After an error the matrix must be re-assembled.
     pub fn factor(&mut self) -> Result<(), BandedError> {
         let (n, kl, ku) = (self.n, self.kl, self.ku);

@@ -41,56 +41,9 @@ pub struct LineNewton<'a> {
     pub p_cav: f64,
 }
 
-/// Dense Gaussian elimination with partial pivoting, in place (a: m×m row-major, b: m).
-/// Returns false for a singular or non-finite system.
-fn dense_solve(a: &mut [f64], b: &mut [f64], m: usize) -> bool {
-    for col in 0..m {
-        let mut piv = col;
-        let mut best = a[col * m + col].abs();
-        for r in col + 1..m {
-            let v = a[r * m + col].abs();
-            if v > best {
-                best = v;
-                piv = r;
-            }
-        }
-        if best.is_nan() || best == 0.0 {
-            return false;
-        }
-        if piv != col {
-            for c in 0..m {
-                a.swap(col * m + c, piv * m + c);
-            }
-            b.swap(col, piv);
-        }
-        let d = a[col * m + col];
-        for r in col + 1..m {
-            let f = a[r * m + col] / d;
-            if f != 0.0 {
-                for c in col..m {
-                    a[r * m + c] -= f * a[col * m + c];
-                }
-                b[r] -= f * b[col];
-            }
-        }
-    }
-    for r in (0..m).rev() {
-        let mut s = b[r];
-        for c in r + 1..m {
-            s -= a[r * m + c] * b[c];
-        }
-        b[r] = s / a[r * m + r];
-        if !b[r].is_finite() {
-            return false;
-        }
-    }
-    true
-}
-
 /// Buffers of the column systems.
 #[derive(Debug, Clone, Default)]
 pub struct LineBuffers {
-    a: Vec<f64>,
     b: Vec<f64>,
     /// Diagnostics (docs/physics.md, convergence): when set, [`newton_step`] also estimates
     /// the smallest singular value of every row-scaled column Jacobian (costly; tracing only).
@@ -99,47 +52,18 @@ pub struct LineBuffers {
     /// ∂B/∂u (< 0) is scaled by 1 + ρ, i.e. the seal layer relaxes as ζ·u̇ = B with the
     /// Reynolds equation a constraint, pseudo-time step Δτ = ζ/(ρ·|∂B/∂u|).
     pub regularisation: f64,
-    diag_a: Vec<f64>,
-    /// The column matrix as a band (kl = 2, ku = 3 in the interleaved (p_j, u_j) order).
+    /// The column matrix as a band (kl = 2, ku = 3 in the interleaved (p_j, u_j) order),
+    /// assembled directly: no dense m×m matrix is formed.
     band: Option<BandedLu>,
 }
 
-/// Band widths of a column system: row 2j (Reynolds) couples to 2j−2 … 2j+3, row 2j+1
-/// (balance) to 2j−1 … 2j+3.
+/// Band widths of a column system, by construction of [`newton_step`]: row 2j (Reynolds)
+/// couples only to the unknowns of cells j−1, j, j+1, i.e. columns 2j−2 … 2j+3 (offsets
+/// −2 … +3), row 2j+1 (balance) to 2j−1 … 2j+3 (−1 … +2); the x neighbours are lagged
+/// (right-hand side). So every entry is inside the band and no dense fallback is needed; an
+/// entry outside would be a bug and makes the step fail (None) instead of being dropped.
 const KL: usize = 2;
 const KU: usize = 3;
-
-/// Solve the (row-scaled) dense column system `a x = b` in place by banded LU with partial
-/// pivoting (LAPACK dgbtf2/dgbtrs, `numerics::banded`): O(m) instead of the O(m²) of the
-/// dense elimination. The dense matrix is checked to be zero outside the band; if it is
-/// not, the dense elimination is used. Returns false for a singular or non-finite system.
-fn column_solve(a: &mut [f64], b: &mut [f64], m: usize, band: &mut Option<BandedLu>) -> bool {
-    let outside = (0..m).any(|r| {
-        let row = &a[r * m..r * m + m];
-        let lo = r.saturating_sub(KL);
-        let hi = (r + KU + 1).min(m);
-        row[..lo].iter().chain(&row[hi..]).any(|&v| v != 0.0)
-    });
-    if outside {
-        return dense_solve(a, b, m);
-    }
-    if band.as_ref().is_none_or(|lu| lu.n() != m) {
-        *band = Some(BandedLu::new(m, KL, KU));
-    }
-    let Some(lu) = band.as_mut() else {
-        return false;
-    };
-    lu.clear();
-    for r in 0..m {
-        for c in r.saturating_sub(KL)..(r + KU + 1).min(m) {
-            let v = a[r * m + c];
-            if v != 0.0 && lu.add(r, c, v).is_err() {
-                return false;
-            }
-        }
-    }
-    lu.factor().is_ok() && lu.solve(b).is_ok() && b.iter().all(|v| v.is_finite())
-}
 
 /// Residual norms of the iterate at which a Newton step was computed.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -153,43 +77,9 @@ pub struct Residuals {
     /// residual F_k scaled to pressure by its diagonal d_k, B_k the balance residual (eq. 20).
     pub merit: f64,
     /// sign · log10|det| of the row-scaled column Jacobian with the smallest |det| (rows
-    /// scaled to unit largest entry), only when [`LineBuffers::diagnose`] is set, else 0.
+    /// scaled to unit largest entry; from the banded LU factors), only when
+    /// [`LineBuffers::diagnose`] is set, else 0.
     pub min_singular: f64,
-}
-
-/// log10|det a| with its sign (LU with partial pivoting of a copy in `work`): along a
-/// solution branch the determinant changes sign at a fold (a simple limit point).
-fn log_det(a: &[f64], m: usize, work: &mut Vec<f64>) -> (f64, f64) {
-    work.clear();
-    work.extend_from_slice(a);
-    let (mut lg, mut sign) = (0.0f64, 1.0f64);
-    for col in 0..m {
-        let mut piv = col;
-        for r in col + 1..m {
-            if work[r * m + col].abs() > work[piv * m + col].abs() {
-                piv = r;
-            }
-        }
-        let d = work[piv * m + col];
-        if d == 0.0 || !d.is_finite() {
-            return (f64::NEG_INFINITY, 0.0);
-        }
-        if piv != col {
-            for c in 0..m {
-                work.swap(col * m + c, piv * m + c);
-            }
-            sign = -sign;
-        }
-        sign *= d.signum();
-        lg += d.abs().log10();
-        for r in col + 1..m {
-            let f = work[r * m + col] / d;
-            for c in col..m {
-                work[r * m + c] -= f * work[col * m + c];
-            }
-        }
-    }
-    (lg, sign)
 }
 
 /// Compute the semi-smooth Newton step (δp, δu) for all cells of the complementarity system
@@ -203,8 +93,11 @@ pub fn newton_step(
 ) -> Option<Residuals> {
     let (nx, ny) = (s.nx, s.ny);
     let m = 2 * ny;
-    buf.a.resize(m * m, 0.0);
     buf.b.resize(m, 0.0);
+    if buf.band.as_ref().is_none_or(|lu| lu.n() != m) {
+        buf.band = Some(BandedLu::new(m, KL, KU));
+    }
+    let lu = buf.band.as_mut()?;
     let (idx2, idy2) = (1.0 / (s.dx * s.dx), 1.0 / (s.dy * s.dy));
     let xon = if nx > 1 { 1.0 } else { 0.0 };
     let r = s.reyn;
@@ -215,9 +108,14 @@ pub fn newton_step(
     let mut min_sing = f64::INFINITY;
     let ptc = 1.0 + buf.regularisation.max(0.0);
     for i in 0..nx {
-        buf.a.fill(0.0);
-        let a = &mut buf.a;
+        lu.clear();
         let b = &mut buf.b;
+        // Entry (row, col) of the column Jacobian += v (the band starts from zero).
+        macro_rules! put {
+            ($r:expr, $c:expr, $v:expr) => {
+                lu.add($r, $c, $v).ok()?
+            };
+        }
         let ie = (i + 1) % nx;
         let iw = (i + nx - 1) % nx;
         for j in 0..ny {
@@ -241,18 +139,18 @@ pub fn newton_step(
             if gap_cav < -fs {
                 // Cavitated (active) cell: the min function is p − p_cav.
                 merit += 0.5 * gap_cav * gap_cav;
-                a[rp * m + rp] = 1.0;
+                put!(rp, rp, 1.0);
                 b[rp] = -gap_cav;
             } else {
                 merit += 0.5 * fs * fs;
                 fmax = fmax.max(f.abs());
                 b[rp] = -f;
-                a[rp * m + rp] = -diag;
+                put!(rp, rp, -diag);
                 if !top {
-                    a[rp * m + 2 * (j + 1)] = kn * idy2;
+                    put!(rp, 2 * (j + 1), kn * idy2);
                 }
                 if !bot {
-                    a[rp * m + 2 * (j - 1)] = ks * idy2;
+                    put!(rp, 2 * (j - 1), ks * idy2);
                 }
                 // d/dh_j through the cell's own flow coefficient and the source.
                 let dfj = dflow(k);
@@ -272,22 +170,38 @@ pub fn newton_step(
                 }
                 let src = 0.5 * s.v_paper * drhs_j / s.dy;
                 dj -= src * r.rho[k] * s.dgap[k];
-                a[rp * m + ru] = dj;
+                put!(rp, ru, dj);
                 // ∂/∂p_j through ρ(p), η(p) of the own cell (flow and source).
-                a[rp * m + rp] += dflow_p(k) * flux_own - src * s.drho[k] * s.gap[k];
+                put!(rp, rp, dflow_p(k) * flux_own - src * s.drho[k] * s.gap[k]);
                 if !top {
                     let kk = k + nx;
                     let flux = 0.5 * (s.p[kk] - s.p[k]) * idy2;
                     let srck = 0.5 * s.v_paper * 0.5 / s.dy;
-                    a[rp * m + 2 * (j + 1) + 1] = dflow(kk) * flux - srck * r.rho[kk] * s.dgap[kk];
-                    a[rp * m + 2 * (j + 1)] += dflow_p(kk) * flux - srck * s.drho[kk] * s.gap[kk];
+                    put!(
+                        rp,
+                        2 * (j + 1) + 1,
+                        dflow(kk) * flux - srck * r.rho[kk] * s.dgap[kk]
+                    );
+                    put!(
+                        rp,
+                        2 * (j + 1),
+                        dflow_p(kk) * flux - srck * s.drho[kk] * s.gap[kk]
+                    );
                 }
                 if !bot {
                     let kk = k - nx;
                     let flux = -0.5 * (s.p[k] - s.p[kk]) * idy2;
                     let srck = -0.5 * s.v_paper * 0.5 / s.dy;
-                    a[rp * m + 2 * (j - 1) + 1] = dflow(kk) * flux - srck * r.rho[kk] * s.dgap[kk];
-                    a[rp * m + 2 * (j - 1)] += dflow_p(kk) * flux - srck * s.drho[kk] * s.gap[kk];
+                    put!(
+                        rp,
+                        2 * (j - 1) + 1,
+                        dflow(kk) * flux - srck * r.rho[kk] * s.dgap[kk]
+                    );
+                    put!(
+                        rp,
+                        2 * (j - 1),
+                        dflow_p(kk) * flux - srck * s.drho[kk] * s.gap[kk]
+                    );
                 }
             }
             // ---- balance row (eq. 20): k_l ∇²u − q + p + p_c = 0 ----
@@ -300,36 +214,29 @@ pub fn newton_step(
             bmax = bmax.max(res.abs());
             merit += 0.5 * res * res;
             b[ru] = -res;
-            a[ru * m + ru] = (s.k_layer * (-xon * 2.0 * idx2 - (bn + bs) * idy2) - s.c[k]) * ptc;
-            a[ru * m + rp] = 1.0;
+            put!(
+                ru,
+                ru,
+                (s.k_layer * (-xon * 2.0 * idx2 - (bn + bs) * idy2) - s.c[k]) * ptc
+            );
+            put!(ru, rp, 1.0);
             if !top {
-                a[ru * m + 2 * (j + 1) + 1] = s.k_layer * idy2;
+                put!(ru, 2 * (j + 1) + 1, s.k_layer * idy2);
             }
             if !bot {
-                a[ru * m + 2 * (j - 1) + 1] = s.k_layer * idy2;
+                put!(ru, 2 * (j - 1) + 1, s.k_layer * idy2);
             }
         }
-        // Row scaling: each row by its diagonal magnitude (conditioning of mixed units).
-        for row in 0..m {
-            let d = a[row * m..row * m + m]
-                .iter()
-                .fold(0.0f64, |x, v| x.max(v.abs()));
-            if d > 0.0 {
-                for c in 0..m {
-                    a[row * m + c] /= d;
-                }
-                b[row] /= d;
-            }
-        }
-        if buf.diagnose {
-            let (lg, sg) = log_det(a, m, &mut buf.diag_a);
-            if lg < min_sing.abs() {
-                min_sing = sg * lg;
-            }
-        }
-        let (a, b) = (&mut buf.a, &mut buf.b);
-        if !column_solve(a, b, m, &mut buf.band) {
+        // Row scaling: each row by its largest magnitude (conditioning of mixed units).
+        lu.divide_rows_by_max(b).ok()?;
+        if lu.factor().is_err() || lu.solve(b).is_err() || !b.iter().all(|v| v.is_finite()) {
             return None;
+        }
+        if buf.diagnose
+            && let Some((lg, sg)) = lu.log10_det()
+            && lg < min_sing.abs()
+        {
+            min_sing = sg * lg;
         }
         for j in 0..ny {
             let k = j * nx + i;
