@@ -134,6 +134,7 @@ pub struct Workspace {
     p_save: Vec<f64>,
     du_save: Vec<f64>,
     dp_save: Vec<f64>,
+    w_save: Vec<f64>,
     // continuation: the last converged (u, p_f, w)
     cont: Vec<f64>,
     lines: LineBuffers,
@@ -221,7 +222,9 @@ pub fn flow_gap(sigma: f64, t: f64, floor: f64) -> (f64, f64) {
     }
     let (r, rf) = (g / floor, 1.0);
     let s4 = r.powi(4) + rf;
-    let ge = floor * s4.powf(0.25);
+    // Fourth root as two square roots: correctly rounded each, ~1 ulp from powf(0.25) and
+    // several times cheaper (this runs for every cell at every merit evaluation).
+    let ge = floor * s4.sqrt().sqrt();
     // d ge/dg = (g/ge)³
     let d = (g / ge).powi(3) * contact::open_fraction(t);
     (ge, d)
@@ -653,6 +656,7 @@ fn solve_once_with(
         &mut ws.p_save,
         &mut ws.du_save,
         &mut ws.dp_save,
+        &mut ws.w_save,
     ] {
         resize(v, n);
     }
@@ -868,6 +872,40 @@ fn solve_once_with(
                 let next = (ptc * f).min(PTC_MAX);
                 ws.lines.regularisation = if next < PTC_OFF { 0.0 } else { next };
             } else {
+                // Fast path (default solver only; the reference re-solves the Reynolds
+                // equation inside `evaluate`, so its piston load must follow that): the first trial with the (lagged) piston deformation already
+                // updated from it, so its one evaluation is also the next iterate's Newton
+                // step. Accepted on the same Armijo test (merit at the updated deformation);
+                // otherwise the deformation goes back and the plain line search runs from the
+                // same trial, as without the fast path. (Near a solution the deformation
+                // update is tiny and the full step passes: one evaluation per Newton step
+                // instead of two on a warm start.)
+                if !reference_sor {
+                    for k in 0..n {
+                        ws.u[k] = ws.u_save[k] + s * ws.du_save[k];
+                        ws.pf[k] = (ws.p_save[k] + s * ws.dp_save[k]).max(p_cav);
+                        // p_c at the trial exactly as `evaluate` computes it (the piston load).
+                        let t = (ws.h_ref[k] + ws.u[k] + ws.w[k] + ws.offset[k]) / sigma;
+                        ws.tmp[k] = ws.pf[k] + asp.pressure(t) - ws.q[k];
+                    }
+                    ws.w_save.copy_from_slice(&ws.w);
+                    kernel.apply(&ws.tmp, &mut ws.w);
+                    if let Some(r) = evaluate(ws)
+                        && r.merit <= (1.0 - 1e-4 * s) * res0.merit
+                    {
+                        res0 = r;
+                        def_sweeps += 1;
+                        if tracing {
+                            eprintln!(
+                                "it {it}: step {s:.3e} (fast path) film change {residual:.3e} sigma, dp {:.3e}, merit {:.3e}",
+                                max_dp / pscale,
+                                res0.merit
+                            );
+                        }
+                        continue;
+                    }
+                    ws.w.copy_from_slice(&ws.w_save);
+                }
                 let mut accepted = false;
                 for _ in 0..30 {
                     for k in 0..n {
