@@ -102,9 +102,10 @@ impl GwTable {
         })
     }
 
-    fn hermite(vals: &[f64], ders: &dyn Fn(usize) -> f64, t: f64) -> f64 {
+    fn hermite(vals: &[f64], ders: impl Fn(usize) -> f64, t: f64) -> f64 {
         let x = (t - TABLE_T_MIN) / TABLE_STEP;
-        let k = (x.floor() as usize).min(vals.len() - 2);
+        // x ≥ 0 inside the table, where truncation is floor (and no libm call).
+        let k = (x as usize).min(vals.len() - 2);
         let s = x - k as f64;
         let (y0, y1) = (vals[k], vals[k + 1]);
         let (d0, d1) = (ders(k) * TABLE_STEP, ders(k + 1) * TABLE_STEP);
@@ -125,21 +126,21 @@ impl GwTable {
         if !Self::inside(t) {
             return gw_integral_quadrature(1.5, t);
         }
-        Self::hermite(&self.f32, &|k| -1.5 * self.f12[k], t)
+        Self::hermite(&self.f32, |k| -1.5 * self.f12[k], t)
     }
     /// F_{1/2}(t) (so dF_{3/2}/dt = −1.5·F_{1/2}).
     pub fn f12(&self, t: f64) -> f64 {
         if !Self::inside(t) {
             return gw_integral_quadrature(0.5, t);
         }
-        Self::hermite(&self.f12, &|k| -0.5 * self.fm12[k], t)
+        Self::hermite(&self.f12, |k| -0.5 * self.fm12[k], t)
     }
     /// F_1(t) = E[(Z − t)⁺].
     pub fn f1(&self, t: f64) -> f64 {
         if !Self::inside(t) {
             return gw_integral_quadrature(1.0, t);
         }
-        Self::hermite(&self.f1, &|k| -self.f0[k], t)
+        Self::hermite(&self.f1, |k| -self.f0[k], t)
     }
     /// F_0(t) = P(Z > t).
     pub fn f0(&self, t: f64) -> f64 {
@@ -147,7 +148,7 @@ impl GwTable {
             return gw_integral_quadrature(0.0, t);
         }
         let t0 = TABLE_T_MIN;
-        Self::hermite(&self.f0, &|k| -phi(t0 + k as f64 * TABLE_STEP), t)
+        Self::hermite(&self.f0, |k| -phi(t0 + k as f64 * TABLE_STEP), t)
     }
 }
 
