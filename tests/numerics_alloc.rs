@@ -105,9 +105,10 @@ const STROKE_STEPS: usize = 2400;
 /// Issue 4: no heap allocation in a communication step once the instance is initialised.
 /// The first stroke sizes every buffer (first static, sliding, warm and ping-pong solves);
 /// in the second stroke, with stuck steps, breakaway solves and reuse, warm sliding solves and
-/// skipped sliding steps, no step allocates except one whose direct solve failed and was
-/// continued in velocity (`SealDrag::last_step_continued`: the continuation drops its
-/// intermediate solutions' buffers; known, few steps, see the report of issue 4).
+/// skipped sliding steps, no step allocates, including those whose direct solve failed and
+/// was continued in velocity or pressure (`SealDrag::last_step_continued`, 3 of this history
+/// at the time of writing: the continuation hands its intermediate solutions' buffers back
+/// to the workspace; without that these steps allocated ~28 times each).
 #[test]
 fn seal_drag_steps_do_not_allocate() {
     use sealdrag::seal::{SealDrag, SealParams};
@@ -120,10 +121,9 @@ fn seal_drag_steps_do_not_allocate() {
     for k in 0..STROKE_STEPS {
         let before = allocations();
         let out = seal.step(&stroke(k), 1e-4).unwrap();
+        n += allocations() - before;
         if seal.last_step_continued() {
             continued += 1;
-        } else {
-            n += allocations() - before;
         }
         if out.stuck {
             stuck += 1;
@@ -155,7 +155,7 @@ fn fmu_model_do_step_does_not_allocate() {
         .unwrap();
     m.exit_initialization(&mut diag).unwrap();
     let mut t = 0.0;
-    // Allocations outside continued steps (as above), and the number of continued steps.
+    // Allocations in all steps (as above), and the number of continued steps.
     let mut run = |m: &mut SealDragModel, diag: &mut Diagnostics| {
         let (mut n, mut continued) = (0, 0);
         for k in 0..STROKE_STEPS {
@@ -167,10 +167,9 @@ fn fmu_model_do_step_does_not_allocate() {
                 .unwrap();
             m.do_step(t, 1e-4, diag).unwrap();
             t += 1e-4;
+            n += allocations() - before;
             if m.seal().is_some_and(|s| s.last_step_continued()) {
                 continued += 1;
-            } else {
-                n += allocations() - before;
             }
         }
         (n, continued)

@@ -335,6 +335,8 @@ pub fn solve_contact_from(
         let started = match solve_once(params, &at(0.0), wear, film_mode, ws, Start::Cold) {
             Ok(s0) => {
                 total += s0.iterations;
+                // Its buffers back into the workspace (the next solve fills them).
+                ws.sol = s0;
                 true
             }
             Err(SolveError::NotConverged { iterations, .. }) => {
@@ -385,6 +387,9 @@ fn from_rest(
     match solve_once(params, &at(0.0), wear, film_mode, ws, Start::Cold) {
         Ok(s0) => {
             *total += s0.iterations;
+            // Only its state in `ws` is needed: the buffers go back for the next solve, so a
+            // continued step does not allocate.
+            ws.sol = s0;
             continue_to(params, wear, film_mode, ws, &at, total, steps)
         }
         Err(SolveError::NotConverged { iterations, .. }) => {
@@ -439,6 +444,8 @@ fn continue_to(
                     return Ok(Some(sol));
                 }
                 dl = (dl * 2.0).min(0.5);
+                // An intermediate solution: its buffers back for the next solve.
+                ws.sol = sol;
             }
             Err(SolveError::NotConverged { iterations, .. }) => {
                 *total += iterations;
