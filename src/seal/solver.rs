@@ -517,16 +517,7 @@ fn solve_once_with(
     let p_cyl = input.pressure_pa;
     let v = paper_velocity(input.velocity_mps);
     // Static contact (eq. 19, 33, 34) into the workspace's buffers.
-    let stat = ws.stat.get_or_insert_with(|| StaticContact {
-        seal_modulus_pa: 0.0,
-        temperature_clamped: false,
-        eps_z: 0.0,
-        mean_pa: 0.0,
-        y_c_m: 0.0,
-        contact_width_m: 0.0,
-        piston_expansion_m: 0.0,
-        profile_pa: Vec::new(),
-    });
+    let stat = ws.stat.get_or_insert_with(StaticContact::default);
     static_pressure::static_contact_into(
         params,
         p_cyl,

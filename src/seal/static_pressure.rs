@@ -39,7 +39,7 @@ pub fn piston_radial_expansion_m(p: &SealParams, p_cyl: f64, t_c: f64) -> f64 {
 }
 
 /// The static (installation + fluid pressure) contact state.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct StaticContact {
     /// Seal modulus used [Pa] and whether T was outside the E(T) fit range.
     pub seal_modulus_pa: f64,
@@ -85,16 +85,7 @@ fn ramp(s: f64) -> f64 {
 /// with ℓ = chamfer radius and A chosen so that the band mean equals eq. 19 (the fluid-side
 /// edge carries the fluid pressure, the air-side edge falls to 0).
 pub fn static_contact(p: &SealParams, p_cyl: f64, t_c: f64, ny: usize) -> StaticContact {
-    let mut out = StaticContact {
-        seal_modulus_pa: 0.0,
-        temperature_clamped: false,
-        eps_z: 0.0,
-        mean_pa: 0.0,
-        y_c_m: 0.0,
-        contact_width_m: 0.0,
-        piston_expansion_m: 0.0,
-        profile_pa: Vec::new(),
-    };
+    let mut out = StaticContact::default();
     static_contact_into(p, p_cyl, t_c, ny, &mut out, &mut Vec::new());
     out
 }
