@@ -721,8 +721,6 @@ fn solve_once_with(
     let mut converged = false;
     let mut iterations = 0;
     let mut residual = f64::INFINITY;
-    let mut damping = 1.0f64;
-    let mut prev_balance = f64::INFINITY;
     let lin_err = |e: LinearSolveError, it: u32| match e {
         LinearSolveError::NotConverged { residual, .. } => SolveError::NotConverged {
             iterations: it,
@@ -953,166 +951,38 @@ fn solve_once_with(
     }
 
     rey_sweeps += sor_sweeps.get();
+    // A prescribed film (Film::Uniform/Field, the tests of the limits): only the Reynolds
+    // equation is solved, by the paper's projected point SOR (β_h), Picard-iterated on the
+    // pressure dependence of ρ and η.
     for it in 1..=max_it {
-        if fast {
+        if coupled {
             break;
         }
         iterations = it;
-        // 1. film → asperity pressure, stiffness, flow gap.
         for k in 0..n {
-            let h = ws.h_ref[k] + ws.u[k] + ws.w[k] + ws.offset[k];
-            let t = h / sigma;
+            let t = (ws.h_ref[k] + ws.u[k] + ws.w[k] + ws.offset[k]) / sigma;
             ws.t[k] = t;
-            ws.pc[k] = asp.pressure(t);
-            ws.c[k] = asp.stiffness(t);
             (ws.gap[k], ws.dgap[k]) = flow_gap(sigma, t, floor);
-            ws.drho[k] = fluid::density_derivative(params, ws.pf[k]);
         }
-        // 2. Reynolds (eqs. 3–5, 29) coefficients at the current film and pressure.
+        // Reynolds (eqs. 3–5, 29) coefficients at the current film and pressure.
         ws.reyn
             .assemble(params, nx, ny, dy, eta0, v, &ws.gap, &ws.pf);
-        let reference = params.solver_kind() == SolverKind::ReferenceSor;
-        let mut dp: f64 = 0.0;
-        if reference || !coupled {
-            // The paper's point SOR (β_h), projected at the cavitation pressure.
-            ws.pf_new.copy_from_slice(&ws.pf);
-            let info = sor::solve(
-                &ws.reyn.problem(nx, ny, dx, dy, p_cyl),
-                None,
-                &mut ws.pf_new,
-                &rey_sp,
-            )
-            .map_err(|e| lin_err(e, it))?;
-            rey_sweeps += info.iterations as u64;
-            for k in 0..n {
-                dp = dp.max((ws.pf_new[k] - ws.pf[k]).abs());
-            }
-            ws.pf.copy_from_slice(&ws.pf_new);
-            dp /= pscale;
-        }
-        if !coupled {
-            residual = dp;
-            if dp < tol {
-                converged = true;
-                break;
-            }
-            continue;
-        }
-        // 3. Newton step of the coupled film problem (Reynolds + eq. 20 + GW).
-        let step = linenewton::newton_step(
-            &LineNewton {
-                nx,
-                ny,
-                dx,
-                dy,
-                p_low: 0.0,
-                p_high: p_cyl,
-                v_paper: v,
-                k_layer,
-                reyn: &ws.reyn,
-                gap: &ws.gap,
-                dgap: &ws.dgap,
-                p: &ws.pf,
-                u: &ws.u,
-                q: &ws.q,
-                pc: &ws.pc,
-                c: &ws.c,
-                drho: &ws.drho,
-                alpha: params.pressure_viscosity_coefficient_per_pa,
-                p_cav,
-            },
-            &mut ws.lines,
-            &mut ws.dpv,
-            &mut ws.du,
+        ws.pf_new.copy_from_slice(&ws.pf);
+        let info = sor::solve(
+            &ws.reyn.problem(nx, ny, dx, dy, p_cyl),
+            None,
+            &mut ws.pf_new,
+            &rey_sp,
         )
-        .map(|r| (r.reynolds_max, r.balance_max));
-        let Some((res_reynolds, res_balance)) = step else {
-            return Err(SolveError::NotConverged {
-                iterations: it,
-                residual: f64::INFINITY,
-            });
-        };
-        def_sweeps += 1;
-        let max_du = ws.du.iter().fold(0.0f64, |m, d| m.max(d.abs()));
-        if !max_du.is_finite() {
-            return Err(SolveError::NotConverged {
-                iterations: it,
-                residual: f64::INFINITY,
-            });
-        }
-        // 4. damped update: at most one σ of film change per iteration, and the damping
-        // halves whenever the balance residual grew (a cheap globalisation of Newton that
-        // breaks the limit cycles the step limit alone can fall into).
-        if res_balance > prev_balance {
-            damping = (damping * 0.5).max(1.0 / 64.0);
-        } else {
-            damping = (damping * 1.5).min(1.0);
-        }
-        prev_balance = res_balance;
-        let max_dpv = ws.dpv.iter().fold(0.0f64, |m, d| m.max(d.abs()));
-        let p_limit = if reference {
-            1.0
-        } else {
-            (0.2 * pscale / max_dpv.max(1e-300)).min(1.0)
-        };
-        let s = damping
-            * params.film_relaxation
-            * (0.5 * sigma / max_du.max(1e-300)).min(1.0).min(p_limit);
+        .map_err(|e| lin_err(e, it))?;
+        rey_sweeps += info.iterations as u64;
+        let mut dp: f64 = 0.0;
         for k in 0..n {
-            ws.u[k] += s * ws.du[k];
+            dp = dp.max((ws.pf_new[k] - ws.pf[k]).abs());
         }
-        if !reference {
-            for k in 0..n {
-                let p = (ws.pf[k] + s * ws.dpv[k]).max(p_cav);
-                dp = dp.max((p - ws.pf[k]).abs());
-                ws.pf[k] = p;
-            }
-            dp /= pscale;
-        }
-        // 5. piston deformation relative to the installed state (eqs. 12–14, 28).
-        for k in 0..n {
-            ws.tmp[k] = ws.pf[k] + ws.pc[k] - ws.q[k];
-        }
-        kernel.apply(&ws.tmp, &mut ws.w);
-        // Convergence measure: the undamped Newton film step (so damping cannot fake it).
-        residual = max_du / sigma;
-        if std::env::var_os("SEALDRAG_TRACE").is_some() {
-            eprintln!(
-                "it {it}: kmax {} p {:.3e} t {:.3} q {:.3e} pc {:.3e}: film change {residual:.3e} sigma, dp {dp:.3e}, res F {res_reynolds:.2e} B {res_balance:.2e}, sweeps rey {rey_sweeps} def {def_sweeps}, t[min,max] {:.3} {:.3}",
-                {
-                    let mut km = 0;
-                    for k in 0..n {
-                        if ws.du[k].abs() > ws.du[km].abs() {
-                            km = k;
-                        }
-                    }
-                    km / nx
-                },
-                ws.pf[(0..n).fold(0, |a, k| if ws.du[k].abs() > ws.du[a].abs() {
-                    k
-                } else {
-                    a
-                })],
-                ws.t[(0..n).fold(0, |a, k| if ws.du[k].abs() > ws.du[a].abs() {
-                    k
-                } else {
-                    a
-                })],
-                ws.q[(0..n).fold(0, |a, k| if ws.du[k].abs() > ws.du[a].abs() {
-                    k
-                } else {
-                    a
-                })],
-                ws.pc[(0..n).fold(0, |a, k| if ws.du[k].abs() > ws.du[a].abs() {
-                    k
-                } else {
-                    a
-                })],
-                ws.t.iter().cloned().fold(f64::INFINITY, f64::min),
-                ws.t.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
-            );
-        }
-        if residual < tol && dp < tol {
+        ws.pf.copy_from_slice(&ws.pf_new);
+        residual = dp / pscale;
+        if residual < tol {
             converged = true;
             break;
         }
