@@ -4,7 +4,7 @@
 #
 #   bash scripts/test.sh
 #
-# Stages: system packages (libclang for bindgen) -> cargo fmt --check -> cargo clippy ->
+# Stages: system packages (detected exactly, installed when missing: scripts/sysdeps.sh) -> cargo fmt --check -> cargo clippy ->
 # cargo build --release -> sealdrag package (target/fmu/*.fmu) -> Python venv with the pinned
 # python_tests/requirements.txt -> cargo test --release -> pytest python_tests.
 set -euo pipefail
@@ -17,26 +17,17 @@ stage() { printf '\n==> [%4ds] %s\n' "$(( $(date +%s) - T0 ))" "$*"; }
 fail() { echo; echo "test.sh: FAILED at stage: $* (after $(( $(date +%s) - T0 )) s)"; exit 1; }
 
 # --- system packages -------------------------------------------------------------------------
-# The Rust FMI importer used by tests/ (crate `fmi`) runs bindgen, which needs libclang.
-have_libclang() {
-  compgen -G "/usr/lib/llvm-*/lib/libclang*.so*" >/dev/null ||
-    compgen -G "/usr/lib/x86_64-linux-gnu/libclang*.so*" >/dev/null ||
-    compgen -G "/usr/lib64/libclang*.so*" >/dev/null
-}
-stage "system packages"
-if ! have_libclang; then
-  echo "libclang not found: installing libclang-dev"
-  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-  $SUDO apt-get update -qq || fail "apt-get update"
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq libclang-dev >/dev/null || fail "apt-get install libclang-dev"
-  have_libclang || fail "libclang still missing after installing libclang-dev"
-fi
-if ! python3 -c 'import venv, ensurepip' 2>/dev/null; then
-  echo "python3 venv/ensurepip missing: installing python3-venv"
-  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-  $SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq python3-venv >/dev/null ||
-    fail "apt-get install python3-venv"
-fi
+# Each dependency is detected by the file or module its consumer loads (scripts/sysdeps.sh) and
+# installed by name when missing; the self-test of that detection runs first.
+# shellcheck source=sysdeps.sh
+source "$ROOT/scripts/sysdeps.sh"
+stage "system packages (detection self-test, then detection)"
+bash "$ROOT/scripts/test_sysdeps.sh" || fail "scripts/test_sysdeps.sh (dependency detection)"
+# libclang + clang's builtin headers: bindgen in the build of the `fmi` importer crate (tests/).
+ensure libclang find_libclang libclang-dev || fail "system package libclang-dev"
+ensure "clang builtin headers" find_clang_builtin_headers libclang-dev || fail "system package libclang-dev"
+# python3 -m venv with ensurepip: the pytest environment.
+ensure "python3 venv" find_python_venv python3-venv || fail "system package python3-venv"
 
 # --- Rust: format, lints, build, package -----------------------------------------------------
 stage "cargo fmt --check"

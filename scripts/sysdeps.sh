@@ -1,0 +1,111 @@
+# System dependencies of the test command: how each one is detected, and how it is installed.
+# Sourced by scripts/test.sh; scripts/test_sysdeps.sh tests the detection itself.
+#
+# Every check looks for the file or module the consumer really loads, never for something that
+# merely sits beside it on the machine image (issue 10: the image ships libclang-cpp.so.14, which
+# is not the libclang that bindgen loads, and accepting it left libclang-dev uninstalled).
+#
+# Each `find_*` function prints what it found (a path or a version) and returns 0, or prints
+# "missing" and returns 1.
+
+# libclang as clang-sys (used by bindgen, used by the `fmi` importer crate in tests/) loads it:
+# `libclang.so`, `libclang-<N>.so`, `libclang.so.<N>` or `libclang-<N>.so.<N>` in LIBCLANG_PATH
+# if set, else in the llvm and multiarch library folders. `libclang-cpp.so.*` is the C++ API of
+# Clang, a different library: clang-sys skips it, and so do we. Arguments: folders to search
+# instead of the system's (the self-test passes a temporary one).
+find_libclang() {
+  local dirs=("$@")
+  if [ ${#dirs[@]} -eq 0 ]; then
+    if [ -n "${LIBCLANG_PATH:-}" ]; then
+      dirs=("$LIBCLANG_PATH")
+    else
+      dirs=(/usr/lib/llvm-*/lib /usr/lib/x86_64-linux-gnu /usr/lib64 /usr/lib /usr/local/lib)
+    fi
+  fi
+  local d f base
+  for d in "${dirs[@]}"; do
+    [ -d "$d" ] || continue
+    for f in "$d"/libclang*.so*; do
+      [ -e "$f" ] || continue
+      base=${f##*/}
+      # libclang.so | libclang.so.N... | libclang-N.so | libclang-N.so.N... (N a version)
+      if [[ $base =~ ^libclang(-[0-9][0-9.]*)?\.so(\.[0-9][0-9.]*)?$ ]]; then
+        echo "$f"
+        return 0
+      fi
+    done
+  done
+  echo "missing"
+  return 1
+}
+
+# Clang's own builtin headers (stddef.h, stdint.h): bindgen parses the FMI headers with them, and
+# libclang looks for them in its resource folder lib/clang/<version>/include. libclang-dev brings
+# them (through libclang-common-N-dev); the runtime package libclang1-N alone does not.
+find_clang_builtin_headers() {
+  local roots=("$@")
+  [ ${#roots[@]} -eq 0 ] && roots=(/usr/lib/llvm-*/lib/clang/*/include /usr/lib/clang/*/include)
+  local d
+  for d in "${roots[@]}"; do
+    if [ -f "$d/stddef.h" ]; then
+      echo "$d"
+      return 0
+    fi
+  done
+  echo "missing"
+  return 1
+}
+
+# Python's venv with ensurepip (Debian splits it out into python3-venv).
+find_python_venv() {
+  local py=${1:-python3}
+  if "$py" -c 'import venv, ensurepip' 2>/dev/null; then
+    "$py" -c 'import sys; print("python %d.%d venv+ensurepip" % sys.version_info[:2])'
+    return 0
+  fi
+  echo "missing"
+  return 1
+}
+
+# A program on PATH (valgrind, ...): prints its path.
+find_program() {
+  local p
+  if p=$(command -v "$1" 2>/dev/null); then
+    echo "$p"
+    return 0
+  fi
+  echo "missing"
+  return 1
+}
+
+# apt-get install, once per run, as root or through sudo. Arguments: Debian package names.
+APT_UPDATED=""
+apt_install() {
+  local sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  if [ -z "$APT_UPDATED" ]; then
+    $sudo apt-get update -qq || return 1
+    APT_UPDATED=1
+  fi
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "$@" >/dev/null
+}
+
+# ensure NAME FINDER PACKAGE...: run FINDER; if it reports missing, install the packages and
+# run it again. Prints one line "NAME: <what was found>" or fails naming the dependency.
+ensure() {
+  local name=$1 finder=$2
+  shift 2
+  local found
+  if found=$($finder); then
+    echo "  $name: $found"
+    return 0
+  fi
+  echo "  $name: missing; installing Debian package(s): $*"
+  apt_install "$@" || { echo "  $name: apt-get install $* failed"; return 1; }
+  if found=$($finder); then
+    echo "  $name: $found (installed)"
+    return 0
+  fi
+  echo "  $name: still missing after installing $*"
+  return 1
+}

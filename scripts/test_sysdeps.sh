@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# Tests of the detection in scripts/sysdeps.sh against temporary folders (issue 10): the
+# machine image's libclang-cpp.so.14 alone must be reported missing, and each name clang-sys
+# loads must be found. Prints "N passed, N failed" and exits non-zero on any failure.
+set -uo pipefail
+cd "$(dirname "$0")"
+# shellcheck source=sysdeps.sh
+source ./sysdeps.sh
+
+PASS=0
+FAIL=0
+check() { # check DESCRIPTION EXPECTED ACTUAL
+  if [ "$2" = "$3" ]; then
+    PASS=$((PASS + 1))
+  else
+    FAIL=$((FAIL + 1))
+    echo "sysdeps self-test FAILED: $1: expected '$2', got '$3'"
+  fi
+}
+
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+
+# Only the C++ API library that the image ships: not what bindgen loads.
+mkdir -p "$TMP/cpp-only"
+touch "$TMP/cpp-only/libclang-cpp.so.14" "$TMP/cpp-only/libclang-cpp.so"
+check "libclang-cpp.so.14 alone" missing "$(find_libclang "$TMP/cpp-only")"
+
+# An empty folder and a folder that does not exist.
+mkdir -p "$TMP/empty"
+check "empty folder" missing "$(find_libclang "$TMP/empty" "$TMP/nonexistent")"
+
+# Look-alikes that clang-sys does not load either.
+mkdir -p "$TMP/lookalike"
+touch "$TMP/lookalike/libclangBasic.so" "$TMP/lookalike/libclang.a" "$TMP/lookalike/libclang-cpp.so.14.0"
+check "static and component libraries" missing "$(find_libclang "$TMP/lookalike")"
+
+# Each name clang-sys accepts, alone in its folder.
+for name in libclang.so libclang-14.so libclang.so.1 libclang-14.so.14 libclang-14.0.6.so.14.0.6; do
+  mkdir -p "$TMP/$name.d"
+  touch "$TMP/$name.d/libclang-cpp.so.14" "$TMP/$name.d/$name"
+  check "$name" "$TMP/$name.d/$name" "$(find_libclang "$TMP/$name.d")"
+done
+
+# LIBCLANG_PATH is searched instead of the system folders when set.
+check "LIBCLANG_PATH with only libclang-cpp" missing "$(LIBCLANG_PATH="$TMP/cpp-only" find_libclang)"
+check "LIBCLANG_PATH with libclang.so.1" "$TMP/libclang.so.1.d/libclang.so.1" \
+  "$(LIBCLANG_PATH="$TMP/libclang.so.1.d" find_libclang)"
+
+# The exit status matches the printed word.
+find_libclang "$TMP/cpp-only" >/dev/null
+check "exit status when missing" 1 "$?"
+find_libclang "$TMP/libclang.so.d" >/dev/null
+check "exit status when found" 0 "$?"
+
+# Builtin headers: a resource folder without stddef.h is missing.
+mkdir -p "$TMP/res/clang/14/include"
+check "resource folder without stddef.h" missing "$(find_clang_builtin_headers "$TMP/res/clang/14/include")"
+touch "$TMP/res/clang/14/include/stddef.h"
+check "resource folder with stddef.h" "$TMP/res/clang/14/include" \
+  "$(find_clang_builtin_headers "$TMP/res/clang/14/include")"
+
+# A program that is not on PATH, and one that is.
+check "program not on PATH" missing "$(PATH="$TMP/empty" find_program valgrind)"
+check "program on PATH" "$(command -v bash)" "$(find_program bash)"
+
+# A python without ensurepip: a stand-in that fails every import.
+printf '#!/bin/sh\nexit 1\n' >"$TMP/nopip-python"
+chmod +x "$TMP/nopip-python"
+check "python without venv/ensurepip" missing "$(find_python_venv "$TMP/nopip-python")"
+
+echo "sysdeps: $PASS passed, $FAIL failed"
+[ "$FAIL" -eq 0 ]
