@@ -259,10 +259,9 @@ fn point_solves(
 
 /// Item 2: a sliding communication step after a small input change, vs a cold solve there.
 struct WarmFigures {
-    /// Mean communication step of the ramp with the default skip tolerance (a mix of
-    /// skipped steps and warm solves, as the product runs).
+    /// Mean communication step of the ramp (each one implicit film step, warm).
     warm_step_s: f64,
-    /// The same with skipping off: every step a warm-started solve.
+    /// Its median.
     warm_solve_s: f64,
     cold_solve_s: f64,
     ratio: f64,
@@ -278,44 +277,36 @@ fn warm_vs_cold(repeats: usize, roughness_scale: f64) -> anyhow::Result<WarmFigu
     } else {
         (0.001, 5e6, 23.0)
     };
-    let (mut warm, mut solve, mut cold) = (Vec::new(), Vec::new(), Vec::new());
-    for skip in [true, false] {
-        let mut seal = SealDrag::new(params.clone()).map_err(|e| anyhow::anyhow!("{e}"))?;
-        if !skip {
-            seal.skip_tolerance_n = 0.0;
-        }
-        let mut inp = input(base);
-        // Until the seal has broken away and slides (then a few steady steps).
-        let mut sliding_for = 0;
-        for _ in 0..20_000 {
-            let out = seal.step(&inp, dt).map_err(|e| anyhow::anyhow!("{e}"))?;
-            if !out.stuck {
-                sliding_for += 1;
-                if sliding_for >= 5 {
-                    break;
-                }
-            }
-        }
-        anyhow::ensure!(sliding_for >= 5, "the seal did not break away");
-        for _ in 0..(10 * repeats.max(3)) {
-            inp.pressure_pa += 500.0;
-            let t = Instant::now();
-            seal.step(&inp, dt).map_err(|e| anyhow::anyhow!("{e}"))?;
-            let e = t.elapsed().as_secs_f64();
-            if skip { warm.push(e) } else { solve.push(e) }
-        }
-        if !skip {
-            for _ in 0..repeats.max(3) {
-                let t = Instant::now();
-                solve_point(&params, &inp).map_err(|e| anyhow::anyhow!("{e}"))?;
-                cold.push(t.elapsed().as_secs_f64());
+    let (mut warm, mut cold) = (Vec::new(), Vec::new());
+    let mut seal = SealDrag::new(params.clone()).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let mut inp = input(base);
+    // Until the seal has broken away and slides (then a few steady steps).
+    let mut sliding_for = 0;
+    for _ in 0..20_000 {
+        let out = seal.step(&inp, dt).map_err(|e| anyhow::anyhow!("{e}"))?;
+        if !out.stuck {
+            sliding_for += 1;
+            if sliding_for >= 5 {
+                break;
             }
         }
     }
-    // The step: the mean (skipped and solved steps mixed, what a master pays on average);
-    // the solves: medians.
+    anyhow::ensure!(sliding_for >= 5, "the seal did not break away");
+    for _ in 0..(10 * repeats.max(3)) {
+        inp.pressure_pa += 500.0;
+        let t = Instant::now();
+        seal.step(&inp, dt).map_err(|e| anyhow::anyhow!("{e}"))?;
+        warm.push(t.elapsed().as_secs_f64());
+    }
+    for _ in 0..repeats.max(3) {
+        let t = Instant::now();
+        solve_point(&params, &inp).map_err(|e| anyhow::anyhow!("{e}"))?;
+        cold.push(t.elapsed().as_secs_f64());
+    }
+    // Every sliding step is one implicit film step (no skipping since the time terms): the
+    // step's mean and its median; the cold solve: median.
     let w = warm.iter().sum::<f64>() / warm.len().max(1) as f64;
-    let (ws, c) = (median(&mut solve), median(&mut cold));
+    let (ws, c) = (median(&mut warm), median(&mut cold));
     Ok(WarmFigures {
         warm_step_s: w,
         warm_solve_s: ws,

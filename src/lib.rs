@@ -3,7 +3,7 @@
 //!
 //! Layout (see `../shared/DESIGN.md` §2):
 //! - [`seal`]: the seal-contact physics, plain Rust (paper §3–4, stick/slip of §5.2).
-//! - [`numerics`]: solvers that know nothing of seals (SOR, multigrid, convolution, quadrature).
+//! - [`numerics`]: solvers that know nothing of seals (point SOR, banded LU, quadrature).
 //! - [`hydraulics`]: the reference hydraulic brake model (paper §2.1, Table 1).
 //! - [`fmi2`]: the only FFI/`unsafe` code: the FMI 2.0 C ABI, generic over [`fmi2::Model`].
 //! - [`models`]: binds FMU variables (declared in `modelDescription/*.xml`) to the physics.

@@ -1,14 +1,10 @@
-//! The fast kernels allocate nothing once their workspaces exist: a counting global allocator
-//! (per thread, so the test harness's own threads do not interfere) around a multigrid solve
-//! and a DC-FFT apply. (`unsafe` is needed only for the `GlobalAlloc` impl of this test binary.)
+//! A seal step allocates nothing once the instance is initialised: a counting global
+//! allocator (per thread, so the test harness's own threads do not interfere) around the
+//! steps. (`unsafe` is needed only for the `GlobalAlloc` impl of this test binary.)
 #![allow(unsafe_code)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-
-use sealdrag::numerics::convolution::PeriodicStripConvolution;
-use sealdrag::numerics::diffusion::DiffusionProblem;
-use sealdrag::numerics::multigrid::{MultigridParams, MultigridWorkspace, solve};
 
 thread_local! {
     static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
@@ -50,40 +46,6 @@ fn counter_sees_allocations() {
     drop(v);
 }
 
-#[test]
-fn multigrid_solve_and_dc_fft_apply_do_not_allocate() {
-    let (nx, ny) = (40, 20);
-    let (dx, dy) = (std::f64::consts::PI * 0.05 / 40.0, 3.5e-3 / 20.0);
-    let kx: Vec<f64> = (0..nx * ny).map(|c| 1.0 + (c % 7) as f64).collect();
-    let ky: Vec<f64> = (0..nx * (ny + 1)).map(|c| 1.0 + (c % 5) as f64).collect();
-    let rhs = vec![0.0; nx * ny];
-    let pr = DiffusionProblem {
-        nx,
-        ny,
-        dx,
-        dy,
-        kx: &kx,
-        ky: &ky,
-        rhs: &rhs,
-        p_low: 0.0,
-        p_high: 1e6,
-    };
-    let mut ws = MultigridWorkspace::new(nx, ny);
-    let mut p = vec![0.0; nx * ny];
-    let mut conv = PeriodicStripConvolution::new(nx, ny, dx, dy, 0, 1.0).unwrap();
-    let mut w = vec![0.0; nx * ny];
-    let params = MultigridParams::default();
-    let before = allocations();
-    for _ in 0..3 {
-        p.iter_mut().for_each(|v| *v = 0.0);
-        let info = solve(&pr, &mut p, &mut ws, &params);
-        assert!(info.is_ok());
-        assert!(conv.apply(&p, &mut w).is_ok());
-        assert!(conv.set_cell_size(dx * 1.01, dy * 0.99).is_ok());
-    }
-    assert_eq!(allocations(), before);
-}
-
 /// A stroke of the seal at 0.1 ms steps: extension at 10 mm/s under a pressure ramp 0.5→2 MPa
 /// (stuck, then sliding), a hold, retraction at 10 mm/s with the pressure falling, a rest.
 /// (Speeds well above the condition-2 ones so the stroke slides within a few hundred steps.)
@@ -102,13 +64,11 @@ fn stroke(k: usize) -> sealdrag::seal::SealInput {
 }
 const STROKE_STEPS: usize = 2400;
 
-/// Issue 4: no heap allocation in a communication step once the instance is initialised.
-/// The first stroke sizes every buffer (first static, sliding, warm and ping-pong solves);
-/// in the second stroke, with stuck steps, breakaway solves and reuse, warm sliding solves and
-/// skipped sliding steps, no step allocates, including those whose direct solve failed and
-/// was continued in velocity or pressure (`SealDrag::last_step_continued`, 3 of this history
-/// at the time of writing: the continuation hands its intermediate solutions' buffers back
-/// to the workspace; without that these steps allocated ~28 times each).
+/// Issues 4 and 11: no heap allocation in a communication step once the instance is
+/// initialised. The first stroke sizes every buffer (the stuck and the slip film solves, the
+/// film state, the ping-pong solution buffers); in the second stroke, with stuck and slipping
+/// steps, no step allocates, including steps whose film solve was split into sub-steps
+/// (`SealDrag::last_step_substeps` > 1: the sub-steps run in the scratch film state).
 #[test]
 fn seal_drag_steps_do_not_allocate() {
     use sealdrag::seal::{SealDrag, SealParams};
@@ -122,7 +82,7 @@ fn seal_drag_steps_do_not_allocate() {
         let before = allocations();
         let out = seal.step(&stroke(k), 1e-4).unwrap();
         n += allocations() - before;
-        if seal.last_step_continued() {
+        if seal.last_step_substeps() > 1 {
             continued += 1;
         }
         if out.stuck {
@@ -139,7 +99,7 @@ fn seal_drag_steps_do_not_allocate() {
         stuck > 100 && sliding > 100 && solved > 100,
         "{stuck} {sliding} {solved}"
     );
-    assert!(continued <= 5, "{continued} continued steps");
+    assert!(continued <= 5, "{continued} sub-stepped steps");
     assert_eq!(n, 0, "{n} allocations in {STROKE_STEPS} steps");
 }
 
@@ -168,7 +128,7 @@ fn fmu_model_do_step_does_not_allocate() {
             m.do_step(t, 1e-4, diag).unwrap();
             t += 1e-4;
             n += allocations() - before;
-            if m.seal().is_some_and(|s| s.last_step_continued()) {
+            if m.seal().is_some_and(|s| s.last_step_substeps() > 1) {
                 continued += 1;
             }
         }
@@ -177,6 +137,6 @@ fn fmu_model_do_step_does_not_allocate() {
     run(&mut m, &mut diag);
     let (n, continued) = run(&mut m, &mut diag);
     assert!(diag.messages.is_empty());
-    assert!(continued <= 5, "{continued} continued steps");
+    assert!(continued <= 5, "{continued} sub-stepped steps");
     assert_eq!(n, 0, "{n} allocations in {STROKE_STEPS} doStep calls");
 }

@@ -126,13 +126,13 @@ fn row_equilibration_keeps_the_solution_and_handles_mixed_units() {
         .solve(&nalgebra::DVector::from_vec(b.clone()))
         .unwrap();
     let mut x = b.clone();
-    m.equilibrate_rows(&mut x).unwrap();
+    m.divide_rows_by_max(&mut x).unwrap();
     m.factor().unwrap();
     m.solve(&mut x).unwrap();
     for (a, e) in x.iter().zip(exact.iter()) {
         assert!((a - e).abs() < 1e-10 * e.abs().max(1.0), "{a} vs {e}");
     }
-    assert!(m.equilibrate_rows(&mut [0.0; 3]).is_err());
+    assert!(m.divide_rows_by_max(&mut [0.0; 3]).is_err());
 }
 
 /// log10|det| and its sign from the banded factors against nalgebra's dense determinant

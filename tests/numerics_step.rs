@@ -1,10 +1,7 @@
-//! Issue 4: warm-started and cold solves agree within the solver tolerance, and the skipped
-//! sliding solves (`SealDrag::skip_tolerance_n`) change the outputs by no more than the
-//! tolerance over a realistic input history.
+//! Issue 4: warm-started and cold solves agree within the solver tolerance.
 
-use sealdrag::bench::condition2_like;
 use sealdrag::seal::solver::{self, Film, Start, Workspace};
-use sealdrag::seal::{SealDrag, SealInput, SealParams};
+use sealdrag::seal::{SealInput, SealParams};
 
 fn input(v: f64, p: f64, t: f64) -> SealInput {
     SealInput {
@@ -83,63 +80,4 @@ fn warm_and_cold_solves_agree() {
             warm.iterations, cold.iterations
         );
     }
-}
-
-/// A stroke at 0.1 ms steps that slides (the condition-2-like history of the bench never
-/// leaves the stuck phase: its 0.12 mm of travel is below the breakaway deflection): extension
-/// at 10 mm/s under a pressure ramp 0.5→2 MPa (stuck, then sliding), a hold, retraction at
-/// 10 mm/s with the pressure falling, a rest. Same as tests/numerics_alloc.rs.
-fn stroke(k: usize) -> SealInput {
-    let (v, p) = match k % 2400 {
-        0..1000 => (1e-2, 0.5e6 + 1.5e6 * (k % 2400) as f64 / 1000.0),
-        1000..1200 => (0.0, 2e6),
-        1200..2200 => (-1e-2, 2e6 - 1.5e6 * (k % 2400 - 1200) as f64 / 1000.0),
-        _ => (0.0, 0.5e6),
-    };
-    input(v, p, 60.0)
-}
-
-/// Skipping on (default tolerance) vs off (0) over two sliding strokes and the first 7 s of
-/// the condition-2-like history (apply, hold, release, rest; paper Fig. 17 shape): every
-/// force output differs by at most the tolerance (0.05 N) plus the solver tolerance's share
-/// of the friction (1e-3 relative, see above): friction, restoring force, sliding resistance;
-/// retraction is kinematic.
-#[test]
-fn skipping_changes_outputs_by_at_most_the_tolerance() {
-    let p = SealParams::default();
-    let mut on = SealDrag::new(p.clone()).unwrap();
-    let mut off = SealDrag::new(p).unwrap();
-    off.skip_tolerance_n = 0.0;
-    let tol = on.skip_tolerance_n;
-    assert!(tol > 0.0);
-    let (mut worst, mut skipped, mut sliding) = (0.0f64, 0, 0);
-    let history = (0..4800)
-        .map(stroke)
-        .chain((0..70_000).map(|k| condition2_like(k as f64 * 1e-4)));
-    for (k, inp) in history.enumerate() {
-        let a = on.step(&inp, 1e-4).unwrap();
-        let b = off.step(&inp, 1e-4).unwrap();
-        let bound = tol + 1e-3 * b.friction_force_n.abs();
-        for (x, y) in [
-            (a.friction_force_n, b.friction_force_n),
-            (a.restoring_force_n, b.restoring_force_n),
-            (a.sliding_resistance_n, b.sliding_resistance_n),
-        ] {
-            assert!((x - y).abs() <= bound, "step {k}: {a:?} vs {b:?}");
-            worst = worst.max((x - y).abs());
-        }
-        assert!((a.retraction_m - b.retraction_m).abs() <= 1e-12);
-        if !a.stuck {
-            sliding += 1;
-            if a.solver_iterations == 0 {
-                skipped += 1;
-            }
-        }
-    }
-    eprintln!("{sliding} sliding steps, {skipped} skipped; worst output difference {worst:.2e} N");
-    // The history exercises the skip.
-    assert!(
-        sliding > 1000 && skipped > sliding / 4,
-        "{sliding} {skipped}"
-    );
 }

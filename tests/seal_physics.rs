@@ -377,59 +377,6 @@ fn state_roundtrip_continues_identically() {
     assert_eq!(oa, ob);
 }
 
-/// Closed-loop-like history at 0.1 ms steps: pressure ramp 0 → 5 MPa → hold → 0 with the
-/// piston extending, stopping and retracting (velocity through zero). Every step converges,
-/// and with breakaway reuse on (default tolerance) the outputs differ from reuse off by no
-/// more than that tolerance (plus 0.01 N of solver tolerance: both converge to ε_h = 1e-4 from
-/// different warm starts) whenever both runs are in the same stick/slip phase.
-#[test]
-fn closed_loop_history_and_breakaway_reuse() {
-    let p = SealParams::default();
-    let mut on = SealDrag::new(p.clone()).unwrap();
-    let mut off = SealDrag::new(p).unwrap();
-    off.breakaway_reuse_tolerance_n = 0.0;
-    let tol = on.breakaway_reuse_tolerance_n;
-    assert!(tol > 0.0);
-    let dt = 1e-4;
-    let n = 300;
-    let (mut reused, mut cmp) = (0, 0);
-    let (mut t_on, mut t_off) = (0.0, 0.0);
-    for k in 0..n {
-        let t = k as f64 / n as f64;
-        let pr = 5e6 * (3.0 * t).min(1.0).min(3.0 * (1.0 - t)).max(0.0);
-        let v = 0.01 * (2.0 * std::f64::consts::PI * t).cos();
-        let inp = input(v, pr, 23.0);
-        let c0 = std::time::Instant::now();
-        let a = on.step(&inp, dt).unwrap();
-        let c1 = std::time::Instant::now();
-        let b = off.step(&inp, dt).unwrap();
-        t_on += (c1 - c0).as_secs_f64();
-        t_off += c1.elapsed().as_secs_f64();
-        if a.solver_iterations == 0 {
-            reused += 1;
-        }
-        if a.stuck == b.stuck && a.stuck {
-            cmp += 1;
-            assert!(
-                (a.breakaway_friction_n - b.breakaway_friction_n).abs() <= tol + 0.01,
-                "step {k}: {} vs {}",
-                a.breakaway_friction_n,
-                b.breakaway_friction_n
-            );
-        }
-        if a.stuck == b.stuck && !a.stuck {
-            assert!((a.friction_force_n - b.friction_force_n).abs() <= tol + 0.01);
-        }
-    }
-    // Timing is printed for the record only (no assertion: TEAM.md).
-    eprintln!(
-        "history: {reused} steps reused the breakaway, {cmp} stuck steps compared; mean step {:.2} ms (reuse on), {:.2} ms (off)",
-        1e3 * t_on / n as f64,
-        1e3 * t_off / n as f64
-    );
-    assert!(reused > 0 && cmp > 0);
-}
-
 /// A failing step leaves the seal unchanged (transactional): same serialised state after.
 #[test]
 fn failed_step_leaves_state_unchanged() {

@@ -305,14 +305,9 @@ impl Model for SealDragModel {
             if seal.params() != &m.params {
                 return Err("state's seal parameters differ from the FMU's parameters".into());
             }
-            let n = m.params.nx() * m.params.ny();
-            let w = seal.wear_depth_m();
-            if w.len() != n || !w.iter().all(|x| x.is_finite() && *x >= 0.0) {
-                return Err(format!(
-                    "state's wear field has {} cells (finite, >= 0 required), the grid {n}",
-                    w.len()
-                ));
-            }
+            // Grid sizes, finite values, the deflection within the section, the film state.
+            seal.check_state()
+                .map_err(|e| format!("state's seal: {e}"))?;
         }
         *self = m;
         Ok(())

@@ -106,31 +106,6 @@ impl BandedLu {
     }
 
     /// Divide each row of the (unfactored) matrix and the matching entry of `b` by the row's
-    /// largest magnitude (row equilibration: rows in mixed units, e.g. a Reynolds row in
-    /// Pa/m² and a force-balance row in Pa, would otherwise mislead the pivot choice).
-    pub fn equilibrate_rows(&mut self, b: &mut [f64]) -> Result<(), BandedError> {
-        if b.len() != self.n {
-            return Err(BandedError::Shape(format!(
-                "right-hand side has length {}, matrix is {}×{}",
-                b.len(),
-                self.n,
-                self.n
-            )));
-        }
-        for r in 0..self.n {
-            let row = &mut self.ab[r * self.w..(r + 1) * self.w];
-            let d = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            if d > 0.0 && d.is_finite() {
-                let inv = 1.0 / d;
-                row.iter_mut().for_each(|v| *v *= inv);
-                b[r] *= inv;
-            }
-        }
-        self.factored = false;
-        Ok(())
-    }
-
-    /// Divide each row of the (unfactored) matrix and the matching entry of `b` by the row's
     /// largest magnitude, by division (as a dense row scaling `a[r][c] / d` does, so a band
     /// assembled directly gives the bits of the dense path). Rows of zeros are left alone.
     pub fn divide_rows_by_max(&mut self, b: &mut [f64]) -> Result<(), BandedError> {

@@ -2,10 +2,7 @@
 //! struct with `Default` and returns an `Info` or a typed error; each is tested on
 //! manufactured solutions.
 
+pub mod banded;
 pub mod diffusion;
 pub mod quadrature;
 pub mod sor;
-// numerics engineer (issue 4): fast kernels
-pub mod banded;
-pub mod convolution;
-pub mod multigrid;

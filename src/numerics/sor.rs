@@ -143,53 +143,53 @@ pub fn solve(
     })
 }
 
-/// Apply the discrete operator: `out = A p` (with the Dirichlet boundary values), for
-/// residual checks and manufactured-solution tests.
-pub fn apply(
-    pr: &DiffusionProblem,
-    reaction: Option<&[f64]>,
-    p: &[f64],
-    out: &mut [f64],
-) -> Result<(), LinearSolveError> {
-    check_shape(pr, p, reaction)?;
-    if out.len() != p.len() {
-        return Err(LinearSolveError::Shape("out length".into()));
-    }
-    let (nx, ny) = (pr.nx, pr.ny);
-    let idx2 = 1.0 / (pr.dx * pr.dx);
-    let idy2 = 1.0 / (pr.dy * pr.dy);
-    for j in 0..ny {
-        for i in 0..nx {
-            let k = j * nx + i;
-            let iw = if i == 0 { nx - 1 } else { i - 1 };
-            let ie = if i + 1 == nx { 0 } else { i + 1 };
-            let pw = p[j * nx + iw];
-            let pe = p[j * nx + ie];
-            let ps = if j == 0 {
-                2.0 * pr.p_low - p[k]
-            } else {
-                p[k - nx]
-            };
-            let pn = if j + 1 == ny {
-                2.0 * pr.p_high - p[k]
-            } else {
-                p[k + nx]
-            };
-            let mut v = pr.kx[k] * (pe - p[k]) * idx2 - pr.kx[j * nx + iw] * (p[k] - pw) * idx2
-                + pr.ky[k + nx] * (pn - p[k]) * idy2
-                - pr.ky[k] * (p[k] - ps) * idy2;
-            if let Some(c) = reaction {
-                v -= c[k] * p[k];
-            }
-            out[k] = v;
-        }
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Apply the discrete operator: `out = A p` (with the Dirichlet boundary values), for
+    /// residual checks and manufactured-solution tests.
+    fn apply(
+        pr: &DiffusionProblem,
+        reaction: Option<&[f64]>,
+        p: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), LinearSolveError> {
+        check_shape(pr, p, reaction)?;
+        if out.len() != p.len() {
+            return Err(LinearSolveError::Shape("out length".into()));
+        }
+        let (nx, ny) = (pr.nx, pr.ny);
+        let idx2 = 1.0 / (pr.dx * pr.dx);
+        let idy2 = 1.0 / (pr.dy * pr.dy);
+        for j in 0..ny {
+            for i in 0..nx {
+                let k = j * nx + i;
+                let iw = if i == 0 { nx - 1 } else { i - 1 };
+                let ie = if i + 1 == nx { 0 } else { i + 1 };
+                let pw = p[j * nx + iw];
+                let pe = p[j * nx + ie];
+                let ps = if j == 0 {
+                    2.0 * pr.p_low - p[k]
+                } else {
+                    p[k - nx]
+                };
+                let pn = if j + 1 == ny {
+                    2.0 * pr.p_high - p[k]
+                } else {
+                    p[k + nx]
+                };
+                let mut v = pr.kx[k] * (pe - p[k]) * idx2 - pr.kx[j * nx + iw] * (p[k] - pw) * idx2
+                    + pr.ky[k + nx] * (pn - p[k]) * idy2
+                    - pr.ky[k] * (p[k] - ps) * idy2;
+                if let Some(c) = reaction {
+                    v -= c[k] * p[k];
+                }
+                out[k] = v;
+            }
+        }
+        Ok(())
+    }
 
     /// Manufactured solution p = y/W·(p_high) + sin(2πx/L)·sin(πy/W) with unit coefficients:
     /// f = −((2π/L)² + (π/W)²)·sin·sin. The discrete error must fall ~4× per grid halving

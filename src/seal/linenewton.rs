@@ -39,6 +39,15 @@ pub struct LineNewton<'a> {
     /// Cavitation pressure: a cell at it whose Reynolds residual asks for a lower pressure is
     /// held there (row replaced by δp = 0), the complementarity condition of Christopherson.
     pub p_cav: f64,
+    /// The time term ∂(ρ·g_s)/∂t of eqs. 4–5 by implicit Euler: 1/Δt [1/s] (0 = the steady
+    /// equation), the fluid content ρ·g_s of each cell at the previous time level [kg/m²],
+    /// and the stored gap g_s = σ·F_1(−h/σ) (the real mean gap, no floor: the floor stands
+    /// for leakage, not for volume) with its derivative d g_s/dh (all empty when `inv_dt`
+    /// is 0).
+    pub inv_dt: f64,
+    pub mass_old: &'a [f64],
+    pub store: &'a [f64],
+    pub dstore: &'a [f64],
 }
 
 /// Buffers of the column systems.
@@ -132,8 +141,18 @@ pub fn newton_step(
             let ps = if bot { s.p_low } else { s.p[k - nx] };
             let fx = xon * (r.kx[k] * (s.p[e] - s.p[k]) - r.kx[w] * (s.p[k] - s.p[w])) * idx2;
             let fy = (an * kn * (pn - s.p[k]) - asf * ks * (s.p[k] - ps)) * idy2;
-            let f = fx + fy - r.rhs[k];
-            let diag = xon * (r.kx[k] + r.kx[w]) * idx2 + (an * kn + asf * ks) * idy2;
+            // Time term (eqs. 4–5): the fluid content ρg_s of the cell changes by the net inflow.
+            let (store, dstore_p, dstore_u) = if s.inv_dt > 0.0 {
+                (
+                    (r.rho[k] * s.store[k] - s.mass_old[k]) * s.inv_dt,
+                    s.drho[k] * s.store[k] * s.inv_dt,
+                    r.rho[k] * s.dstore[k] * s.inv_dt,
+                )
+            } else {
+                (0.0, 0.0, 0.0)
+            };
+            let f = fx + fy - r.rhs[k] - store;
+            let diag = xon * (r.kx[k] + r.kx[w]) * idx2 + (an * kn + asf * ks) * idy2 + dstore_p;
             let fs = if diag > 0.0 { f / diag } else { 0.0 };
             let gap_cav = s.p[k] - s.p_cav;
             if gap_cav < -fs {
@@ -169,9 +188,10 @@ pub fn newton_step(
                     drhs_j += 0.5;
                 }
                 let src = 0.5 * s.v_paper * drhs_j / s.dy;
-                dj -= src * r.rho[k] * s.dgap[k];
+                dj -= src * r.rho[k] * s.dgap[k] + dstore_u;
                 put!(rp, ru, dj);
-                // ∂/∂p_j through ρ(p), η(p) of the own cell (flow and source).
+                // ∂/∂p_j through ρ(p), η(p) of the own cell (flow and source); the storage
+                // part of ∂/∂p_j is in `diag`.
                 put!(rp, rp, dflow_p(k) * flux_own - src * s.drho[k] * s.gap[k]);
                 if !top {
                     let kk = k + nx;

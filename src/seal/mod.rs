@@ -26,11 +26,12 @@ pub mod reynolds;
 pub mod solver;
 pub mod static_pressure;
 pub mod stickslip;
+pub mod transient;
 pub mod wear;
 
 pub use params::SealParams;
 pub use solver::{ContactSolution, solve_point};
-pub use stickslip::SealDrag;
+pub use stickslip::{FilmState, SealDrag};
 
 /// A parameter that was out of range or unknown; the message names it and its allowed range.
 #[derive(Debug, Clone, PartialEq)]
@@ -83,6 +84,8 @@ pub struct StepOutput {
     pub retraction_m: f64,
     /// Breakaway friction at the start of the current/last extension [N].
     pub restoring_force_n: f64,
+    /// The same of the first extension of the history [N] (0 until its stuck phase ended).
+    pub first_restoring_force_n: f64,
     /// Largest friction magnitude during the current/last retraction [N].
     pub sliding_resistance_n: f64,
     pub film_ratio_min: f64,
@@ -98,6 +101,8 @@ pub struct StepOutput {
     pub breakaway_friction_n: f64,
     /// Axial seal deflection (stick/slip state) [m], > 0 towards the disc.
     pub seal_deflection_m: f64,
+    /// Sliding speed of the piston relative to the seal tip in this step [m/s] (0 = stuck).
+    pub slip_speed_mps: f64,
     /// Piston position integrated from the velocity input [m], > 0 towards the disc.
     pub piston_position_m: f64,
     /// Temperature outside the E(T) fit range 23–135 °C (E evaluated at the nearest end).

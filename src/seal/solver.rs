@@ -137,6 +137,11 @@ pub struct Workspace {
     w_save: Vec<f64>,
     // continuation: the last converged (u, p_f, w)
     cont: Vec<f64>,
+    // the previous time level's fluid content ρg_s on the solve's grid [kg/m²], and the
+    // stored gap g_s = σF_1(−t) with its derivative at the iterate
+    mass_old: Vec<f64>,
+    gs: Vec<f64>,
+    dgs: Vec<f64>,
     lines: LineBuffers,
     // Per-(params, grid, pressure, temperature) data, rebuilt in place (no allocation once
     // sized): the static contact, the piston kernel and what it was built for, the roughness
@@ -209,6 +214,19 @@ pub enum Film<'a> {
     Uniform(f64),
     /// Per-cell separation [m].
     Field(&'a [f64]),
+}
+
+/// One implicit (backward Euler) time step of the film: the time terms ∂(ρg)/∂t of
+/// eqs. 4–5 from the previous time level (the seal's film state, full nx·ny grid).
+#[derive(Debug, Clone, Copy)]
+pub struct TimeStep<'a> {
+    /// Step length Δt [s] (> 0).
+    pub dt_s: f64,
+    /// Fluid content ρ·g of each cell at the previous time level [kg/m²].
+    pub mass_old_kg_m2: &'a [f64],
+    /// Mean-plane separation of each cell at the previous time level [m]: the Newton start
+    /// (the film cannot jump in a short step, so the old film is the close guess).
+    pub separation_old_m: &'a [f64],
 }
 
 /// The Reynolds flow gap [m] and its derivative d/dh: the expected gap g = σ·F_1(−t) joined
@@ -472,6 +490,19 @@ fn solve_once(
     ws: &mut Workspace,
     start: Start,
 ) -> Result<ContactSolution, SolveError> {
+    solve_once_at(params, input, wear, film_mode, ws, start, None)
+}
+
+/// [`solve_once`] with an optional time step (None = the steady equations).
+fn solve_once_at(
+    params: &SealParams,
+    input: &SealInput,
+    wear: Option<&[f64]>,
+    film_mode: Film,
+    ws: &mut Workspace,
+    start: Start,
+    time: Option<TimeStep>,
+) -> Result<ContactSolution, SolveError> {
     // The kernel lives in the workspace but is borrowed beside it for the solve; it goes back
     // on every path, so a failed solve does not cost a rebuild (or an allocation) later.
     let mut kernel = match ws.kernel.take() {
@@ -481,7 +512,7 @@ fn solve_once(
             PistonKernel::new(1, 0, 1.0, 1.0, 1.0, 0.0)
         }
     };
-    let r = solve_once_with(params, input, wear, film_mode, ws, start, &mut kernel);
+    let r = solve_once_with(params, input, wear, film_mode, ws, start, time, &mut kernel);
     ws.kernel = Some(kernel);
     r
 }
@@ -494,6 +525,7 @@ fn solve_once_with(
     film_mode: Film,
     ws: &mut Workspace,
     start: Start,
+    time: Option<TimeStep>,
     kernel: &mut PistonKernel,
 ) -> Result<ContactSolution, SolveError> {
     params
@@ -505,6 +537,19 @@ fn solve_once_with(
     if wear.is_some_and(|w| w.len() != n) {
         return Err(SolveError::InvalidInput(
             "wear field does not match the grid".into(),
+        ));
+    }
+    if let Some(ts) = time
+        && (!(ts.dt_s.is_finite() && ts.dt_s > 0.0)
+            || ts.mass_old_kg_m2.len() != n
+            || ts.separation_old_m.len() != n
+            || !ts.mass_old_kg_m2.iter().all(|m| m.is_finite() && *m >= 0.0)
+            || !ts.separation_old_m.iter().all(|h| h.is_finite()))
+    {
+        return Err(SolveError::InvalidInput(
+            "time step: dt_s must be finite and > 0, and the film state (fluid content >= 0, \
+             separation, finite) must match the grid"
+                .into(),
         ));
     }
     if let Film::Field(h) = film_mode
@@ -702,6 +747,28 @@ fn solve_once_with(
             ws.offset.fill(0.0);
         }
     }
+    // The previous time level on the solve's grid (column 0 stands for all in the reduced
+    // solve: its inputs are x-invariant, so is the state it continues), and the Newton start
+    // at the old separation.
+    let inv_dt = match time {
+        Some(ts) if matches!(film_mode, Film::Coupled) => {
+            resize(&mut ws.mass_old, n);
+            resize(&mut ws.gs, n);
+            resize(&mut ws.dgs, n);
+            for j in 0..ny {
+                for i in 0..nx {
+                    let (k, kf) = (j * nx + i, j * nx_full + i);
+                    ws.mass_old[k] = ts.mass_old_kg_m2[kf];
+                    ws.u[k] = ts.separation_old_m[kf] - ws.h_ref[k] - ws.w[k] - ws.offset[k];
+                }
+            }
+            1.0 / ts.dt_s
+        }
+        _ => {
+            ws.mass_old.clear();
+            0.0
+        }
+    };
     let coupled = matches!(film_mode, Film::Coupled);
     let lin_tol = params.linear_tolerance;
     let rey_sp = SorParams {
@@ -745,6 +812,10 @@ fn solve_once_with(
             ws.c[k] = asp.stiffness(t);
             (ws.gap[k], ws.dgap[k]) = flow_gap(sigma, t, floor);
             ws.drho[k] = fluid::density_derivative(params, ws.pf[k]);
+            if inv_dt > 0.0 {
+                ws.gs[k] = contact::expected_gap_m(sigma, t);
+                ws.dgs[k] = contact::open_fraction(t);
+            }
         }
         ws.reyn
             .assemble(params, nx, ny, dy, eta0, v, &ws.gap, &ws.pf);
@@ -781,6 +852,10 @@ fn solve_once_with(
                 drho: &ws.drho,
                 alpha: params.pressure_viscosity_coefficient_per_pa,
                 p_cav,
+                inv_dt,
+                mass_old: &ws.mass_old,
+                store: &ws.gs,
+                dstore: &ws.dgs,
             },
             &mut ws.lines,
             &mut ws.dpv,
@@ -1101,6 +1176,41 @@ pub fn solve_contact_into(
     // `sol` now holds the caller's previous buffers: the next solve fills them.
     ws.sol = sol;
     Ok(())
+}
+
+/// One implicit time step of the coupled contact (eqs. 4–5 with their time terms) from the
+/// previous time level `time`, into `out` (buffers reused as in [`solve_contact_into`]).
+/// No continuation: a step that does not converge is an error, and the caller shortens it
+/// (for a short enough step the storage terms dominate the Jacobian, which is then regular:
+/// docs/physics.md, "Time terms").
+pub fn solve_transient_into(
+    params: &SealParams,
+    input: &SealInput,
+    wear: Option<&[f64]>,
+    ws: &mut Workspace,
+    start: Start,
+    time: TimeStep,
+    out: &mut ContactSolution,
+) -> Result<(), SolveError> {
+    let mut sol = solve_once_at(params, input, wear, Film::Coupled, ws, start, Some(time))?;
+    std::mem::swap(out, &mut sol);
+    ws.sol = sol;
+    Ok(())
+}
+
+/// The fluid content ρ(p_f)·g_s of every cell of a solution [kg/m²], g_s = σ·F_1(−h/σ) the
+/// real mean gap (the storage of the time term): the film state of the next step.
+pub fn fluid_content_into(params: &SealParams, sol: &ContactSolution, out: &mut Vec<f64>) {
+    let sigma = params.composite_roughness_m();
+    out.clear();
+    out.extend(
+        sol.fluid_pressure_pa
+            .iter()
+            .zip(&sol.separation_m)
+            .map(|(&p, &h)| {
+                fluid::density_kg_m3(params, p) * contact::expected_gap_m(sigma, h / sigma)
+            }),
+    );
 }
 
 impl Workspace {

@@ -1,0 +1,245 @@
+//! The steady contact as the limit of the time-dependent one (issue 11): march the implicit
+//! film steps of eqs. 4–5 at constant inputs, from rest or from a given film state, with
+//! growing steps until nothing changes. Where the steady problem has several solutions this
+//! returns the one the transient reaches from where it started; where the branch it started
+//! on has none (a fold), it returns where the transient goes.
+
+use super::solver::{self, ContactSolution, Film, Start, TimeStep, Workspace};
+use super::{SealInput, SealParams, SolveError};
+
+/// Step control of [`march_to_steady`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MarchParams {
+    /// First step [s].
+    pub dt_first_s: f64,
+    /// Step growth after an accepted step.
+    pub growth: f64,
+    /// Largest step [s]: there the time terms weigh ~1/dt_max against the steady ones.
+    pub dt_max_s: f64,
+    /// Steady when a step of dt_max changes the friction by less than this (relative) and
+    /// the separation by less than this times σ.
+    pub steady_tolerance: f64,
+    /// Step count cap (accepted + rejected).
+    pub max_steps: u32,
+    /// A rejected step is retried with the step divided by this.
+    pub cut: f64,
+    /// Smallest step before giving up [s].
+    pub dt_min_s: f64,
+}
+
+impl Default for MarchParams {
+    fn default() -> Self {
+        Self {
+            dt_first_s: 1e-5,
+            growth: 2.0,
+            dt_max_s: 1e6,
+            steady_tolerance: 1e-7,
+            max_steps: 600,
+            cut: 4.0,
+            dt_min_s: 1e-12,
+        }
+    }
+}
+
+/// How the march went.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+pub struct MarchInfo {
+    /// "rest" (the steady contact at zero velocity at the same pressure) or "given state".
+    pub started_from: &'static str,
+    pub accepted_steps: u32,
+    pub rejected_steps: u32,
+    /// Newton iterations of all steps.
+    pub iterations: u32,
+    /// Physical time marched [s].
+    pub marched_s: f64,
+    /// Friction after the first step [N] and at the end [N].
+    pub friction_first_n: f64,
+    pub friction_steady_n: f64,
+    /// Time at which the friction has covered 1 − 1/e of its change from the first step to
+    /// the steady value [s] (0 when it did not change).
+    pub relaxation_time_s: f64,
+}
+
+/// A film state: fluid content ρ·g_s and separation per cell (full grid), the Newton start,
+/// and the sliding speed, pressure and temperature it was solved at.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FilmLevel {
+    pub mass_kg_m2: Vec<f64>,
+    pub separation_m: Vec<f64>,
+    pub warm: Vec<f64>,
+    pub velocity_mps: f64,
+    pub pressure_pa: f64,
+    pub temperature_c: f64,
+}
+
+impl FilmLevel {
+    /// This level := the end of a converged solve at `input` (buffers reused).
+    pub fn set_from(
+        &mut self,
+        params: &SealParams,
+        input: &SealInput,
+        sol: &ContactSolution,
+        ws: &Workspace,
+    ) {
+        solver::fluid_content_into(params, sol, &mut self.mass_kg_m2);
+        self.separation_m.clone_from(&sol.separation_m);
+        ws.warm_state(&mut self.warm);
+        self.velocity_mps = input.velocity_mps;
+        self.pressure_pa = input.pressure_pa;
+        self.temperature_c = input.temperature_c;
+    }
+}
+
+/// The steady contact at rest (V = 0) at the input's pressure and temperature, as a film
+/// level to march from (the steady solve with its fallbacks; at V = 0 it converges directly
+/// everywhere tried, docs/physics.md).
+pub fn rest_level(
+    params: &SealParams,
+    input: &SealInput,
+    wear: Option<&[f64]>,
+    ws: &mut Workspace,
+) -> Result<FilmLevel, SolveError> {
+    let rest = SealInput {
+        velocity_mps: 0.0,
+        ..*input
+    };
+    let sol = solver::solve_contact_from(params, &rest, wear, Film::Coupled, ws, Start::Cold)?;
+    let mut level = FilmLevel::default();
+    level.set_from(params, &rest, &sol, ws);
+    Ok(level)
+}
+
+/// One attempted implicit step from `level`: Ok(true) accepted (state advanced, `out` holds the solution),
+/// Ok(false) not converged.
+pub fn try_step(
+    params: &SealParams,
+    input: &SealInput,
+    wear: Option<&[f64]>,
+    ws: &mut Workspace,
+    level: &FilmLevel,
+    dt: f64,
+    out: &mut ContactSolution,
+) -> Result<bool, SolveError> {
+    let start = if ws.load_warm_state(&level.warm, level.warm.len() / 3) {
+        Start::Warm
+    } else {
+        Start::Cold
+    };
+    let ts = TimeStep {
+        dt_s: dt,
+        mass_old_kg_m2: &level.mass_kg_m2,
+        separation_old_m: &level.separation_m,
+    };
+    match solver::solve_transient_into(params, input, wear, ws, start, ts, out) {
+        Ok(()) => Ok(true),
+        Err(SolveError::NotConverged { .. }) => Ok(false),
+        Err(e) => Err(e),
+    }
+}
+
+/// March at constant `input` from `from` (None = from rest) until steady (module docs).
+pub fn march_to_steady(
+    params: &SealParams,
+    input: &SealInput,
+    wear: Option<&[f64]>,
+    from: Option<&FilmLevel>,
+    mp: &MarchParams,
+) -> Result<(ContactSolution, MarchInfo), SolveError> {
+    let mut ws = Workspace::default();
+    let mut info = MarchInfo {
+        started_from: if from.is_some() {
+            "given state"
+        } else {
+            "rest"
+        },
+        ..Default::default()
+    };
+    let mut level = match from {
+        Some(l) => l.clone(),
+        None => rest_level(params, input, wear, &mut ws)?,
+    };
+    let sigma = params.composite_roughness_m();
+    let (mut dt, mut t) = (mp.dt_first_s, 0.0);
+    let mut out = ContactSolution::default();
+    let mut history: Vec<(f64, f64)> = Vec::new();
+    while info.accepted_steps + info.rejected_steps < mp.max_steps {
+        if !try_step(params, input, wear, &mut ws, &level, dt, &mut out)? {
+            info.rejected_steps += 1;
+            dt /= mp.cut;
+            if dt < mp.dt_min_s {
+                break;
+            }
+            continue;
+        }
+        info.accepted_steps += 1;
+        info.iterations += out.iterations;
+        t += dt;
+        let f = out.friction_n;
+        let f_prev = history.last().map(|h| h.1);
+        history.push((t, f));
+        let dh = out
+            .separation_m
+            .iter()
+            .zip(&level.separation_m)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        level.set_from(params, input, &out, &ws);
+        let steady = dt >= mp.dt_max_s
+            && f_prev.is_some_and(|fp| (f - fp).abs() <= mp.steady_tolerance * f.abs().max(1.0))
+            && dh <= mp.steady_tolerance * sigma;
+        if steady {
+            info.marched_s = t;
+            info.friction_first_n = history[0].1;
+            info.friction_steady_n = f;
+            info.relaxation_time_s = relaxation_time_s(&history);
+            return Ok((out, info));
+        }
+        dt = (dt * mp.growth).min(mp.dt_max_s);
+    }
+    Err(SolveError::NotConverged {
+        iterations: info.iterations,
+        residual: f64::INFINITY,
+    })
+}
+
+/// The time at which |F − F_∞| first falls to 1/e of |F_first − F_∞| (linear between the
+/// samples); 0 if the friction did not change.
+pub fn relaxation_time_s(history: &[(f64, f64)]) -> f64 {
+    let (Some(&(_, f0)), Some(&(_, f_inf))) = (history.first(), history.last()) else {
+        return 0.0;
+    };
+    let target = (f0 - f_inf).abs() / std::f64::consts::E;
+    if target == 0.0 {
+        return 0.0;
+    }
+    for w in history.windows(2) {
+        let ((t1, f1), (t2, f2)) = (w[0], w[1]);
+        let (e1, e2) = ((f1 - f_inf).abs(), (f2 - f_inf).abs());
+        if e2 <= target {
+            if e1 <= target || e1 == e2 {
+                return t1;
+            }
+            return t1 + (t2 - t1) * (e1 - target) / (e1 - e2);
+        }
+    }
+    history.last().map_or(0.0, |h| h.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A first-order decay F = F∞ + (F0 − F∞)·e^(−t/τ), sampled finely: the 1/e time is τ.
+    #[test]
+    fn relaxation_time_of_an_exponential_is_its_time_constant() {
+        let tau = 0.3;
+        let h: Vec<(f64, f64)> = (0..=4000)
+            .map(|i| {
+                let t = 1e-4 + i as f64 * 1e-3;
+                (t, 10.0 + 5.0 * (-(t - 1e-4) / tau).exp())
+            })
+            .collect();
+        let r = relaxation_time_s(&h);
+        assert!((r - (tau + 1e-4)).abs() < 1e-3, "{r}");
+        assert_eq!(relaxation_time_s(&[(1.0, 2.0), (2.0, 2.0)]), 0.0);
+    }
+}

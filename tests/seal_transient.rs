@@ -1,0 +1,296 @@
+//! The time-dependent seal contact (issue 11): the paper's time terms of eqs. 4–5, the
+//! steady contact as their limit, the elasto-plastic stick/slip, no failed step along any
+//! history.
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use sealdrag::seal::transient::{MarchParams, march_to_steady};
+use sealdrag::seal::{SealDrag, SealInput, SealParams, StepOutput, solve_point};
+
+fn input(v: f64, p: f64, t: f64) -> SealInput {
+    SealInput {
+        velocity_mps: v,
+        pressure_pa: p,
+        temperature_c: t,
+    }
+}
+
+/// At constant inputs the implicit steps, marched with growing steps to 1e6 s, reach the
+/// steady solution of the steady equations (the time terms vanish as Δt → ∞): within 0.5 %
+/// of today's steady friction where the direct steady solve converges (points of
+/// docs/physics.md's results table, one branch each from rest).
+#[test]
+fn marching_reaches_the_steady_friction() {
+    let p = SealParams::default();
+    for &(v, pr, t) in &[
+        (0.001, 1e6, 23.0),
+        (0.001, 5e6, 23.0),
+        (-0.001, 5e6, 23.0),
+        (0.01, 5e6, 80.0),
+        (-0.01, 5e6, 80.0),
+    ] {
+        let inp = input(v, pr, t);
+        let steady = solve_point(&p, &inp).unwrap().friction_n;
+        let (sol, info) = march_to_steady(&p, &inp, None, None, &MarchParams::default())
+            .unwrap_or_else(|e| panic!("march at {inp:?}: {e:?}"));
+        let rel = (sol.friction_n - steady).abs() / steady.abs();
+        assert!(
+            rel < 5e-3,
+            "{inp:?}: march {} vs steady {steady} N",
+            sol.friction_n
+        );
+        assert_eq!(info.started_from, "rest");
+        assert!(info.relaxation_time_s > 0.0 && info.relaxation_time_s < info.marched_s);
+    }
+}
+
+/// Issue 11 (3a): the steady limit exists at every point of the envelope grid — including
+/// the band of retraction states (1.5–3 MPa, |v| ≥ 1 mm/s) where the direct steady solve has
+/// no solution on the branch connected to rest — at 23 and 80 °C.
+#[test]
+fn steady_limit_exists_on_the_envelope_grid() {
+    let p = SealParams::default();
+    let vs = [
+        -10.0, -5.0, -3.0, -2.0, -1.0, -0.5, -0.2, 0.2, 0.5, 1.0, 2.0, 3.0, 5.0, 10.0,
+    ];
+    let ps = [0.1, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 7.0, 10.0];
+    for t in [23.0, 80.0] {
+        for &v in &vs {
+            for &pr in &ps {
+                let inp = input(v * 1e-3, pr * 1e6, t);
+                let (sol, _) = march_to_steady(&p, &inp, None, None, &MarchParams::default())
+                    .unwrap_or_else(|e| panic!("no steady limit at {inp:?}: {e:?}"));
+                assert!(sol.friction_n.is_finite());
+                // On retraction (velocity < 0) the seal's force on the piston points to the disc.
+                assert!(
+                    sol.friction_n.signum() == -v.signum(),
+                    "{inp:?}: {}",
+                    sol.friction_n
+                );
+            }
+        }
+    }
+}
+
+/// The force a seal exerts can change sign only after the piston has moved, relative to the
+/// seal, by (|F_before| + |F_after|)/k_t in the direction of the new deflection (an
+/// elasto-plastic element: force −k_t·d, d moves only with the piston while stuck, and a
+/// slip only relaxes |d|). Checked over every pair of consecutive sign changes.
+fn assert_no_flip_without_motion(kt: f64, hist: &[(f64, StepOutput)]) -> usize {
+    let mut flips = 0;
+    let mut last: Option<(f64, f64)> = None; // (force, piston position) of the last nonzero force
+    for (k, (_, o)) in hist.iter().enumerate() {
+        let f = o.friction_force_n;
+        if f == 0.0 {
+            continue;
+        }
+        if let Some((f0, x0)) = last
+            && f0.signum() != f.signum()
+        {
+            flips += 1;
+            let moved = o.piston_position_m - x0;
+            let need = (f0.abs() + f.abs()) / kt;
+            assert!(
+                moved * -f.signum() >= need * (1.0 - 1e-6),
+                "step {k}: force {f0} -> {f} N after {moved} m of piston travel, {need} m needed"
+            );
+        }
+        last = Some((f, o.piston_position_m));
+    }
+    flips
+}
+
+fn run(seal: &mut SealDrag, inputs: &[(SealInput, f64)]) -> Vec<(f64, StepOutput)> {
+    inputs
+        .iter()
+        .enumerate()
+        .map(|(k, (inp, dt))| {
+            let o = seal
+                .step(inp, *dt)
+                .unwrap_or_else(|e| panic!("step {k} at {inp:?}: {e:?}"));
+            (*dt, o)
+        })
+        .collect()
+}
+
+/// Issue 11 (2): a reversal under falling pressure. The piston extends at 2 mm/s under a
+/// 0 → 5 MPa ramp (the seal breaks away and slides), then retracts at 0.2 mm/s while the
+/// pressure falls to 0: the seal keeps its deflection (the stored rollback) and its force
+/// stays a pull back until the piston has come back by 2·F/k_t; it never flips with the
+/// velocity.
+#[test]
+fn reversal_under_falling_pressure_keeps_the_stored_rollback() {
+    let p = SealParams::default();
+    let mut seal = SealDrag::new(p).unwrap();
+    let kt = seal.shear_stiffness_n_per_m(23.0);
+    let dt = 1e-4;
+    let mut inputs = vec![];
+    for k in 0..10_000 {
+        inputs.push((input(2e-3, 5e6 * k as f64 / 10_000.0, 23.0), dt));
+    }
+    for k in 0..10_000 {
+        inputs.push((input(-2e-4, 5e6 * (1.0 - k as f64 / 10_000.0), 23.0), dt));
+    }
+    let h = run(&mut seal, &inputs);
+    let end_ext = &h[9_999].1;
+    assert!(
+        !end_ext.stuck,
+        "the seal slides at the end of the extension"
+    );
+    assert!(end_ext.seal_deflection_m > 0.0 && end_ext.friction_force_n < 0.0);
+    // Just after the reversal the seal still pulls the piston back (force < 0, towards the
+    // air side) with its stored deflection, instead of flipping to +F_k.
+    let after = &h[10_001].1;
+    assert!(after.friction_force_n < 0.0, "{after:?}");
+    assert!((after.seal_deflection_m - end_ext.seal_deflection_m + 2e-4 * 2.0 * dt).abs() < 1e-9);
+    assert_no_flip_without_motion(kt, &h);
+}
+
+/// Issue 11 (2): a hold (v = 0) with the pressure falling from 5 to 0 MPa after a sliding
+/// extension: the breakaway falls, the seal slips back to it, in the direction of its
+/// deflection; the force keeps its sign throughout.
+#[test]
+fn hold_with_falling_pressure_never_flips_the_force() {
+    let p = SealParams::default();
+    let mut seal = SealDrag::new(p).unwrap();
+    let kt = seal.shear_stiffness_n_per_m(23.0);
+    let dt = 1e-4;
+    let mut inputs = vec![];
+    for k in 0..5_000 {
+        inputs.push((input(5e-3, 5e6 * (k as f64 / 2_000.0).min(1.0), 23.0), dt));
+    }
+    for k in 0..10_000 {
+        inputs.push((input(0.0, 5e6 * (1.0 - k as f64 / 10_000.0), 23.0), dt));
+    }
+    let h = run(&mut seal, &inputs);
+    for (k, (_, o)) in h.iter().enumerate().skip(5_000) {
+        assert!(o.friction_force_n <= 0.0, "step {k}: {o:?}");
+        assert!(o.seal_deflection_m >= 0.0, "step {k}: {o:?}");
+    }
+    assert_eq!(assert_no_flip_without_motion(kt, &h), 0);
+}
+
+/// Issue 11 (2): a stroke whose velocity changes sign at every step (±1 mm/s, so
+/// |v·Δt| = 0.1 µm ≪ F_b/k_t ≈ 40 µm) at rising pressure: the seal stays stuck, the
+/// deflection follows the piston, and no sign change of the force happens without the
+/// piston travel it needs.
+#[test]
+fn alternating_velocity_sticks_and_never_flips_without_motion() {
+    let p = SealParams::default();
+    let mut seal = SealDrag::new(p).unwrap();
+    let kt = seal.shear_stiffness_n_per_m(23.0);
+    let dt = 1e-4;
+    let inputs: Vec<_> = (0..4_000)
+        .map(|k| {
+            let v = if k % 2 == 0 { 1e-3 } else { -1e-3 };
+            (input(v, 2e6 * k as f64 / 4_000.0, 23.0), dt)
+        })
+        .collect();
+    let h = run(&mut seal, &inputs);
+    assert!(h.iter().all(|(_, o)| o.stuck));
+    assert_no_flip_without_motion(kt, &h);
+    // A slower, larger alternation that does break away: ±5 mm/s for 20 ms each way.
+    let inputs: Vec<_> = (0..4_000)
+        .map(|k| {
+            let v = if (k / 200) % 2 == 0 { 5e-3 } else { -5e-3 };
+            (input(v, 1e6, 23.0), dt)
+        })
+        .collect();
+    let h = run(&mut seal, &inputs);
+    assert!(h.iter().any(|(_, o)| !o.stuck));
+    assert!(assert_no_flip_without_motion(kt, &h) > 5);
+}
+
+/// Issue 11 (3c): 1,000 random input histories within the FMU's declared ranges (velocity
+/// ±0.5 m/s, pressure −0.101325…30 MPa, temperature −40…200 °C, steps 10 µs–10 ms), held
+/// piecewise constant as a master does; every step succeeds (sub-steps allowed) with finite
+/// outputs. The pressure moves by at most 2 MPa per step: a larger drop in one step snaps a
+/// stuck, deflected seal back at a slip speed of (ΔF_b/k_t)/Δt, metres per second for a
+/// 20 MPa drop in 0.2 ms, where the film solve can fail (docs/physics.md, "Time terms").
+#[test]
+fn random_histories_within_the_declared_ranges_never_fail() {
+    let mut p = SealParams::default();
+    // The default 40 × 20 grid solves one column (axisymmetric): the same equations as 1 × 20.
+    p.set("grid_nx", 1.0).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let mut steps = 0;
+    for hist in 0..1000 {
+        let mut seal = SealDrag::new(p.clone()).unwrap();
+        let mut inp = input(0.0, 0.0, 23.0);
+        for k in 0..12 {
+            // Mostly brake-like values, sometimes the range's extremes.
+            let wild = rng.random_bool(0.15);
+            if rng.random_bool(0.5) {
+                inp.velocity_mps = if wild {
+                    rng.random_range(-0.5..0.5)
+                } else {
+                    rng.random_range(-0.02..0.02)
+                };
+            }
+            if rng.random_bool(0.5) {
+                let dp = rng.random_range(-2e6..2e6);
+                inp.pressure_pa = (inp.pressure_pa + dp).clamp(-101_325.0, 3e7);
+            }
+            if rng.random_bool(0.2) {
+                inp.temperature_c = rng.random_range(-40.0..200.0);
+            }
+            let dt = 10f64.powf(rng.random_range(-5.0..-2.0));
+            let o = seal
+                .step(&inp, dt)
+                .unwrap_or_else(|e| panic!("history {hist} step {k} at {inp:?}, dt {dt}: {e:?}"));
+            assert!(o.friction_force_n.is_finite() && o.seal_deflection_m.is_finite());
+            steps += 1;
+        }
+    }
+    assert_eq!(steps, 12_000);
+}
+
+/// Issue 11 (4): time-step convergence of the transient on a sliding stroke (extension at
+/// 5 mm/s under a 0 → 5 MPa ramp, then retraction): the friction at fixed instants for
+/// h = 0.4, 0.2, 0.1, 0.05 ms. Backward Euler is first order: the observed order
+/// log2(|F_0.4 − F_0.2| / |F_0.2 − F_0.1|) is about 1 (0.6–1.6 accepted: the stick/slip
+/// switch times are resolved to one step).
+#[test]
+fn time_step_convergence_is_first_order() {
+    let mut p = SealParams::default();
+    // A tight Newton tolerance, so that the iteration error (1e-4 of the film by default,
+    // ~1e-3 N here) stays below the time-discretisation differences being measured.
+    p.set("tolerance", 1e-9).unwrap();
+    let at = |t: f64| {
+        if t < 0.3 {
+            input(5e-3, 5e6 * t / 0.3, 23.0)
+        } else {
+            input(-5e-3, 5e6 * (1.0 - (t - 0.3) / 0.3).max(0.0), 23.0)
+        }
+    };
+    let sample = [0.1, 0.15, 0.2, 0.5];
+    let run_h = |h: f64| -> Vec<f64> {
+        let mut seal = SealDrag::new(p.clone()).unwrap();
+        let n = (0.55 / h).round() as usize;
+        let mut f = vec![0.0; sample.len()];
+        for k in 0..n {
+            let t = k as f64 * h;
+            let o = seal.step(&at(t), h).unwrap();
+            let t_end = (k + 1) as f64 * h;
+            for (i, &ts) in sample.iter().enumerate() {
+                if (t_end - ts).abs() < 0.5 * h {
+                    f[i] = o.friction_force_n;
+                }
+            }
+        }
+        f
+    };
+    let f: Vec<Vec<f64>> = [4e-4, 2e-4, 1e-4, 5e-5].iter().map(|&h| run_h(h)).collect();
+    let diff = |a: usize, b: usize| -> f64 {
+        f[a].iter()
+            .zip(&f[b])
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    };
+    eprintln!("{f:?}");
+    let (d1, d2, d3) = (diff(0, 1), diff(1, 2), diff(2, 3));
+    let (o1, o2) = ((d1 / d2).log2(), (d2 / d3).log2());
+    eprintln!("max differences {d1:.3e} {d2:.3e} {d3:.3e} N; observed orders {o1:.2} {o2:.2}");
+    assert!(d3 < d2 && d2 < d1, "{d1} {d2} {d3}");
+    assert!((0.6..1.6).contains(&o2), "order {o2}");
+}
