@@ -99,13 +99,15 @@ fn bad_set_names_parameter_and_range() {
 
 /// `continuation_steps` is the solver's count, not a constant: at the fold point of
 /// tests/seal_history.rs (step 96 of the python FMU table, −0.9 mm/s, 2.664 MPa, 40 °C) the
-/// direct solve cannot converge (the branch from rest folds, docs/physics.md "Convergence"),
-/// so the JSON must report a continuation (> 0), and `iterations` includes its solves.
+/// direct solve (`--direct`) cannot converge (the branch from rest folds, docs/physics.md
+/// "Convergence"), so the JSON must report a continuation (> 0), and `iterations` includes
+/// its solves.
 #[test]
 fn solve_json_reports_the_continuation_at_the_fold_point() {
     let out = sealdrag()
         .args([
             "solve",
+            "--direct",
             "--velocity",
             "-0.0009",
             "--pressure",
@@ -130,4 +132,39 @@ fn solve_json_reports_the_continuation_at_the_fold_point() {
     );
     let it = v["iterations"].as_u64().unwrap_or(0);
     assert!(it > steps, "iterations {it} vs continuation steps {steps}");
+}
+
+/// The default `solve` is the steady limit marched from rest, and says so: the method, the
+/// march's steps and a relaxation time between the first step and the marched time.
+#[test]
+fn solve_reports_how_it_reached_the_steady_limit() {
+    let out = sealdrag()
+        .args([
+            "solve",
+            "--velocity",
+            "-0.001",
+            "--pressure",
+            "3e6",
+            "--temperature",
+            "23",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["method"], "marched from rest");
+    let m = &v["march"];
+    let (tau, marched) = (
+        m["relaxation_time_s"].as_f64().unwrap(),
+        m["marched_s"].as_f64().unwrap(),
+    );
+    assert!(tau > 0.0 && tau < marched, "{m}");
+    assert!(m["accepted_steps"].as_u64().unwrap() > 10);
+    // On retraction the seal's force on the piston points towards the disc.
+    assert!(v["friction_n"].as_f64().unwrap() > 0.0);
 }

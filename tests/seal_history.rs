@@ -113,7 +113,10 @@ fn the_python_fmu_table_runs_to_the_end() {
     let (i96, o96) = &h[96];
     assert!((i96.velocity_mps - REPRO.velocity_mps).abs() < 1e-12);
     assert!((i96.pressure_pa - REPRO.pressure_pa).abs() < 1e-3);
-    assert!(!o96.stuck, "step 96 should slide");
+    // 6 ms after the reversal the piston has moved back ~3 µm, far less than the 2·F_b/k_t it
+    // takes to carry the seal's deflection over to the other side: the seal still grips
+    // (the stick/slip of issue 11; before, it slipped with the sign of the velocity here).
+    assert!(o96.stuck, "step 96: {o96:?}");
     // Pulled back by 3 mm/s over ~0.06 s after the release: the piston has retracted.
     assert!(h[199].1.retraction_m > 0.0);
 }

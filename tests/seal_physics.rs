@@ -380,15 +380,23 @@ fn state_roundtrip_continues_identically() {
 /// A failing step leaves the seal unchanged (transactional): same serialised state after.
 #[test]
 fn failed_step_leaves_state_unchanged() {
-    let p = SealParams {
-        max_iterations: 2.0,
-        ..Default::default()
-    };
-    let mut seal = SealDrag::new(p).unwrap();
+    let mut seal = SealDrag::new(SealParams::default()).unwrap();
     seal.step(&input(0.0, 0.0, 23.0), 1e-4).unwrap();
     let before = serde_json::to_string(&seal).unwrap();
-    let r = seal.step(&input(0.01, 5e6, 23.0), 1e-4);
+    // One Newton iteration per solve cannot converge a 20 MPa step, nor any of its sub-steps.
+    let mut seal_1 = SealDrag::new(SealParams {
+        max_iterations: 1.0,
+        ..Default::default()
+    })
+    .unwrap();
+    seal_1.step(&input(0.0, 0.0, 23.0), 1e-4).unwrap();
+    let before_1 = serde_json::to_string(&seal_1).unwrap();
+    let r = seal_1.step(&input(0.01, 2e7, 23.0), 1e-4);
     assert!(matches!(r, Err(SolveError::NotConverged { .. })), "{r:?}");
+    assert_eq!(serde_json::to_string(&seal_1).unwrap(), before_1);
+    // An invalid input fails too, and leaves the state as it was.
+    let r = seal.step(&input(0.01, f64::NAN, 23.0), 1e-4);
+    assert!(matches!(r, Err(SolveError::InvalidInput(_))), "{r:?}");
     assert_eq!(serde_json::to_string(&seal).unwrap(), before);
 }
 
@@ -421,7 +429,8 @@ fn speed_trend_follows_compressible_advection() {
 /// Sliding history at 0.1 ms steps: pressure 0 → 5 MPa → 0 with the piston velocity
 /// reversing through zero at ±50 mm/s amplitude (travel ±0.24 mm > the breakaway deflection,
 /// so the seal sticks, slides, re-sticks): every step converges (the closed loop turns an
-/// error into fmi2Discard), friction opposes the sliding velocity.
+/// error into fmi2Discard), friction opposes the slip (which follows the seal's deflection,
+/// not the piston velocity: just after a reversal the seal may still slip back).
 #[test]
 fn sliding_history_with_reversals_converges() {
     let mut seal = SealDrag::new(SealParams::default()).unwrap();
@@ -438,7 +447,10 @@ fn sliding_history_with_reversals_converges() {
             stuck += 1;
         } else {
             slid += 1;
-            assert!(o.friction_force_n * v < 0.0, "step {k}");
+            assert!(
+                o.friction_force_n * o.slip_speed_mps < 0.0,
+                "step {k}: {o:?}"
+            );
         }
     }
     eprintln!("sliding history: {slid} sliding, {stuck} stuck steps");

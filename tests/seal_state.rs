@@ -59,58 +59,72 @@ fn sliding_state_round_trips_through_clone_and_json() {
     }
 }
 
-/// tests/numerics_step.rs `stroke`'s extension: 10 mm/s (constant, so the friction–pressure
-/// slope of the skip test gets measured) under a pressure ramp 0.5→2 MPa in 0.1 s.
+/// An extension at 10 mm/s under a pressure ramp 0.5→2 MPa in 0.1 s.
 fn ramp(k: usize) -> SealInput {
     input(1e-2, 0.5e6 + 1.5e3 * k as f64)
 }
 
-/// Slide at constant speed until a sliding step is skipped: the seal just before that step
-/// (the skip state is live) and the step's index.
-fn skipping_seal() -> (SealDrag, usize) {
+/// Slide until the seal has slipped for 5 steps: the seal then and the next step's index.
+fn sliding_seal() -> (SealDrag, usize) {
     let mut seal = SealDrag::new(SealParams::default()).unwrap();
+    let mut slid = 0;
     for k in 0..1000 {
-        let before = seal.clone();
-        let o = seal.step(&ramp(k), 1e-4).unwrap();
-        if !o.stuck && o.solver_iterations == 0 {
-            return (before, k);
+        if !seal.step(&ramp(k), 1e-4).unwrap().stuck {
+            slid += 1;
+            if slid == 5 {
+                return (seal, k + 1);
+            }
         }
     }
-    panic!("no sliding step was skipped");
+    panic!("the seal did not slide");
 }
 
-/// A state with a measured slope (the skip is live) round-trips through JSON too.
+/// A sliding state (film state, slip direction) round-trips through JSON bit for bit.
 #[test]
-fn skipping_state_round_trips_through_json() {
-    let (mut seal, k) = skipping_seal();
+fn sliding_state_round_trips_through_json() {
+    let (mut seal, k) = sliding_seal();
     let json = serde_json::to_vec(&seal).unwrap();
     let mut restored: SealDrag = serde_json::from_slice(&json).unwrap();
+    assert!(restored.check_state().is_ok());
     for s in k..k + 20 {
         let o = seal.step(&ramp(s), 1e-4).unwrap();
         assert_same(&restored.step(&ramp(s), 1e-4).unwrap(), &o, "json");
     }
 }
 
-/// fmi2DeSerializeFMUstate takes bytes from the host: a state whose last sliding solution has
-/// fields of the wrong length must give an error or a solve, never a panic (an index out of
-/// bounds in the wear update of a skipped step).
+/// fmi2DeSerializeFMUstate takes bytes from the host: a state whose film state has fields of
+/// the wrong length or non-finite values is refused by `check_state` (what the FMU's
+/// load_state calls), and a step on it gives an error, never a panic.
 #[test]
-fn inconsistent_sliding_solution_in_a_state_does_not_panic() {
-    let (seal, k) = skipping_seal();
-    for field in ["asperity_pressure_pa", "film_m"] {
+fn inconsistent_film_state_is_refused_and_does_not_panic() {
+    let (seal, k) = sliding_seal();
+    let bad_values = [
+        ("mass_kg_m2", serde_json::json!([])),
+        ("separation_m", serde_json::json!([1.0])),
+        ("warm", serde_json::json!([])),
+    ];
+    for (field, value) in bad_values {
         let mut v = serde_json::to_value(&seal).unwrap();
-        v["kinetic"][field] = serde_json::json!([]);
+        v["film"]["level"][field] = value;
         let Ok(mut bad) = serde_json::from_value::<SealDrag>(v) else {
             continue; // refused at load: fine
         };
+        assert!(bad.check_state().is_err(), "film.level.{field} accepted");
         let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             bad.step(&ramp(k), 1e-4).map(|_| ())
         }));
         assert!(
             r.is_ok(),
-            "a step on a state with an empty kinetic.{field} panics"
+            "a step on a state with a bad film.level.{field} panics"
         );
     }
+    let mut v = serde_json::to_value(&seal).unwrap();
+    v["state"]["deflection_m"] = serde_json::json!(1.0);
+    let bad: SealDrag = serde_json::from_value(v).unwrap();
+    assert!(
+        bad.check_state().is_err(),
+        "a 1 m deflection on a 5 mm section accepted"
+    );
 }
 
 /// The FMU binding's state (what fmi2SerializeFMUstate writes: `Model::save_state`, as JSON

@@ -1,5 +1,8 @@
-//! `sealdrag solve`: one converged point of the seal contact.
+//! `sealdrag solve`: one converged point of the seal contact: the steady limit of the
+//! time-dependent contact, marched from rest (docs/physics.md, "Time terms"), or with
+//! `--direct` the steady equations solved directly (with their continuation fallbacks).
 
+use super::transient::{MarchInfo, MarchParams, march_to_steady};
 use super::{SealInput, SealParams, solve_point};
 
 /// Command-line arguments of `sealdrag solve`.
@@ -20,6 +23,10 @@ pub struct SolveArgs {
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Solve the steady equations directly (Newton with continuation fallbacks) instead of
+    /// marching the time-dependent contact from rest to its steady limit.
+    #[arg(long)]
+    pub direct: bool,
 }
 
 /// Parse the `--set` overrides into parameters (errors name the parameter and its range).
@@ -47,7 +54,20 @@ pub fn run(args: SolveArgs) -> anyhow::Result<()> {
         pressure_pa: args.pressure,
         temperature_c: args.temperature,
     };
-    let s = solve_point(&p, &input).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let (s, march): (_, Option<MarchInfo>) = if args.direct {
+        (
+            solve_point(&p, &input).map_err(|e| anyhow::anyhow!("{e}"))?,
+            None,
+        )
+    } else {
+        let (s, info) = march_to_steady(&p, &input, None, None, &MarchParams::default())
+            .map_err(|e| anyhow::anyhow!("no steady limit reached by marching from rest: {e}"))?;
+        (s, Some(info))
+    };
+    let method = match &march {
+        Some(m) => format!("marched from {}", m.started_from),
+        None => "direct steady solve".to_string(),
+    };
     if args.json {
         let j = serde_json::json!({
             "velocity_mps": input.velocity_mps,
@@ -74,13 +94,25 @@ pub fn run(args: SolveArgs) -> anyhow::Result<()> {
             "temperature_clamped": s.temperature_clamped,
             "grid_nx": s.nx,
             "grid_ny": s.ny,
+            "method": method,
+            "march": march,
         });
         println!("{j}");
     } else {
         println!(
-            "v = {} m/s, p = {} Pa, T = {} degC",
+            "v = {} m/s, p = {} Pa, T = {} degC ({method})",
             input.velocity_mps, input.pressure_pa, input.temperature_c
         );
+        if let Some(m) = &march {
+            println!(
+                "march: {} steps ({} rejected) over {:.3e} s, friction {:.4} N after the first step, relaxation time {:.4e} s",
+                m.accepted_steps,
+                m.rejected_steps,
+                m.marched_s,
+                m.friction_first_n,
+                m.relaxation_time_s
+            );
+        }
         println!(
             "friction {:.4} N (viscous {:.4e} N, asperity {:.4} N), breakaway {:.4} N",
             s.friction_n, s.friction_viscous_n, s.friction_asperity_n, s.breakaway_friction_n

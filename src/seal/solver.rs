@@ -7,30 +7,25 @@
 //! retraction: `V = −velocity` ([`paper_velocity`]); a force along +y on the piston is a force
 //! away from the disc: `F_api = −F_y` ([`api_force`]).
 //!
-//! **Unknowns and balance.** u (seal surface deflection, > 0 opens the gap) on the cell grid.
-//! The mean-plane separation is `h = h_ref + u + (w_rod − w_rod^{p0}) + wear + δ` (eq. 28 with
-//! eq. 6's δ), where `h_ref = σ·F_{3/2}⁻¹(p_sc/k_gw)` is the installed state in which the
-//! asperities alone carry the static pressure (what eqs. 23–24 approximate). Eq. 20, the
-//! layer equation `G·b·∇²u = p_sc − (p_f + p_c)` (u = 0 at the axial edges, periodic in x),
-//! is solved by damped Newton: each outer iteration
-//! 1. evaluates p_c(h) (GW) and the flow gap g = max(σ·F_1(−h/σ), floor·σ);
-//! 2. solves the Reynolds equation for p_f (point SOR, β = `reynolds_sor_factor` = 1.59)
-//!    with coefficients lagged at the previous p_f, clipped at the cavitation pressure;
-//! 3. solves `(G b ∇² − diag(−dp_c/dh)) δu = −R` (point SOR) for the Newton step; the
-//!    hydrodynamic sensitivity dp_f/dh is left out of the Jacobian (quasi-Newton);
-//! 4. updates `u += ω·s·δu` with ω = `film_relaxation` (eq. 36's role) and s limiting the
-//!    largest change to one σ per iteration;
-//! 5. updates the piston deformation w_rod − w_rod^{p0} = G_piston * (p_f + p_c − p_sc)
-//!    (eqs. 12–14, explicit: it is ~1e-3 of the seal compliance).
+//! **Unknowns and balance.** u (seal surface deflection, > 0 opens the gap) and the fluid
+//! pressure p_f on the cell grid. The mean-plane separation is
+//! `h = h_ref + u + (w_rod − w_rod^{p0}) + wear + δ` (eq. 28 with eq. 6's δ), where
+//! `h_ref = σ·F_{3/2}⁻¹(p_sc/k_gw)` is the installed state in which the asperities alone carry
+//! the static pressure (what eqs. 23–24 approximate). The equations: Reynolds (eqs. 3–5, 29,
+//! with the cavitation complementarity and, for a time step, the time term of eqs. 4–5), the
+//! layer equation eq. 20 `G·b·∇²u = p_sc − (p_f + p_c)`, and GW (eqs. 7–11).
 //!
-//! Converged when the film change (max |Δh|/σ) and the relative fluid-pressure change are both
-//! below `tolerance` (paper ε_h = 1e-4). A plain Picard update with the paper's β_h = 1.59 on
-//! the film diverges here: the seal layer is ~20× more compliant than the asperities, so the
-//! Picard map has gain ≫ 1; hence the paper's 1.59 is kept for the Reynolds sweeps only.
+//! **Method** (both solver kinds, docs/physics.md): semi-smooth Newton on the whole coupled
+//! system, one column at a time (`linenewton`; exact for the default axisymmetric seal, solved
+//! on one column), globalised by an Armijo line search on the merit ½‖(φ, B)‖², with
+//! pseudo-transient continuation when the line search finds no descent; the piston deformation
+//! (eqs. 12–14) lagged one iteration. `ReferenceSor` also re-solves the Reynolds pressure by
+//! the paper's projected point SOR (β_h = 1.59) at every evaluated film. Converged when the
+//! undamped Newton step is below `tolerance` (ε_h) in film (σ) and pressure (relative).
 //!
-//! Solvers: `ReferenceSor` starts the film from eq. 23 (the paper's initial film, or the GW
-//! inversion where I > 5.2036 has no root); `Fast` starts from h_ref. Both run the same SOR
-//! kernels today (issue 4 replaces the linear solves by multigrid/FFT and adds warm start).
+//! Entry points: [`solve_transient_into`] (one implicit time step from a film level, the
+//! product's path through `SealDrag`), and the steady equations [`solve_contact_from`] /
+//! [`solve_point`] with their continuation fallbacks (`sealdrag solve --direct`, tests).
 
 use crate::numerics::diffusion::LinearSolveError;
 use crate::numerics::sor::{self, SorParams};
