@@ -1,23 +1,36 @@
 //! End to end on the 19 real Keskin et al. trips (../shared/data/driving/keskin_igdir), and the
 //! 60 h scale run, and the 18 ADVISOR cycles.
 
-use sealdrag::conditions::read::{LogFormat, collect_inputs, read_log};
+use sealdrag::conditions::features::FEATURE_NAMES;
+use sealdrag::conditions::read::{LogFormat, collect_inputs, parse_log, read_log};
 use sealdrag::conditions::{ConditionsFile, Log, Params, analyse};
 use std::path::PathBuf;
 
-const KESKIN: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../shared/data/driving/keskin_igdir"
-);
+/// `data/driving/<name>` of the shared data: `../shared/data` beside the main checkout, or
+/// `../../shared/data` from a worktree under `wt/`.
+fn driving(name: &str) -> PathBuf {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    ["../shared/data/driving", "../../shared/data/driving"]
+        .iter()
+        .map(|d| root.join(d).join(name))
+        .find(|p| p.is_dir())
+        .unwrap_or_else(|| panic!("no shared/data/driving/{name} near {}", root.display()))
+}
+
+fn keskin_dir() -> PathBuf {
+    driving("keskin_igdir")
+}
 
 fn keskin_logs() -> Vec<Log> {
-    let files = collect_inputs(&[PathBuf::from(KESKIN)]).unwrap();
+    let files = collect_inputs(&[keskin_dir()]).unwrap();
     assert_eq!(files.len(), 19);
     files
         .iter()
         .map(|f| {
-            let (log, warnings) = read_log(f, LogFormat::Auto).unwrap();
+            let (mut trips, warnings) = read_log(f, LogFormat::Auto).unwrap();
             assert!(warnings.is_empty(), "{warnings:?}");
+            assert_eq!(trips.len(), 1, "{}: one trip per file", f.display());
+            let log = trips.pop().unwrap();
             assert!(log.a_mps2.is_some()); // the Keskin trips carry an 'a' column
             log
         })
@@ -49,10 +62,61 @@ fn keskin_end_to_end() {
     assert_eq!(a.ch_index, b.ch_index);
 }
 
-const ADVISOR: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../shared/data/driving/advisor"
-);
+/// The real trips written one after another into one file, as a logger that restarts its clock
+/// per trip does: the time restarts at 0 eighteen times. Every row is kept (before issue 15 the
+/// reader skipped 18 444 of the 19 551 rows as "time not after previous", 94 %), the file gives
+/// the 19 trips, and the analysis is that of the 19 separate files.
+#[test]
+fn one_file_of_many_trips_is_the_trips() {
+    let files = collect_inputs(&[keskin_dir()]).unwrap();
+    let text: String = files
+        .iter()
+        .map(|f| std::fs::read_to_string(f).unwrap())
+        .collect();
+    let (trips, warnings) = parse_log("all.txt", &text, LogFormat::Auto).unwrap();
+    assert!(
+        warnings.is_empty(),
+        "{:?}",
+        &warnings[..warnings.len().min(3)]
+    );
+    assert_eq!(trips.len(), 19);
+    assert_eq!(trips.iter().map(Log::len).sum::<usize>(), 19551);
+    let separate = keskin_logs();
+    for (t, s) in trips.iter().zip(&separate) {
+        assert_eq!((&t.t_s, &t.v_kmh, &t.a_mps2), (&s.t_s, &s.v_kmh, &s.a_mps2));
+    }
+    // The first line of D02 is line len(D01) + 1 of the concatenation.
+    assert_eq!(
+        trips[1].name,
+        format!("all.txt trip 2 (line {})", separate[0].len() + 1)
+    );
+    let p = Params::default();
+    let a = analyse(&trips, &p, |_, _| {}).unwrap();
+    let b = analyse(&separate, &p, |_, _| {}).unwrap();
+    assert_eq!((a.trips, a.stats.raw_samples), (19, 19551));
+    assert_eq!((a.conditions, a.ch_index), (b.conditions, b.ch_index));
+}
+
+/// The Keskin trips have no pedal or pressure channel: the five pedal/pressure features are
+/// estimates from deceleration and stay out of the PCA (issue 15). With them in, the
+/// correlation matrix had an eigenvalue of 1e-16 (estimated max pedal and max pressure are
+/// both affine in the largest brake deceleration); the ten measured features' matrix has trace
+/// 10, and every condition is still labelled estimated.
+#[test]
+fn estimated_features_stay_out_of_the_pca() {
+    let a = analyse(&keskin_logs(), &Params::default(), |_, _| {}).unwrap();
+    assert!(a.pedal_estimated && a.pressure_estimated);
+    assert_eq!(a.pca_columns, (0..10).collect::<Vec<_>>());
+    assert!(
+        a.pca_columns
+            .iter()
+            .all(|&j| !FEATURE_NAMES[j].contains("pedal") && !FEATURE_NAMES[j].contains("pressure"))
+    );
+    assert_eq!(a.pca.eigenvalues.len(), 10);
+    assert!((a.pca.eigenvalues.iter().sum::<f64>() - 10.0).abs() < 1e-9);
+    assert!(a.features.iter().all(|f| f.pedal_estimated));
+    assert!(a.conditions.iter().all(|c| c.estimated));
+}
 
 /// Every cluster's characteristics physically plausible (issue 6): speeds 5–150 km/h,
 /// deceleration 0.15–10 m/s², durations > 0, final ≤ initial speed, estimated pedal flagged.
@@ -76,15 +140,17 @@ fn assert_plausible(c: &sealdrag::conditions::TypicalCondition) {
 /// the explicit `advisor` format and with `auto` (same logs), then the whole pipeline.
 #[test]
 fn advisor_cycles_end_to_end() {
-    let files = collect_inputs(&[PathBuf::from(ADVISOR)]).unwrap();
+    let files = collect_inputs(&[driving("advisor")]).unwrap();
     assert_eq!(files.len(), 18); // CYC_*.csv; LICENSE has no .csv/.txt extension
     let logs: Vec<Log> = files
         .iter()
         .map(|f| {
-            let (log, warnings) = read_log(f, LogFormat::Advisor).unwrap();
+            let (mut trips, warnings) = read_log(f, LogFormat::Advisor).unwrap();
             assert!(warnings.is_empty(), "{warnings:?}");
+            assert_eq!(read_log(f, LogFormat::Auto).unwrap().0, trips);
+            assert_eq!(trips.len(), 1);
+            let log = trips.pop().unwrap();
             assert!(log.a_mps2.is_none() && log.pedal_mm.is_none());
-            assert_eq!(read_log(f, LogFormat::Auto).unwrap().0, log);
             log
         })
         .collect();
@@ -101,22 +167,19 @@ fn cli_json_and_conditions_file() {
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("conditions.json");
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_sealdrag"))
-        .args([
-            "conditions",
-            "--input",
-            KESKIN,
-            "--json",
-            "--seed",
-            "7",
-            "--out",
-        ])
+        .args(["conditions", "--json", "--seed", "7", "--out"])
         .arg(&out)
+        .arg("--input")
+        .arg(keskin_dir())
         .arg("--plots")
         .arg(&dir)
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    // The report says which features were left out of the PCA, and why (estimated).
+    assert_eq!(j["excluded_features"].as_array().unwrap().len(), 5);
+    assert_eq!(j["pca_features"].as_array().unwrap().len(), 10);
     for key in [
         "segments_total",
         "k",
@@ -133,7 +196,9 @@ fn cli_json_and_conditions_file() {
     assert!(dir.join("pc_scatter.svg").exists() && dir.join("ch_index.svg").exists());
     // A bad k range is a clear error, not a panic.
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_sealdrag"))
-        .args(["conditions", "--input", KESKIN, "--k-range", "1..3"])
+        .args(["conditions", "--input"])
+        .arg(keskin_dir())
+        .args(["--k-range", "1..3"])
         .output()
         .unwrap();
     assert!(!o.status.success());

@@ -54,8 +54,10 @@ fn synthetic_csv_with(events: usize, jitter: bool, zero_pressure: bool) -> Strin
 
 #[test]
 fn planted_events_with_logged_pedal() {
-    let (log, warnings) = parse_log("synthetic.csv", &synthetic_csv(), LogFormat::Auto).unwrap();
+    let (mut trips, warnings) =
+        parse_log("synthetic.csv", &synthetic_csv(), LogFormat::Auto).unwrap();
     assert!(warnings.is_empty());
+    let log = trips.pop().unwrap();
     assert!(log.pedal_mm.is_some());
     let p = Params {
         k_min: 2,
@@ -64,7 +66,9 @@ fn planted_events_with_logged_pedal() {
     };
     let a = analyse(&[log], &p, |_, _| {}).unwrap();
     assert_eq!(a.segments_total, 16);
-    assert!(!a.pedal_estimated);
+    assert!(!a.pedal_estimated && a.pressure_estimated);
+    // Logged pedal features enter the PCA, the estimated pressure features do not.
+    assert_eq!(a.pca_columns, (0..13).collect::<Vec<_>>());
     assert_eq!(a.cluster_sizes.iter().copied().max(), Some(8));
     // Ordered by initial speed they tie (50 km/h), so look them up by deceleration.
     let mut c = a.conditions.clone();
@@ -89,7 +93,103 @@ fn planted_events_with_logged_pedal() {
 }
 
 fn log_of(csv: &str) -> Log {
-    parse_log("synthetic.csv", csv, LogFormat::Auto).unwrap().0
+    let (mut trips, _) = parse_log("synthetic.csv", csv, LogFormat::Auto).unwrap();
+    assert_eq!(trips.len(), 1);
+    trips.pop().unwrap()
+}
+
+/// The rows of a synthetic CSV (header dropped) with `dt` added to every time.
+fn shifted_rows(csv: &str, dt: f64) -> String {
+    csv.lines()
+        .skip(1)
+        .map(|l| {
+            let (t, rest) = l.split_once(',').unwrap();
+            format!("{},{rest}\n", t.parse::<f64>().unwrap() + dt)
+        })
+        .collect()
+}
+
+// A file holding several trips: the 16-event log, then the same log again with its clock
+// restarted at 0, then a third copy whose clock jumps back to 100 s (inside the first trip's
+// time span, not to zero). Three trips, no row skipped, three times the segments of one.
+#[test]
+fn restarted_and_backward_time_are_new_trips() {
+    let one = synthetic_csv();
+    let rows_per_trip = one.lines().count() - 1;
+    let mut text = one.clone();
+    text.push_str(&shifted_rows(&one, 0.0));
+    text.push_str(&shifted_rows(&one, 100.0));
+    let (trips, warnings) = parse_log("trips.csv", &text, LogFormat::Auto).unwrap();
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert_eq!(trips.len(), 3);
+    assert!(trips.iter().all(|t| t.len() == rows_per_trip));
+    assert_eq!(trips[2].t_s[0], 100.0);
+    let p = Params {
+        k_min: 2,
+        k_max: 2,
+        ..Params::default()
+    };
+    let a = analyse(&trips, &p, |_, _| {}).unwrap();
+    assert_eq!((a.trips, a.stats.raw_samples), (3, 3 * rows_per_trip));
+    assert_eq!(a.segments_total, 48);
+    assert_eq!(a.cluster_sizes, vec![24, 24]);
+}
+
+// A recording gap longer than a few samples splits a trip: at 1 Hz, three missing rows (a 4 s
+// step) make two pieces, two missing rows (3 s, e.g. dropped outliers) are interpolated over.
+// The hole is cut in the middle of a 20 s cruise (a = 0, no pedal), so the 16 events remain.
+#[test]
+fn gap_of_a_few_samples_splits_the_trip() {
+    let p = Params {
+        k_min: 2,
+        k_max: 2,
+        ..Params::default()
+    };
+    let csv = synthetic_csv();
+    let lines: Vec<&str> = csv.lines().collect();
+    let cruise = |l: &str| l.ends_with(",0.0000,0.0000");
+    // first row past the middle with 8 cruise rows on either side
+    let from = (lines.len() / 2..lines.len() - 8)
+        .find(|&i| lines[i - 8..i + 8].iter().all(|l| cruise(l)))
+        .unwrap();
+    let without = |missing: usize| {
+        let mut s: Vec<&str> = lines[..from].to_vec();
+        s.extend_from_slice(&lines[from + missing..]);
+        s.join("\n") + "\n"
+    };
+    for (missing, pieces) in [(0, 1), (2, 1), (3, 2)] {
+        let a = analyse(&[log_of(&without(missing))], &p, |_, _| {}).unwrap();
+        assert_eq!(a.stats.pieces, pieces, "{missing} rows missing");
+        assert_eq!(a.segments_total, 16, "{missing} rows missing");
+    }
+}
+
+// A log with a pedal channel and one without: the pedal features are estimated for some
+// segments, so none enter the PCA (a column is measured or it is left out); each condition is
+// labelled estimated by its own representative segment.
+#[test]
+fn partly_estimated_pedal_stays_out_of_the_pca() {
+    let logged = log_of(&synthetic_csv());
+    let unlogged = Log {
+        name: "no pedal".into(),
+        pedal_mm: None,
+        ..logged.clone()
+    };
+    let p = Params {
+        k_min: 2,
+        k_max: 2,
+        ..Params::default()
+    };
+    let a = analyse(&[logged, unlogged], &p, |_, _| {}).unwrap();
+    assert!(a.pedal_estimated);
+    assert_eq!(a.pca_columns, (0..10).collect::<Vec<_>>());
+    assert_eq!(a.features.iter().filter(|f| f.pedal_estimated).count(), 16);
+    for (c, &l) in a.conditions.iter().zip(&a.order) {
+        assert_eq!(
+            c.estimated,
+            a.features[a.representatives[l]].pedal_estimated
+        );
+    }
 }
 
 fn cruise(seconds: usize) -> Log {

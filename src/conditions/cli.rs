@@ -107,8 +107,14 @@ pub fn report_json(a: &Analysis, source: &str, warnings: usize) -> serde_json::V
         "skipped_rows": warnings,
         "segments_total": a.segments_total,
         "outlier_segments": a.outlier_segments,
+        "short_piece_samples": a.stats.short_piece_samples,
+        "trips": a.trips,
+        "pieces": a.stats.pieces,
         "segments_used": a.features.len(),
         "features": FEATURE_NAMES,
+        "pca_features": a.pca_columns.iter().map(|&j| FEATURE_NAMES[j]).collect::<Vec<_>>(),
+        "excluded_features": excluded_features(a),
+        "eigenvalues": a.pca.eigenvalues,
         "explained_variance": a.pca.explained,
         "components_kept": a.pca.kept,
         "ch_index": ch,
@@ -122,6 +128,14 @@ pub fn report_json(a: &Analysis, source: &str, warnings: usize) -> serde_json::V
         },
         "conditions": a.conditions,
     })
+}
+
+/// The features left out of PCA and clustering (estimated, not measured).
+fn excluded_features(a: &Analysis) -> Vec<&'static str> {
+    (0..FEATURE_NAMES.len())
+        .filter(|j| !a.pca_columns.contains(j))
+        .map(|j| FEATURE_NAMES[j])
+        .collect()
 }
 
 /// A progress bar on stderr over `len` items, hidden unless `show`.
@@ -145,8 +159,8 @@ pub fn run(args: ConditionsArgs) -> anyhow::Result<()> {
     let mut logs = Vec::new();
     let mut warnings = Vec::new();
     for f in &files {
-        let (log, w) = read_log(f, args.format)?;
-        logs.push(log);
+        let (trips, w) = read_log(f, args.format)?;
+        logs.extend(trips);
         warnings.extend(w);
         bar.inc(1);
     }
@@ -222,10 +236,13 @@ pub fn run(args: ConditionsArgs) -> anyhow::Result<()> {
     }
     println!("{source}");
     println!(
-        "samples {} raw ({} outliers dropped, {} rows skipped) -> {} at {} Hz in {} pieces",
+        "samples {} raw in {} trips ({} outliers dropped, {} rows skipped, {} in pieces too \
+         short) -> {} at {} Hz in {} pieces",
         a.stats.raw_samples,
+        a.trips,
         a.stats.outlier_samples,
         warnings.len(),
+        a.stats.short_piece_samples,
         a.stats.resampled_samples,
         p.preprocess.rate_hz,
         a.stats.pieces
@@ -244,6 +261,15 @@ pub fn run(args: ConditionsArgs) -> anyhow::Result<()> {
         .iter()
         .map(|e| format!("{:.3}", e))
         .collect();
+    let excluded = excluded_features(&a);
+    if !excluded.is_empty() {
+        println!(
+            "PCA on {} of {} features; left out as estimated from deceleration, not measured: {}",
+            a.pca_columns.len(),
+            FEATURE_NAMES.len(),
+            excluded.join(", ")
+        );
+    }
     println!(
         "explained variance: [{}]; kept {} components",
         ev.join(", "),

@@ -25,6 +25,29 @@ pub const FEATURE_NAMES: [&str; 15] = [
     "mean_pressure_mpa",
 ];
 
+/// Which channel a feature column comes from: the pedal columns (`*pedal*`) and the pressure
+/// columns (`*pressure*`) of [`FEATURE_NAMES`] are estimates from deceleration when the log has
+/// no such channel, and are then left out of PCA and clustering (issue 15).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FeatureSource {
+    /// Speed, deceleration, duration, distance: always from the log.
+    Motion,
+    Pedal,
+    Pressure,
+}
+
+/// The source of feature column `j`, read from its name (the one list of features).
+pub fn feature_source(j: usize) -> FeatureSource {
+    let name = FEATURE_NAMES[j];
+    if name.contains("pedal") {
+        FeatureSource::Pedal
+    } else if name.contains("pressure") {
+        FeatureSource::Pressure
+    } else {
+        FeatureSource::Motion
+    }
+}
+
 /// Road load used to separate brake deceleration from coasting (rolling resistance + aero;
 /// engine drag and grade are not modelled, so they count as braking).
 #[derive(Debug, Clone, PartialEq)]
@@ -217,11 +240,25 @@ pub fn apply_cycles(pedal: &[f64], frac: f64, min_mm: f64) -> u32 {
     cycles
 }
 
-/// The 15 features of one segment plus its apply-cycle count.
+/// The 15 features of one segment plus its apply-cycle count, and whether its pedal and
+/// pressure features were estimated from deceleration (no such channel in its log).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SegmentFeatures {
     pub values: [f64; 15],
     pub apply_cycles: u32,
+    pub pedal_estimated: bool,
+    pub pressure_estimated: bool,
+}
+
+impl SegmentFeatures {
+    /// True if feature column `j` of this segment is an estimate, not a measurement.
+    pub fn is_estimated(&self, j: usize) -> bool {
+        match feature_source(j) {
+            FeatureSource::Motion => false,
+            FeatureSource::Pedal => self.pedal_estimated,
+            FeatureSource::Pressure => self.pressure_estimated,
+        }
+    }
 }
 
 fn mean_std(x: &[f64]) -> (f64, f64) {
@@ -274,6 +311,8 @@ pub fn segment_features(
             mean_std(pres).0,
         ],
         apply_cycles: apply_cycles(pedal, cycle_frac, cycle_min_mm),
+        pedal_estimated: ch.pedal_estimated,
+        pressure_estimated: ch.pressure_estimated,
     }
 }
 
@@ -301,6 +340,20 @@ mod tests {
             let est = f.travel_mm(r.brake_decel_mps2(v, -a));
             assert!((est - s).abs() / s < 0.30, "a={a}: {est} vs {s} ({f:?})");
         }
+    }
+
+    // The columns the estimate replaces: max/mean pedal travel and the pedal rate (10–12),
+    // max/mean pressure (13, 14); the ten speed/deceleration/duration/distance columns never.
+    #[test]
+    fn feature_sources() {
+        let of = |s| {
+            (0..15)
+                .filter(|&j| feature_source(j) == s)
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(of(FeatureSource::Pedal), [10, 11, 12]);
+        assert_eq!(of(FeatureSource::Pressure), [13, 14]);
+        assert_eq!(of(FeatureSource::Motion), (0..10).collect::<Vec<_>>());
     }
 
     #[test]

@@ -55,6 +55,8 @@ impl Default for Params {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Analysis {
     pub stats: PreprocessStats,
+    /// Logs analysed (a file holds one per trip, `read::parse_log`).
+    pub trips: usize,
     /// Hours of resampled data.
     pub hours: f64,
     /// Hours spent braking (in kept segments of any length ≥ the minimum).
@@ -63,6 +65,9 @@ pub struct Analysis {
     pub outlier_segments: usize,
     /// Features of the segments used for clustering (rows of the PCA).
     pub features: Vec<SegmentFeatures>,
+    /// Indices into [`FEATURE_NAMES`] of the PCA's columns, in order ([`measured_columns`]):
+    /// `pca.mean[j]`, `pca.std[j]` and loading row j belong to `FEATURE_NAMES[pca_columns[j]]`.
+    pub pca_columns: Vec<usize>,
     pub pca: Pca,
     /// (k, CH index) for each k tried.
     pub ch_index: Vec<(usize, f64)>,
@@ -88,6 +93,56 @@ impl Analysis {
             conditions: self.conditions.clone(),
         }
     }
+}
+
+/// The feature columns that enter PCA and clustering: all of [`FEATURE_NAMES`] except the
+/// pedal and pressure columns when any segment's are estimated from deceleration (issue 15:
+/// the estimates are functions of the deceleration, so they would count it three times as if
+/// measured, and the estimated pedal and pressure maxima are exactly collinear).
+pub fn measured_columns(feats: &[SegmentFeatures]) -> Vec<usize> {
+    (0..FEATURE_NAMES.len())
+        .filter(|&j| !feats.iter().any(|f| f.is_estimated(j)))
+        .collect()
+}
+
+/// Leaves out the outlier segments: a non-finite feature (finite logs can still overflow one:
+/// a logged pedal of 1e308 mm sums to inf), or |z| > `outlier_z` on any of `columns`, z from
+/// the mean and std of the finite segments (one pass, every feature against the same set).
+fn drop_outlier_segments(
+    feats: Vec<SegmentFeatures>,
+    columns: &[usize],
+    outlier_z: f64,
+) -> Vec<SegmentFeatures> {
+    let finite: Vec<bool> = feats
+        .iter()
+        .map(|f| f.values.iter().all(|v| v.is_finite()))
+        .collect();
+    let mut keep = finite.clone();
+    let nfin = finite.iter().filter(|f| **f).count();
+    if nfin > 2 {
+        for &j in columns {
+            let col = || {
+                feats
+                    .iter()
+                    .zip(&finite)
+                    .filter(|(_, f)| **f)
+                    .map(move |(x, _)| x.values[j])
+            };
+            let m = col().sum::<f64>() / nfin as f64;
+            let s = (col().map(|v| (v - m) * (v - m)).sum::<f64>() / (nfin - 1) as f64).sqrt();
+            if s > 0.0 && s.is_finite() {
+                for (k, f) in keep.iter_mut().zip(&feats) {
+                    *k &= ((f.values[j] - m) / s).abs() <= outlier_z;
+                }
+            }
+        }
+    }
+    feats
+        .into_iter()
+        .zip(&keep)
+        .filter(|(_, k)| **k)
+        .map(|(f, _)| f)
+        .collect()
 }
 
 /// Runs the pipeline. `progress` is called after each log with (logs done, logs total).
@@ -131,41 +186,8 @@ pub fn analyse(
     }
     let dt = 1.0 / p.preprocess.rate_hz;
     let segments_total = feats.len();
-    // Outlier segments: |z| > outlier_z on any feature (mean/std of all segments).
-    let nf = FEATURE_NAMES.len();
-    // Finite logs can still overflow a feature (a logged pedal of 1e308 mm sums to inf):
-    // such a segment is an outlier, never a NaN in the PCA. The z-score rule then uses the
-    // mean and std of the finite segments (one pass, every feature against the same set).
-    let finite: Vec<bool> = feats
-        .iter()
-        .map(|f| f.values.iter().all(|v| v.is_finite()))
-        .collect();
-    let mut keep = finite.clone();
-    let nfin = finite.iter().filter(|f| **f).count();
-    if nfin > 2 {
-        for j in 0..nf {
-            let col = || {
-                feats
-                    .iter()
-                    .zip(&finite)
-                    .filter(|(_, f)| **f)
-                    .map(move |(x, _)| x.values[j])
-            };
-            let m = col().sum::<f64>() / nfin as f64;
-            let s = (col().map(|v| (v - m) * (v - m)).sum::<f64>() / (nfin - 1) as f64).sqrt();
-            if s > 0.0 && s.is_finite() {
-                for (k, f) in keep.iter_mut().zip(&feats) {
-                    *k &= ((f.values[j] - m) / s).abs() <= p.outlier_z;
-                }
-            }
-        }
-    }
-    let features: Vec<SegmentFeatures> = feats
-        .into_iter()
-        .zip(&keep)
-        .filter(|(_, k)| **k)
-        .map(|(f, _)| f)
-        .collect();
+    let pca_columns = measured_columns(&feats);
+    let features = drop_outlier_segments(feats, &pca_columns, p.outlier_z);
     let outlier_segments = segments_total - features.len();
     let n = features.len();
     if n < p.k_min + 1 {
@@ -174,7 +196,9 @@ pub fn analyse(
             needed: p.k_min + 1,
         });
     }
-    let x = DMatrix::from_fn(n, nf, |i, j| features[i].values[j]);
+    let x = DMatrix::from_fn(n, pca_columns.len(), |i, j| {
+        features[i].values[pca_columns[j]]
+    });
     let pca = pca(&x, p.pca_min_ratio).ok_or_else(|| {
         ConditionsError::Input("all braking segments have identical features".into())
     })?;
@@ -219,7 +243,6 @@ pub fn analyse(
     order.sort_by(|&a, &b| {
         features[representatives[a]].values[0].total_cmp(&features[representatives[b]].values[0])
     });
-    let estimated = pedal_est;
     let conditions = order
         .iter()
         .enumerate()
@@ -238,17 +261,19 @@ pub fn analyse(
                 braking_time_s: v[8],
                 apply_cycles: f.apply_cycles,
                 segments: cluster_sizes[l] as u64,
-                estimated,
+                estimated: f.pedal_estimated,
             }
         })
         .collect();
     Ok(Analysis {
+        trips: logs.len(),
         hours: stats.resampled_samples as f64 * dt / 3600.0,
         braking_hours: braking_samples as f64 * dt / 3600.0,
         stats,
         segments_total,
         outlier_segments,
         features,
+        pca_columns,
         pca,
         ch_index,
         k,

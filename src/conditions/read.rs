@@ -1,9 +1,11 @@
 //! Reading driving logs: named-column CSV, the Keskin OBD-II trips, the ADVISOR cycles.
 //!
-//! Row policy (issue 6): a row that is non-numeric, has the wrong number of fields, a
-//! non-finite value, a negative speed, or a time not strictly after the previous kept row is
-//! skipped and reported as `file:line: reason`; nothing is dropped without a count. A file with
-//! a missing required column, or fewer than two usable rows, is an error.
+//! Row policy (issues 6, 15): a row that is non-numeric, has the wrong number of fields, a
+//! non-finite value, a negative speed, or the same time as the previous kept row is skipped and
+//! reported as `file:line: reason`; nothing is dropped without a count. A time *before* the
+//! previous kept row (the logger restarted, or several trips were written to one file) starts
+//! a new trip: one file gives one [`Log`] per trip, and no row after the restart is lost. A
+//! file with a missing required column, or fewer than two usable rows, is an error.
 
 use super::ConditionsError;
 use std::path::{Path, PathBuf};
@@ -132,8 +134,11 @@ pub fn collect_inputs(paths: &[PathBuf]) -> Result<Vec<PathBuf>, ConditionsError
     Ok(out)
 }
 
-/// Reads one log file.
-pub fn read_log(path: &Path, format: LogFormat) -> Result<(Log, Vec<RowWarning>), ConditionsError> {
+/// Reads one log file: its trips (one [`Log`] each, see [`parse_log`]) and skipped rows.
+pub fn read_log(
+    path: &Path,
+    format: LogFormat,
+) -> Result<(Vec<Log>, Vec<RowWarning>), ConditionsError> {
     let text = std::fs::read_to_string(path).map_err(|e| ConditionsError::io(path, e))?;
     parse_log(&path.display().to_string(), &text, format)
 }
@@ -142,12 +147,14 @@ fn first_data_line(text: &str) -> Option<&str> {
     text.lines().map(str::trim).find(|l| !l.is_empty())
 }
 
-/// Parses the text of one log (`name` is used in messages).
+/// Parses the text of one log file (`name` is used in messages) into its trips, in file order:
+/// a row whose time is before the previous kept row's starts a new trip. The first trip is
+/// named `name`, trip i ≥ 2 `"{name} trip i (line L)"`, L being the file line it starts at.
 pub fn parse_log(
     name: &str,
     text: &str,
     format: LogFormat,
-) -> Result<(Log, Vec<RowWarning>), ConditionsError> {
+) -> Result<(Vec<Log>, Vec<RowWarning>), ConditionsError> {
     let fmt = match format {
         LogFormat::Auto => match first_data_line(text) {
             Some(l)
@@ -167,15 +174,18 @@ pub fn parse_log(
     }
 }
 
-/// Accumulates rows, enforcing the row policy.
+/// Accumulates rows, enforcing the row policy; `log` is the trip being read.
 struct Builder {
+    file: String,
     log: Log,
+    trips: Vec<Log>,
     warnings: Vec<RowWarning>,
 }
 
 impl Builder {
     fn new(name: &str, a: bool, pedal: bool, pressure: bool) -> Self {
         Self {
+            file: name.to_string(),
             log: Log {
                 name: name.to_string(),
                 a_mps2: a.then(Vec::new),
@@ -183,15 +193,29 @@ impl Builder {
                 pressure_mpa: pressure.then(Vec::new),
                 ..Log::default()
             },
+            trips: Vec::new(),
             warnings: Vec::new(),
         }
     }
     fn warn(&mut self, line: usize, reason: String) {
         self.warnings.push(RowWarning {
-            file: self.log.name.clone(),
+            file: self.file.clone(),
             line,
             reason,
         });
+    }
+    /// Closes the current trip and starts the next one at file line `line`.
+    fn new_trip(&mut self, line: usize) {
+        let name = format!("{} trip {} (line {line})", self.file, self.trips.len() + 2);
+        let empty = |c: &Option<Vec<f64>>| c.as_ref().map(|_| Vec::new());
+        let next = Log {
+            name,
+            a_mps2: empty(&self.log.a_mps2),
+            pedal_mm: empty(&self.log.pedal_mm),
+            pressure_mpa: empty(&self.log.pressure_mpa),
+            ..Log::default()
+        };
+        self.trips.push(std::mem::replace(&mut self.log, next));
     }
     /// `vals` = [t, v, a?, pedal?, pressure?] in the order of the present channels.
     fn push(&mut self, line: usize, t: f64, v: f64, rest: [Option<f64>; 3]) {
@@ -201,15 +225,17 @@ impl Builder {
         if v < 0.0 {
             return self.warn(line, format!("negative speed {v} km/h"));
         }
-        if let Some(&last) = self.log.t_s.last()
-            && t <= last
-        {
-            return self.warn(line, format!("time {t} s not after previous {last} s"));
-        }
         if let Some(p) = rest[1]
             && p < 0.0
         {
             return self.warn(line, format!("negative pedal travel {p} mm"));
+        }
+        match self.log.t_s.last() {
+            Some(&last) if t == last => {
+                return self.warn(line, format!("time {t} s repeats the previous row's"));
+            }
+            Some(&last) if t < last => self.new_trip(line),
+            _ => {}
         }
         self.log.t_s.push(t);
         self.log.v_kmh.push(v);
@@ -226,15 +252,17 @@ impl Builder {
             }
         }
     }
-    fn finish(self) -> Result<(Log, Vec<RowWarning>), ConditionsError> {
-        if self.log.len() < 2 {
+    fn finish(mut self) -> Result<(Vec<Log>, Vec<RowWarning>), ConditionsError> {
+        self.trips.push(self.log);
+        let rows: usize = self.trips.iter().map(Log::len).sum();
+        if rows < 2 {
             return Err(ConditionsError::Input(format!(
                 "{}: fewer than two usable rows ({} skipped)",
-                self.log.name,
+                self.file,
                 self.warnings.len()
             )));
         }
-        Ok((self.log, self.warnings))
+        Ok((self.trips, self.warnings))
     }
 }
 
@@ -243,7 +271,7 @@ fn parse_num(s: &str) -> Option<f64> {
 }
 
 /// Whitespace (or comma) separated numeric columns t, v\[, a\] without a header.
-fn parse_columns(name: &str, text: &str) -> Result<(Log, Vec<RowWarning>), ConditionsError> {
+fn parse_columns(name: &str, text: &str) -> Result<(Vec<Log>, Vec<RowWarning>), ConditionsError> {
     let ncols = first_data_line(text)
         .map(|l| {
             l.split(|c: char| c.is_whitespace() || c == ',')
@@ -281,7 +309,7 @@ fn parse_columns(name: &str, text: &str) -> Result<(Log, Vec<RowWarning>), Condi
 }
 
 /// CSV with a header of named columns.
-fn parse_csv(name: &str, text: &str) -> Result<(Log, Vec<RowWarning>), ConditionsError> {
+fn parse_csv(name: &str, text: &str) -> Result<(Vec<Log>, Vec<RowWarning>), ConditionsError> {
     let mut lines = text
         .lines()
         .enumerate()
@@ -341,7 +369,9 @@ mod tests {
     #[test]
     fn keskin_and_bad_rows() {
         let txt = "0 0.0 0.00\n1 3.6 1.00\n1 4.0 0.5\nx 1 2\n2 -1 0\n3 7.2 1.0\n\n4 9 nan\n";
-        let (log, w) = parse_log("k.txt", txt, LogFormat::Auto).unwrap();
+        let (trips, w) = parse_log("k.txt", txt, LogFormat::Auto).unwrap();
+        assert_eq!(trips.len(), 1);
+        let log = &trips[0];
         assert_eq!(log.t_s, vec![0.0, 1.0, 3.0]);
         assert_eq!(log.a_mps2.as_ref().unwrap(), &vec![0.0, 1.0, 1.0]);
         let lines: Vec<usize> = w.iter().map(|w| w.line).collect();
@@ -352,7 +382,9 @@ mod tests {
     #[test]
     fn csv_named_columns() {
         let txt = "speed_kmh,time_s,pedal_mm\n10,0,0\n12,0.5,3\n14,1.0,abc\n16,1.5,4\n";
-        let (log, w) = parse_log("c.csv", txt, LogFormat::Auto).unwrap();
+        let (mut trips, w) = parse_log("c.csv", txt, LogFormat::Auto).unwrap();
+        let log = trips.pop().unwrap();
+        assert!(trips.is_empty());
         assert_eq!(log.t_s, vec![0.0, 0.5, 1.5]);
         assert_eq!(log.v_kmh, vec![10.0, 12.0, 16.0]);
         assert_eq!(log.pedal_mm.unwrap(), vec![0.0, 3.0, 4.0]);
@@ -360,5 +392,37 @@ mod tests {
         assert_eq!(w.len(), 1);
         assert!(parse_log("c.csv", "time,v\n0,1\n", LogFormat::Csv).is_err());
         assert!(parse_log("c.txt", "0 1\n", LogFormat::Keskin).is_err());
+    }
+
+    // Time going back starts a new trip (every later row kept, channels carried over); a
+    // repeated time is one skipped row; the trips are named by the line they start at.
+    #[test]
+    fn time_restart_starts_a_trip() {
+        let txt = "time_s,speed_kmh,pedal_mm\n0,10,1\n1,11,2\n2,12,3\n\
+                   0,20,4\n1,21,5\n1,22,6\n0.5,30,7\n";
+        let (trips, w) = parse_log("m.csv", txt, LogFormat::Auto).unwrap();
+        let t: Vec<&[f64]> = trips.iter().map(|l| &l.t_s[..]).collect();
+        assert_eq!(t, vec![&[0.0, 1.0, 2.0][..], &[0.0, 1.0], &[0.5]]);
+        assert_eq!(trips[1].v_kmh, vec![20.0, 21.0]);
+        assert_eq!(trips[2].pedal_mm.as_deref(), Some(&[7.0][..]));
+        let names: Vec<&str> = trips.iter().map(|l| l.name.as_str()).collect();
+        assert_eq!(
+            names,
+            ["m.csv", "m.csv trip 2 (line 5)", "m.csv trip 3 (line 8)"]
+        );
+        assert_eq!(w.len(), 1);
+        assert_eq!(
+            w[0].to_string(),
+            "m.csv:7: time 1 s repeats the previous row's"
+        );
+        // The row count needed is per file: one row in each of two trips is enough.
+        assert_eq!(
+            parse_log("k", "5 1\n0 1\n", LogFormat::Keskin)
+                .unwrap()
+                .0
+                .len(),
+            2
+        );
+        assert!(parse_log("k", "5 1\n5 1\n", LogFormat::Keskin).is_err());
     }
 }

@@ -12,6 +12,10 @@ pub struct PreprocessParams {
     /// A time step longer than this splits the log into separate pieces [s] (no interpolation
     /// across recording gaps).
     pub max_gap_s: f64,
+    /// A time step longer than this many nominal sample intervals (the median time step of
+    /// the log) also splits it: at 1 Hz, 3 = more than two samples missing. One or two
+    /// dropped outlier samples are bridged by the interpolation; a longer hole is a gap.
+    pub max_gap_samples: f64,
     /// Samples above this speed are outliers [km/h].
     pub v_max_kmh: f64,
     /// Outlier acceleration bound [m/s²]: a sample whose logged |a| exceeds it, or whose speed
@@ -25,6 +29,7 @@ impl Default for PreprocessParams {
         Self {
             rate_hz: 5.0,
             max_gap_s: 5.0,
+            max_gap_samples: 3.0,
             v_max_kmh: 250.0,
             a_max_mps2: 10.0,
         }
@@ -44,7 +49,25 @@ impl PreprocessParams {
                 self.max_gap_s
             ));
         }
+        if !(self.max_gap_samples >= 1.0 && self.max_gap_samples.is_finite()) {
+            return Err(format!(
+                "max_gap_samples = {} must be >= 1",
+                self.max_gap_samples
+            ));
+        }
         Ok(())
+    }
+
+    /// The gap threshold of a log with time stamps `t` (ascending) [s]: the smaller of
+    /// `max_gap_s` and `max_gap_samples` × the median time step.
+    pub fn gap_threshold_s(&self, t: &[f64]) -> f64 {
+        let mut dt: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+        if dt.is_empty() {
+            return self.max_gap_s;
+        }
+        let mid = dt.len() / 2;
+        let (_, median, _) = dt.select_nth_unstable_by(mid, f64::total_cmp);
+        self.max_gap_s.min(self.max_gap_samples * *median)
     }
 }
 
@@ -66,6 +89,9 @@ pub struct PreprocessStats {
     pub outlier_samples: usize,
     pub pieces: usize,
     pub resampled_samples: usize,
+    /// Raw samples (not outliers) in pieces too short to resample (under 5 grid points, e.g. a
+    /// lone sample between two gaps): not analysed, but counted.
+    pub short_piece_samples: usize,
 }
 
 /// Linear interpolation of (t, y) at the uniform grid `grid` (t ascending, grid within range;
@@ -137,24 +163,23 @@ pub fn preprocess(log: &Log, p: &PreprocessParams, stats: &mut PreprocessStats) 
     stats.outlier_samples += bad.iter().filter(|b| **b).count();
     let keep: Vec<usize> = (0..log.len()).filter(|&i| !bad[i]).collect();
     let dt = 1.0 / p.rate_hz;
+    let max_gap = p.gap_threshold_s(&log.t_s);
     let mut traces = Vec::new();
     // Split the kept samples at gaps.
     let mut start = 0;
     for k in 1..=keep.len() {
-        let split = k == keep.len() || log.t_s[keep[k]] - log.t_s[keep[k - 1]] > p.max_gap_s;
+        let split = k == keep.len() || log.t_s[keep[k]] - log.t_s[keep[k - 1]] > max_gap;
         if !split {
             continue;
         }
         let idx = &keep[start..k];
         start = k;
-        if idx.len() < 2 {
-            continue;
-        }
         let pick = |y: &[f64]| idx.iter().map(|&i| y[i]).collect::<Vec<f64>>();
         let t = pick(&log.t_s);
         let (t0, t1) = (t[0], t[t.len() - 1]);
         let m = ((t1 - t0) / dt + 1e-9).floor() as usize + 1;
-        if m < 5 {
+        if idx.len() < 2 || m < 5 {
+            stats.short_piece_samples += idx.len();
             continue;
         }
         let grid: Vec<f64> = (0..m).map(|i| t0 + i as f64 * dt).collect();
@@ -228,5 +253,40 @@ mod tests {
         assert_eq!(tr[0].t_s.len(), 51); // 10 s at 5 Hz, both ends included
         assert!(tr[0].v_kmh.iter().all(|x| (x - 36.0).abs() < 1e-9));
         assert!(tr[0].a_mps2.iter().all(|x| x.abs() < 1e-9));
+    }
+
+    // At 1 Hz the threshold is 3 s (3 × the median step, under the 5 s cap): a 4 s step splits,
+    // a 3 s step (two missing samples) is bridged. A lone sample between two gaps is a piece
+    // too short to resample, counted in short_piece_samples.
+    #[test]
+    fn gap_of_a_few_samples_splits() {
+        let mut t: Vec<f64> = (0..=10).map(f64::from).collect(); // 0..10
+        t.extend((13..=20).map(f64::from)); // 3 s step: bridged
+        t.extend((24..=30).map(f64::from)); // 4 s step: split
+        t.push(40.0); // lone sample
+        t.extend((50..=60).map(f64::from));
+        let p = PreprocessParams::default();
+        assert_eq!(p.gap_threshold_s(&t), 3.0);
+        let log = Log {
+            name: "g".into(),
+            v_kmh: vec![30.0; t.len()],
+            t_s: t,
+            ..Log::default()
+        };
+        let mut st = PreprocessStats::default();
+        let tr = preprocess(&log, &p, &mut st);
+        let spans: Vec<(f64, f64)> = tr
+            .iter()
+            .map(|x| (x.t_s[0], *x.t_s.last().unwrap()))
+            .collect();
+        assert_eq!(spans, vec![(0.0, 20.0), (24.0, 30.0), (50.0, 60.0)]);
+        assert_eq!((st.pieces, st.short_piece_samples), (3, 1));
+        // 10 Hz data with a 1 s hole: 10 nominal steps, split; the 5 s cap holds for sparse logs.
+        let fast: Vec<f64> = (0..50)
+            .chain(60..100)
+            .map(|i| f64::from(i) / 10.0)
+            .collect();
+        assert!((p.gap_threshold_s(&fast) - 0.3).abs() < 1e-12);
+        assert_eq!(p.gap_threshold_s(&[0.0, 10.0, 20.0]), 5.0);
     }
 }
