@@ -10,6 +10,7 @@
 //! - [`cosim`]: a small master that closes the loop between the two packaged FMUs.
 //! - [`assess`]: typical conditions -> closed loop -> QC/T 592-2013 drag verdict.
 //! - [`conditions`]: driving logs -> typical braking conditions (paper §5.1).
+//! - [`units`]: numbers with units on the command line, checked against the FMUs' ranges.
 
 // Miri runs on nightly: the fmi2 tests define a C-variadic logger there (src/fmi2/tests.rs).
 #![cfg_attr(miri, feature(c_variadic))]
@@ -25,3 +26,4 @@ pub mod models;
 pub mod numerics;
 pub mod package;
 pub mod seal;
+pub mod units;

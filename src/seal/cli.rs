@@ -5,14 +5,14 @@ use super::{SealInput, SealParams, solve_point};
 /// Command-line arguments of `sealdrag solve`.
 #[derive(Debug, clap::Args)]
 pub struct SolveArgs {
-    /// Piston velocity [m/s], > 0 towards the disc (extension).
-    #[arg(long, allow_hyphen_values = true)]
+    /// Piston velocity [m/s], > 0 towards the disc (extension); units allowed: 2mm/s.
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::units::velocity_mps)]
     pub velocity: f64,
-    /// Seal (caliper) fluid pressure [Pa].
-    #[arg(long, allow_hyphen_values = true)]
+    /// Seal (caliper) fluid pressure [Pa]; units allowed: 5MPa, 50bar.
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::units::pressure_pa)]
     pub pressure: f64,
-    /// Seal temperature [°C].
-    #[arg(long, allow_hyphen_values = true)]
+    /// Seal temperature [°C]; units allowed: 60degC, 333.15K.
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::units::temperature_c)]
     pub temperature: f64,
     /// Override a parameter: `--set name=value` (repeatable; see docs/physics.md).
     #[arg(long = "set", value_name = "NAME=VALUE")]
