@@ -1,5 +1,5 @@
 //! The command line for a person (issue 15): numbers with units, ranges from the FMU's model
-//! description in the error.
+//! description in the error, and no Rust backtrace in an error unless `--debug`.
 
 use std::process::{Command, Output};
 
@@ -73,4 +73,26 @@ fn out_of_range_values_state_the_range() {
     assert!(e.contains("mm/s"), "{e}");
     // The edges of the declared ranges are accepted.
     solve_json("0", "30MPa", "-40degC");
+}
+
+// An error is one line, even with RUST_BACKTRACE=1; `--debug` shows the backtrace.
+#[test]
+fn no_backtrace_without_debug() {
+    let run = |debug: bool| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_sealdrag"));
+        if debug {
+            c.arg("--debug");
+        }
+        let o = c
+            .args(["conditions", "--input", "/nonexistent/log.csv"])
+            .env("RUST_BACKTRACE", "1")
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(1));
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    let plain = run(false);
+    assert_eq!(plain, "error: /nonexistent/log.csv: no such file\n");
+    let debug = run(true);
+    assert!(debug.contains("backtrace"), "{debug}");
 }

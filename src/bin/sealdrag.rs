@@ -1,6 +1,7 @@
 //! The `sealdrag` command line. Each subcommand's arguments and work live in its module.
 
 use clap::{Parser, Subcommand};
+use std::process::ExitCode;
 
 #[derive(Parser)]
 #[command(
@@ -9,6 +10,10 @@ use clap::{Parser, Subcommand};
     about = "Disc-brake drag from piston/seal tribology, as FMI 2.0 FMUs"
 )]
 struct Cli {
+    /// On an error, print its full debug form (the Rust backtrace too when RUST_BACKTRACE=1);
+    /// without it an error is one line, whatever RUST_BACKTRACE says.
+    #[arg(long, global = true)]
+    debug: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -27,12 +32,45 @@ enum Command {
     Bench(sealdrag::bench::BenchArgs),
 }
 
-fn main() -> anyhow::Result<()> {
-    match Cli::parse().command {
+fn run(command: Command) -> anyhow::Result<()> {
+    match command {
         Command::Solve(a) => sealdrag::seal::cli::run(a),
         Command::Package(a) => sealdrag::package::run(a),
         Command::Assess(a) => sealdrag::assess::run(a),
         Command::Conditions(a) => sealdrag::conditions::run(a),
         Command::Bench(a) => sealdrag::bench::run(a),
+    }
+}
+
+/// Errors are for people: `error: ` and the cause chain on one line, exit code 1. A panic (a
+/// bug) says so in one line too. The backtraces that RUST_BACKTRACE would add to both appear
+/// only with `--debug`.
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    if !cli.debug {
+        std::panic::set_hook(Box::new(|info| {
+            let msg = info
+                .payload()
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| info.payload().downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            let at = info
+                .location()
+                .map(|l| format!(" at {l}"))
+                .unwrap_or_default();
+            eprintln!("internal error (a bug, please report it): {msg}{at}; --debug shows more");
+        }));
+    }
+    match run(cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if cli.debug => {
+            eprintln!("error: {e:?}");
+            ExitCode::FAILURE
+        }
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
     }
 }
