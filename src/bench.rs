@@ -30,10 +30,12 @@ pub struct BenchArgs {
     /// Simulated seconds of the condition-2-like run (item 4).
     #[arg(long, default_value_t = 22.0)]
     pub duration_s: f64,
-    /// The packaged FMU driven through its C ABI in item 4 (`sealdrag package` writes it);
-    /// if it does not exist, SealDrag is driven in-process and the output says so.
-    #[arg(long, default_value = "target/fmu/SealDrag.fmu")]
-    pub fmu: std::path::PathBuf,
+    /// The packaged FMU driven through its C ABI in item 4 [default: SealDrag.fmu where
+    /// `sealdrag package` writes it, beside this executable's target/<profile>/, packaged first
+    /// if missing or older than the executable, so any working directory will do; if that
+    /// fails, SealDrag is driven in-process and the output says so].
+    #[arg(long)]
+    pub fmu: Option<std::path::PathBuf>,
     /// Run only these items (comma separated, e.g. `1,4`; for profiling); default all.
     #[arg(long, value_delimiter = ',')]
     pub items: Vec<u32>,
@@ -610,6 +612,35 @@ fn print_warm(title: &str, w: &WarmFigures) {
     println!("   warm/cold  {:>10.4}", w.ratio);
 }
 
+fn print_items(
+    want: &impl Fn(u32) -> bool,
+    titles: [&str; 3],
+    pts: &PointFigures,
+    warm: &WarmFigures,
+    grids: &[(usize, usize, f64)],
+) {
+    if want(1) {
+        print_points(titles[0], pts);
+    }
+    if want(2) {
+        print_warm(titles[1], warm);
+    }
+    if want(3) {
+        print_grids(titles[2], grids);
+    }
+}
+
+fn print_loop(title: &str, lp: &LoopFigures) {
+    println!("{title} {}", lp.via);
+    println!(
+        "   wall {:.3} s ({:.2} us per step), real-time factor {:.1}; {} steps ran a contact solve",
+        lp.wall_s,
+        lp.wall_s / lp.steps.max(1) as f64 * 1e6,
+        lp.real_time_factor,
+        lp.solved_steps
+    );
+}
+
 fn print_grids(title: &str, g: &[(usize, usize, f64)]) {
     println!("{title}: default solver per cold solve");
     for (nx, ny, t) in g {
@@ -621,9 +652,30 @@ fn print_grids(title: &str, g: &[(usize, usize, f64)]) {
     );
 }
 
+/// The SealDrag.fmu of item 4: `explicit` if given (an error if it does not exist), else the
+/// default package directory (beside the executable, not the working directory), packaged
+/// first if needed; None (with a note) if that fails, and item 4 runs in-process.
+fn packaged_fmu(explicit: Option<&std::path::Path>) -> anyhow::Result<Option<std::path::PathBuf>> {
+    if let Some(f) = explicit {
+        anyhow::ensure!(f.is_file(), "--fmu {}: no such file", f.display());
+        return Ok(Some(f.to_path_buf()));
+    }
+    let dir = crate::cosim::fmu::default_fmu_dir();
+    match crate::cosim::fmu::ensure_packaged(&dir) {
+        Ok(()) => Ok(Some(dir.join("SealDrag.fmu"))),
+        Err(e) => {
+            eprintln!("item 4: no packaged FMU ({e}); SealDrag runs in-process");
+            Ok(None)
+        }
+    }
+}
+
 pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     if let Some(i) = args.reference_point {
         return reference_point_child(i, args.roughness);
+    }
+    if let Some(i) = args.items.iter().find(|i| !(1..=4).contains(*i)) {
+        anyhow::bail!("--items: there is no item {i} (items are 1, 2, 3, 4)");
     }
     let want = |i: u32| args.items.is_empty() || args.items.contains(&i);
     let budget = args.reference_budget_s;
@@ -667,10 +719,9 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         via: "not run",
     };
     let lp = if want(4) {
-        let r = if args.fmu.exists() {
-            fmu_run(&args.fmu, args.duration_s).context("item 4 (FMU loop)")
-        } else {
-            closed_input_run(args.duration_s).context("item 4 (time loop)")
+        let r = match packaged_fmu(args.fmu.as_deref())? {
+            Some(fmu) => fmu_run(&fmu, args.duration_s).context("item 4 (FMU loop)"),
+            None => closed_input_run(args.duration_s).context("item 4 (time loop)"),
         };
         report("item 4", r, nan_loop)
     } else {
@@ -724,6 +775,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
                 "wall_s": lps.wall_s,
                 "via": lps.via,
             },
+            "items_run": (1..=4).filter(|&i| want(i)).collect::<Vec<u32>>(),
             "cores": cores,
             "load_average": load_before,
         });
@@ -731,36 +783,29 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         return Ok(());
     }
     println!("sealdrag bench ({cores} cores, load average {load_before})");
-    println!("axisymmetric default seal (roughness_realisation_scale = 0, one-column solve):");
-    print_points("1.", &pts);
-    print_warm("2.", &warm);
-    print_grids("3.", &grids);
-    println!("non-axisymmetric seal (roughness_realisation_scale = 1, full 2-D solve):");
-    print_points("1r.", &pts_r);
-    print_warm("2r.", &warm_r);
-    print_grids("3r.", &grids_r);
-    println!(
-        "4. condition-2-like input, {} s at 0.1 ms ({} steps), {}",
-        args.duration_s, lp.steps, lp.via
-    );
-    println!(
-        "   wall {:.3} s ({:.2} us per step), real-time factor {:.1}; {} steps ran a contact solve",
-        lp.wall_s,
-        lp.wall_s / lp.steps.max(1) as f64 * 1e6,
-        lp.real_time_factor,
-        lp.solved_steps
-    );
-    println!(
-        "4s. sliding-heavy history (strokes at 10 mm/s), {} s at 0.1 ms, {}",
-        args.duration_s, lps.via
-    );
-    println!(
-        "   wall {:.3} s ({:.2} us per step), real-time factor {:.1}; {} steps ran a contact solve",
-        lps.wall_s,
-        lps.wall_s / lps.steps.max(1) as f64 * 1e6,
-        lps.real_time_factor,
-        lps.solved_steps
-    );
+    // Only the items that ran: a table of NaNs for an item left out by --items says nothing.
+    if want(1) || want(2) || want(3) {
+        println!("axisymmetric default seal (roughness_realisation_scale = 0, one-column solve):");
+        print_items(&want, ["1.", "2.", "3."], &pts, &warm, &grids);
+        println!("non-axisymmetric seal (roughness_realisation_scale = 1, full 2-D solve):");
+        print_items(&want, ["1r.", "2r.", "3r."], &pts_r, &warm_r, &grids_r);
+    }
+    if want(4) {
+        print_loop(
+            &format!(
+                "4. condition-2-like input, {} s at 0.1 ms ({} steps),",
+                args.duration_s, lp.steps
+            ),
+            &lp,
+        );
+        print_loop(
+            &format!(
+                "4s. sliding-heavy history (strokes at 10 mm/s), {} s at 0.1 ms,",
+                args.duration_s
+            ),
+            &lps,
+        );
+    }
     println!("summary (the --json keys): {summary}");
     Ok(())
 }
