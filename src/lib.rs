@@ -10,6 +10,7 @@
 //! - [`cosim`]: a small master that closes the loop between the two packaged FMUs.
 //! - [`assess`]: typical conditions -> closed loop -> QC/T 592-2013 drag verdict.
 //! - [`conditions`]: driving logs -> typical braking conditions (paper §5.1).
+//! - [`config`]: parameter listing and TOML parameter files.
 //! - [`units`]: numbers with units on the command line, checked against the FMUs' ranges.
 
 // Miri runs on nightly: the fmi2 tests define a C-variadic logger there (src/fmi2/tests.rs).
@@ -18,6 +19,7 @@
 pub mod assess;
 pub mod bench;
 pub mod conditions;
+pub mod config;
 pub mod cosim;
 #[allow(unsafe_code)]
 pub mod fmi2;

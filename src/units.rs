@@ -75,12 +75,14 @@ fn split_number(s: &str) -> Result<(f64, &str), String> {
 
 /// Parses `s` (a number with an optional unit) into a value in unit `target` (a bare number is
 /// already in `target`).
+/// A target unit outside the table (e.g. `N/m`) takes bare numbers only.
 pub fn parse_in(s: &str, target: &str) -> Result<f64, String> {
-    let to = find(target).ok_or_else(|| format!("internal: unit `{target}` is not known"))?;
     let (x, name) = split_number(s)?;
-    if name.is_empty() {
+    if name.is_empty() || name == target {
         return Ok(x);
     }
+    let to = find(target)
+        .ok_or_else(|| format!("`{s}`: give a bare number in {target} (no other unit known)"))?;
     let from = find(name).filter(|u| u.si == to.si).ok_or_else(|| {
         format!(
             "`{s}`: unit `{name}` is not one of {} (a bare number is in {target})",
@@ -186,6 +188,10 @@ mod tests {
         assert!(close(parse_in("60degC", "degC").unwrap(), 60.0));
         assert!(close(parse_in("60°C", "K").unwrap(), 333.15));
         assert!(close(parse_in("4mm", "m").unwrap(), 4e-3));
+        // A unit outside the table: the number bare or with that very unit.
+        assert_eq!(parse_in("5e8", "N/m"), Ok(5e8));
+        assert_eq!(parse_in("5e8 N/m", "N/m"), Ok(5e8));
+        assert!(parse_in("5e8 kN/m", "N/m").is_err());
     }
 
     #[test]

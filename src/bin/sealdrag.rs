@@ -30,6 +30,15 @@ enum Command {
     Conditions(sealdrag::conditions::ConditionsArgs),
     /// Measure solver and FMU speed and print the figures.
     Bench(sealdrag::bench::BenchArgs),
+    /// List every FMU parameter with its default, unit, range and FMU.
+    Params(ParamsArgs),
+}
+
+#[derive(clap::Args)]
+struct ParamsArgs {
+    /// Print a TOML file of the defaults, for `sealdrag solve --config`.
+    #[arg(long)]
+    toml: bool,
 }
 
 fn run(command: Command) -> anyhow::Result<()> {
@@ -39,6 +48,10 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Assess(a) => sealdrag::assess::run(a),
         Command::Conditions(a) => sealdrag::conditions::run(a),
         Command::Bench(a) => sealdrag::bench::run(a),
+        Command::Params(a) => {
+            print!("{}", sealdrag::config::params_text(a.toml));
+            Ok(())
+        }
     }
 }
 

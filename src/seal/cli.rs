@@ -14,6 +14,10 @@ pub struct SolveArgs {
     /// Seal temperature [°C]; units allowed: 60degC, 333.15K.
     #[arg(long, allow_hyphen_values = true, value_parser = crate::units::temperature_c)]
     pub temperature: f64,
+    /// Seal parameters from the `[seal]` table of a TOML file (`sealdrag params --toml`
+    /// writes one with every default); `--set` overrides it.
+    #[arg(long, value_name = "FILE.toml")]
+    pub config: Option<std::path::PathBuf>,
     /// Override a parameter: `--set name=value` (repeatable; see docs/physics.md).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
@@ -22,26 +26,14 @@ pub struct SolveArgs {
     pub json: bool,
 }
 
-/// Parse the `--set` overrides into parameters (errors name the parameter and its range).
+/// Parse the `--set` overrides into parameters (errors name the parameter and its range;
+/// a value may carry a unit, an unknown name gets the close matches): `config::seal_params`.
 pub fn params_from_sets(sets: &[String]) -> anyhow::Result<SealParams> {
-    let mut p = SealParams::default();
-    for s in sets {
-        let Some((name, value)) = s.split_once('=') else {
-            anyhow::bail!("--set expects name=value, got `{s}`");
-        };
-        let name = name.trim();
-        let v: f64 = value
-            .trim()
-            .parse()
-            .map_err(|_| anyhow::anyhow!("--set {name}: `{value}` is not a number"))?;
-        p.set(name, v).map_err(|e| anyhow::anyhow!("{e}"))?;
-    }
-    p.validate().map_err(|e| anyhow::anyhow!("{e}"))?;
-    Ok(p)
+    crate::config::seal_params(None, sets)
 }
 
 pub fn run(args: SolveArgs) -> anyhow::Result<()> {
-    let p = params_from_sets(&args.set)?;
+    let p = crate::config::seal_params(args.config.as_deref(), &args.set)?;
     let input = SealInput {
         velocity_mps: args.velocity,
         pressure_pa: args.pressure,

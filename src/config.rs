@@ -1,0 +1,251 @@
+//! Parameter files (issue 15): `sealdrag params [--toml]` lists every FMU parameter with its
+//! default, unit and range; `sealdrag solve --config FILE.toml` reads the `[seal]` table of
+//! such a file. Names, units and ranges come from `SealParams::infos()` and
+//! `HydraulicParams::infos()` (the tables the FMUs' modelDescription files are checked
+//! against, tests/fmi_params.rs), defaults from the parameter structs' `Default`.
+
+use crate::hydraulics::HydraulicParams;
+use crate::seal::{ParamInfo, SealParams};
+use anyhow::Context;
+use std::path::Path;
+
+/// One table of parameters: its TOML table name, the FMU it configures, and its rows.
+struct Group {
+    table: &'static str,
+    fmu: &'static str,
+    infos: &'static [ParamInfo],
+    default: fn(&str) -> Option<f64>,
+}
+
+fn groups() -> [Group; 2] {
+    [
+        Group {
+            table: "seal",
+            fmu: "SealDrag.fmu",
+            infos: SealParams::infos(),
+            default: |n| SealParams::default().get(n),
+        },
+        Group {
+            table: "hydraulics",
+            fmu: "BrakeHydraulics.fmu",
+            infos: HydraulicParams::infos(),
+            default: |n| HydraulicParams::default().get(n),
+        },
+    ]
+}
+
+/// Every parameter as a table (`toml = false`) or as a TOML file that `--config` reads back
+/// (`toml = true`: each parameter at its default, unit, range and meaning in a comment).
+pub fn params_text(toml: bool) -> String {
+    let mut out = String::new();
+    if toml {
+        out.push_str(
+            "# sealdrag parameters at their defaults (`sealdrag params --toml`).\n\
+             # Edit and pass with `sealdrag solve --config FILE.toml`; `--set` overrides it.\n\
+             # A value is a number in the unit shown, or a string with a unit (\"4mm\").\n",
+        );
+    }
+    for g in groups() {
+        if toml {
+            out.push_str(&format!("\n[{}]  # parameters of {}\n", g.table, g.fmu));
+        } else {
+            out.push_str(&format!(
+                "{} ({}):\n{:<40} {:>12} {:<8} {:<24} description\n",
+                g.table, g.fmu, "name", "default", "unit", "range"
+            ));
+        }
+        for i in g.infos {
+            let d = (g.default)(i.name).unwrap_or(f64::NAN);
+            let range = format!("[{}, {}]", i.min, i.max);
+            if toml {
+                out.push_str(&format!(
+                    "{} = {d:?}  # {}, {range}: {}\n",
+                    i.name, i.unit, i.description
+                ));
+            } else {
+                out.push_str(&format!(
+                    "{:<40} {:>12} {:<8} {:<24} {}\n",
+                    i.name,
+                    format!("{d}"),
+                    i.unit,
+                    range,
+                    i.description
+                ));
+            }
+        }
+        if !toml {
+            out.push('\n');
+        }
+    }
+    out
+}
+
+/// Levenshtein distance (for "did you mean").
+fn distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != *cb)).min(row[j] + 1).min(cur + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}
+
+/// The names of `infos` close to `name`, closest first, at most five: within a third of its
+/// length in edits; failing that, those with a word (between `_`) within one or two edits of
+/// a word of `name` ("frction" finds dry_friction_coefficient).
+pub fn close_matches(name: &str, infos: &[ParamInfo]) -> Vec<&'static str> {
+    let mut m: Vec<(usize, &'static str)> = infos
+        .iter()
+        .map(|i| (distance(name, i.name), i.name))
+        .filter(|(d, _)| *d <= name.len() / 3 + 1)
+        .collect();
+    if m.is_empty() {
+        let near_word = |a: &str, b: &str| a.len() > 3 && distance(a, b) <= a.len() / 4 + 1;
+        m = infos
+            .iter()
+            .filter(|i| {
+                name.split('_')
+                    .any(|w| i.name.split('_').any(|v| near_word(w, v)))
+            })
+            .map(|i| (distance(name, i.name), i.name))
+            .collect();
+    }
+    m.sort();
+    m.into_iter().take(5).map(|(_, n)| n).collect()
+}
+
+/// The error for an unknown parameter name, with the close matches.
+fn unknown(name: &str, table: &str, infos: &[ParamInfo]) -> anyhow::Error {
+    let near = close_matches(name, infos);
+    if near.is_empty() {
+        anyhow::anyhow!("unknown {table} parameter `{name}` (`sealdrag params` lists them)")
+    } else {
+        anyhow::anyhow!(
+            "unknown {table} parameter `{name}`; did you mean {}?",
+            near.join(", ")
+        )
+    }
+}
+
+/// A TOML value as a number in `unit`: a number, or a string with a unit ("4mm").
+fn value_in(v: &toml::Value, unit: &str) -> Result<f64, String> {
+    match v {
+        toml::Value::Float(x) => Ok(*x),
+        toml::Value::Integer(i) => Ok(*i as f64),
+        toml::Value::String(s) => crate::units::parse_in(s, unit),
+        other => Err(format!("expected a number, got {}", other.type_str())),
+    }
+}
+
+/// Applies one `name=value` override to `p` (value: a number or a number with a unit).
+fn apply(p: &mut SealParams, name: &str, value: &toml::Value) -> anyhow::Result<()> {
+    let infos = SealParams::infos();
+    let info = infos
+        .iter()
+        .find(|i| i.name == name)
+        .ok_or_else(|| unknown(name, "seal", infos))?;
+    let x = value_in(value, info.unit).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+    p.set(name, x).map_err(|e| anyhow::anyhow!("{e}"))
+}
+
+/// The seal parameters of `sealdrag solve`: the defaults, then the `[seal]` table of `config`
+/// (if given), then each `--set name=value`. A `[hydraulics]` table is allowed (the file of
+/// `sealdrag params --toml` has one) and not used by a point solve; any other key is an error.
+pub fn seal_params(config: Option<&Path>, sets: &[String]) -> anyhow::Result<SealParams> {
+    let mut p = SealParams::default();
+    if let Some(path) = config {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("--config {}", path.display()))?;
+        apply_toml(&mut p, &text).with_context(|| format!("--config {}", path.display()))?;
+    }
+    for s in sets {
+        let Some((name, value)) = s.split_once('=') else {
+            anyhow::bail!("--set expects name=value, got `{s}`");
+        };
+        let value = toml::Value::String(value.trim().to_string());
+        apply(&mut p, name.trim(), &value).context("--set")?;
+    }
+    p.validate().map_err(|e| anyhow::anyhow!("{e}"))?;
+    Ok(p)
+}
+
+fn apply_toml(p: &mut SealParams, text: &str) -> anyhow::Result<()> {
+    let doc: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        let at = e.span().map_or(0, |s| s.start).min(text.len());
+        let line = text[..at].matches('\n').count() + 1;
+        let col = at - text[..at].rfind('\n').map_or(0, |i| i + 1) + 1;
+        anyhow::anyhow!("line {line}, column {col}: {}", e.message())
+    })?;
+    for (key, v) in &doc {
+        match (key.as_str(), v) {
+            ("seal", toml::Value::Table(t)) => {
+                for (name, value) in t {
+                    apply(p, name, value).with_context(|| "[seal]".to_string())?;
+                }
+            }
+            ("hydraulics", toml::Value::Table(t)) => {
+                let infos = HydraulicParams::infos();
+                if let Some(n) = t.keys().find(|n| !infos.iter().any(|i| i.name == *n)) {
+                    return Err(unknown(n, "hydraulics", infos));
+                }
+            }
+            (k, _) => {
+                anyhow::bail!("unexpected `{k}`: the file has tables [seal] and [hydraulics]")
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    // The --toml listing reads back as the defaults; a changed value and a unit string apply.
+    #[test]
+    fn toml_round_trip() {
+        let text = params_text(true);
+        let mut p = SealParams::default();
+        apply_toml(&mut p, &text).unwrap();
+        for i in SealParams::infos() {
+            assert_eq!(
+                p.get(i.name),
+                SealParams::default().get(i.name),
+                "{}",
+                i.name
+            );
+        }
+        let mut q = SealParams::default();
+        apply_toml(&mut q, "[seal]\ngrid_nx = 8\nseal_width_m = \"4mm\"\n").unwrap();
+        assert_eq!(q.get("grid_nx"), Some(8.0));
+        assert_eq!(q.get("seal_width_m"), Some(0.004));
+    }
+
+    #[test]
+    fn unknown_names_get_close_matches() {
+        let e = apply_toml(&mut SealParams::default(), "[seal]\nseal_widht_m = 1\n").unwrap_err();
+        assert!(
+            format!("{e:#}").contains("did you mean seal_width_m"),
+            "{e:#}"
+        );
+        let e = apply_toml(&mut SealParams::default(), "[hydraulic]\n").unwrap_err();
+        assert!(
+            format!("{e:#}").contains("[seal] and [hydraulics]"),
+            "{e:#}"
+        );
+        let e = apply_toml(&mut SealParams::default(), "[seal]\nfrction = 1\n").unwrap_err();
+        assert!(
+            format!("{e:#}").contains("did you mean dry_friction_coefficient"),
+            "{e:#}"
+        );
+        let e = apply_toml(&mut SealParams::default(), "[seal]\ngrid_nx = [\n").unwrap_err();
+        assert!(format!("{e:#}").starts_with("line 2, column "), "{e:#}");
+        assert_eq!(distance("kitten", "sitting"), 3);
+    }
+}
