@@ -191,7 +191,7 @@ pub fn run(args: ConditionsArgs) -> anyhow::Result<()> {
         p.k_min,
         p.k_max,
         if a.pedal_estimated {
-            "pedal travel ESTIMATED from deceleration"
+            "pedal travel ESTIMATED from deceleration (pedal/pressure features not clustered on)"
         } else {
             "pedal logged"
         }

@@ -1,10 +1,11 @@
 //! Typical braking conditions from driving logs (paper §5.1; issue 6).
 //!
-//! Pipeline (DESIGN.md §6): [`read`] logs -> [`resample`] (split at gaps, drop outlier samples,
-//! 5 Hz linear interpolation, [`smooth`] T4253H, derive acceleration) -> [`segment`] (Table 4)
-//! -> [`features`] (15 per braking segment, pedal/pressure estimated from deceleration when not
-//! logged) -> [`pca`] -> [`kmeans`] for each k + Calinski–Harabasz -> representative segment of
-//! each cluster -> [`TypicalCondition`]s. [`pipeline::analyse`] runs it; [`cli`] is the command.
+//! Pipeline (DESIGN.md §6): [`read`] logs (one per trip) -> [`resample`] (split at gaps, drop
+//! outlier samples, 5 Hz linear interpolation, [`smooth`] T4253H, derive acceleration) ->
+//! [`segment`] (Table 4) -> [`features`] (15 per braking segment, pedal/pressure estimated from
+//! deceleration when not logged; estimated ones stay out of the clustering) -> [`pca`] ->
+//! [`kmeans`] for each k + Calinski–Harabasz -> representative segment of each cluster ->
+//! [`TypicalCondition`]s. [`pipeline::analyse`] runs it; [`cli`] is the command.
 //!
 //! This module owns the *conditions file*: the JSON that `sealdrag conditions` writes and
 //! `sealdrag assess --conditions FILE.json` reads. Its format is [`ConditionsFile`] (documented
