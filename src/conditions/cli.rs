@@ -234,6 +234,12 @@ pub fn run(args: ConditionsArgs) -> anyhow::Result<()> {
         );
         return Ok(());
     }
+    print_report(&a, &p, &source, warnings.len());
+    Ok(())
+}
+
+/// The text report of `sealdrag conditions` (without `--json`).
+fn print_report(a: &Analysis, p: &Params, source: &str, skipped_rows: usize) {
     println!("{source}");
     println!(
         "samples {} raw in {} trips ({} outliers dropped, {} rows skipped, {} in pieces too \
@@ -241,7 +247,7 @@ pub fn run(args: ConditionsArgs) -> anyhow::Result<()> {
         a.stats.raw_samples,
         a.trips,
         a.stats.outlier_samples,
-        warnings.len(),
+        skipped_rows,
         a.stats.short_piece_samples,
         a.stats.resampled_samples,
         p.preprocess.rate_hz,
@@ -261,7 +267,7 @@ pub fn run(args: ConditionsArgs) -> anyhow::Result<()> {
         .iter()
         .map(|e| format!("{:.3}", e))
         .collect();
-    let excluded = excluded_features(&a);
+    let excluded = excluded_features(a);
     if !excluded.is_empty() {
         println!(
             "PCA on {} of {} features; left out as estimated from deceleration, not measured: {}",
@@ -315,7 +321,6 @@ pub fn run(args: ConditionsArgs) -> anyhow::Result<()> {
             c.segments
         );
     }
-    Ok(())
 }
 
 #[cfg(test)]
