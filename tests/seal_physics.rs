@@ -447,8 +447,14 @@ fn sliding_history_with_reversals_converges() {
             stuck += 1;
         } else {
             slid += 1;
+            // Opposes the slip; a slip at zero speed (the seal relaxing to a falling
+            // breakaway during a stop) pulls against the deflection.
             assert!(
-                o.friction_force_n * o.slip_speed_mps < 0.0,
+                o.friction_force_n * o.slip_speed_mps <= 0.0,
+                "step {k}: {o:?}"
+            );
+            assert!(
+                o.friction_force_n * o.seal_deflection_m < 0.0,
                 "step {k}: {o:?}"
             );
         }

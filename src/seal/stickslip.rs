@@ -69,13 +69,27 @@ struct SlipState {
 }
 
 /// The film at the last time level: what the next implicit step starts from.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct FilmState {
     /// Fluid content, separation (full nx·ny grid) and Newton start; empty before the first
     /// step.
     level: FilmLevel,
     /// Breakaway friction f_c·∫p_c of this state [N]: tested by the next step's predictor.
     breakaway_n: f64,
+}
+
+impl Clone for FilmState {
+    fn clone(&self) -> Self {
+        let mut c = Self::default();
+        c.clone_from(self);
+        c
+    }
+    /// Field-wise, reusing the buffers (the FMU's per-step backup must not allocate).
+    fn clone_from(&mut self, src: &Self) {
+        let Self { level, breakaway_n } = src;
+        self.level.clone_from(level);
+        self.breakaway_n = *breakaway_n;
+    }
 }
 
 impl FilmState {
@@ -97,10 +111,15 @@ impl FilmState {
 
     /// Sizes and values a restored state must have (a restored state is host input).
     fn check(&self, n: usize, ny: usize) -> Result<(), String> {
-        if self.is_empty() {
-            return Ok(());
-        }
         let l = &self.level;
+        if self.is_empty() {
+            // Before the first step: nothing else may be there either.
+            return if l.separation_m.is_empty() && l.warm.is_empty() {
+                Ok(())
+            } else {
+                Err("film state: no fluid content but a separation or warm start".into())
+            };
+        }
         if l.mass_kg_m2.len() != n || l.separation_m.len() != n {
             return Err(format!("film state: {n} cells expected"));
         }

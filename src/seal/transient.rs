@@ -62,7 +62,7 @@ pub struct MarchInfo {
 
 /// A film state: fluid content ρ·g_s and separation per cell (full grid), the Newton start,
 /// and the sliding speed, pressure and temperature it was solved at.
-#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FilmLevel {
     pub mass_kg_m2: Vec<f64>,
     pub separation_m: Vec<f64>,
@@ -70,6 +70,32 @@ pub struct FilmLevel {
     pub velocity_mps: f64,
     pub pressure_pa: f64,
     pub temperature_c: f64,
+}
+
+impl Clone for FilmLevel {
+    fn clone(&self) -> Self {
+        let mut c = Self::default();
+        c.clone_from(self);
+        c
+    }
+    /// Field-wise, reusing the buffers (the FMU's per-step backup must not allocate). Every
+    /// field is named, so a new one fails to compile here instead of being dropped.
+    fn clone_from(&mut self, src: &Self) {
+        let Self {
+            mass_kg_m2,
+            separation_m,
+            warm,
+            velocity_mps,
+            pressure_pa,
+            temperature_c,
+        } = src;
+        self.mass_kg_m2.clone_from(mass_kg_m2);
+        self.separation_m.clone_from(separation_m);
+        self.warm.clone_from(warm);
+        self.velocity_mps = *velocity_mps;
+        self.pressure_pa = *pressure_pa;
+        self.temperature_c = *temperature_c;
+    }
 }
 
 impl FilmLevel {
