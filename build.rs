@@ -2,13 +2,26 @@
 //! against the FMI 2.0 rules that masters and validators enforce, and generates per model
 //! `$OUT_DIR/<modelIdentifier>_vars.rs`: value-reference constants, the variable table, the
 //! GUID and the log categories. An inconsistent XML fails the build with a message.
+//!
+//! The GUID is derived from the content: the source XML carries the placeholder
+//! `guid="@CONTENT_GUID@"`, the GUID is a SHA-256 of the source text (line ends normalised to
+//! LF) formatted as an RFC 9562 version-8 UUID, and the packaged modelDescription.xml
+//! (`$OUT_DIR/<modelIdentifier>_modelDescription.xml`) is the source with the placeholder
+//! replaced. Any edit of the declaration changes the GUID (importers that cache compiled
+//! wrappers by GUID, as Amesim does, then rebuild them); an unchanged file keeps it.
 
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::fmt::Write as _;
 use std::path::Path;
 
+// The GUID derivation, shared with the library (sealdrag::content_guid) so tests can check it.
+#[path = "src/content_guid.rs"]
+mod content_guid;
+use content_guid::content_guid;
+
 fn main() {
     println!("cargo:rerun-if-changed=modelDescription");
+    println!("cargo:rerun-if-changed=src/content_guid.rs");
     let manifest = std::env::var("CARGO_MANIFEST_DIR").expect("CARGO_MANIFEST_DIR");
     let out_dir = std::env::var("OUT_DIR").expect("OUT_DIR");
     let dir = Path::new(&manifest).join("modelDescription");
@@ -29,8 +42,14 @@ fn main() {
             .and_then(|s| s.to_str())
             .unwrap_or_default()
             .to_string();
-        match generate(&text, &stem, &path) {
+        let (guid, xml) =
+            content_guid(&text).unwrap_or_else(|e| fail(&format!("{}: {e}", path.display())));
+        let xml_out = Path::new(&out_dir).join(format!("{stem}_modelDescription.xml"));
+        std::fs::write(&xml_out, &xml)
+            .unwrap_or_else(|e| fail(&format!("cannot write {}: {e}", xml_out.display())));
+        match generate(&xml, &stem, &path, &xml_out) {
             Ok(code) => {
+                debug_assert!(code.contains(&guid));
                 let out = Path::new(&out_dir).join(format!("{stem}_vars.rs"));
                 std::fs::write(&out, code)
                     .unwrap_or_else(|e| fail(&format!("cannot write {}: {e}", out.display())));
@@ -71,7 +90,7 @@ fn num(s: &str, what: &str) -> Result<f64, String> {
     Ok(v)
 }
 
-fn generate(text: &str, stem: &str, path: &Path) -> Result<String, String> {
+fn generate(text: &str, stem: &str, path: &Path, packaged: &Path) -> Result<String, String> {
     let doc = roxmltree::Document::parse(text).map_err(|e| format!("XML: {e}"))?;
     let root = doc.root_element();
     if root.tag_name().name() != "fmiModelDescription" {
@@ -402,7 +421,7 @@ fn generate(text: &str, stem: &str, path: &Path) -> Result<String, String> {
     let _ = writeln!(
         c,
         "pub const MODEL_DESCRIPTION_XML: &str = include_str!({:?});",
-        path.display().to_string()
+        packaged.display().to_string()
     );
     let _ = writeln!(c, "pub const LOG_CATEGORIES: &[&str] = &{categories:?};");
     let mut consts = BTreeMap::new();

@@ -4,7 +4,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="BrakeHydraulics"
-  guid="{5e2a1f7c-3b8d-4c61-9a0e-7d4b2c8f1a02}"
+  guid="@CONTENT_GUID@"
   description="Reference disc-brake hydraulics: pedal, master cylinder, line and hose, caliper piston, pads; braking and residual drag torque"
   author="sealdrag team"
   version="0.1.0"

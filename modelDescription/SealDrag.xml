@@ -1,12 +1,13 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- The one declaration of SealDrag's variables. build.rs reads it and generates the
      value-reference constants and the variable table; the packaged modelDescription.xml is
-     this file byte for byte. Parameters (vr 100+) must match sealdrag::seal::SealParams::infos()
-     (checked by tests/fmi_params.rs, which prints the block to paste when they drift). -->
+     this file with the guid placeholder replaced by a hash of this file's content (build.rs).
+     Parameters (vr 100+) must match sealdrag::seal::SealParams::infos() (checked by
+     tests/fmi_params.rs, which prints the block to paste when they drift). -->
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="SealDrag"
-  guid="{5e2a1f7c-3b8d-4c61-9a0e-7d4b2c8f1a01}"
+  guid="@CONTENT_GUID@"
   description="Piston/rectangular-seal mixed-lubrication contact with stick/slip rollback: friction on the caliper piston and seal retraction (disc-brake drag)"
   author="sealdrag team"
   version="0.1.0"

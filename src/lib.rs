@@ -17,6 +17,7 @@
 pub mod assess;
 pub mod bench;
 pub mod conditions;
+pub mod content_guid;
 pub mod cosim;
 #[allow(unsafe_code)]
 pub mod fmi2;
