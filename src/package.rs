@@ -1,21 +1,32 @@
 //! Packaging of the FMUs into `<out>/<modelIdentifier>.fmu` (default `target/fmu/`).
 //!
-//! Builds nothing: it takes the already built cdylib (`libsealdrag.so` next to the running
-//! executable, or `--lib PATH`) and writes, per model of [`crate::models::DESCRIPTORS`]:
-//! `modelDescription.xml` (the XML of `modelDescription/`, byte for byte),
-//! `binaries/linux64/<modelIdentifier>.so`, `resources/parameters.json` (defaults) and
-//! `documentation/index.html` (variable table from the same generated table).
+//! Takes the already built cdylib (`libsealdrag.so` next to the running executable, or
+//! `--lib PATH`) and, when it is there, the win64 DLL of the same target directory and profile
+//! (`target/x86_64-pc-windows-gnu/<profile>/sealdrag.dll`, see [`binaries`]); `sealdrag package`
+//! first builds that DLL when the Rust target and the mingw-w64 linker are installed. Writes,
+//! per model of [`crate::models::DESCRIPTORS`]: `modelDescription.xml` (the XML of
+//! `modelDescription/` with the GUID build.rs derived from its content),
+//! `binaries/linux64/<modelIdentifier>.so` and `binaries/win64/<modelIdentifier>.dll` (stripped
+//! of debug info, which is kept in `<out>/debug/`), `resources/parameters.json` (defaults) and
+//! `documentation/index.html` ([`docs`]).
 //! The zip is deterministic: fixed timestamps (1980-01-01), fixed permissions, entries in
 //! sorted order, so packaging twice gives identical bytes.
+
+pub mod binaries;
+pub mod cross_check;
+pub mod docs;
+pub mod ssp;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
 use crate::fmi2::{Causality, ModelDescriptor, Start, VarInfo};
+pub use binaries::{Binaries, LIB_FILE};
+pub use docs::documentation_html;
 
 /// Command-line arguments of `sealdrag package`.
 #[derive(Debug, clap::Args)]
@@ -26,6 +37,20 @@ pub struct PackageArgs {
     /// The cdylib to package [default: libsealdrag.so next to the executable].
     #[arg(long)]
     pub lib: Option<PathBuf>,
+    /// The win64 DLL to package [default: build it with cargo for x86_64-pc-windows-gnu when
+    /// the Rust target and x86_64-w64-mingw32-gcc are installed].
+    #[arg(long, conflicts_with = "no_win64")]
+    pub win64_dll: Option<PathBuf>,
+    /// Package the linux64 binary only.
+    #[arg(long)]
+    pub no_win64: bool,
+    /// Also write <out>/BrakeDrag.ssp: the closed loop as an SSP 1.0 system.
+    #[arg(long)]
+    pub ssp: bool,
+    /// Also write both FMUs in the modelica/fmi-cross-check layout under DIR
+    /// (fmus/2.0/cs/<platform>/sealdrag/<version>/<Model>/).
+    #[arg(long, value_name = "DIR")]
+    pub cross_check: Option<PathBuf>,
 }
 
 pub fn run(args: PackageArgs) -> anyhow::Result<()> {
@@ -42,72 +67,64 @@ pub fn run(args: PackageArgs) -> anyhow::Result<()> {
             .map(|p| p.join("fmu"))
             .unwrap_or_else(|| PathBuf::from("target/fmu")),
     };
-    for p in package_all(&lib, &out)? {
+    let win64 = if args.no_win64 {
+        println!("win64: not packaged (--no-win64)");
+        None
+    } else if let Some(dll) = args.win64_dll {
+        Some(dll)
+    } else {
+        binaries::build_win64(&exe_dir)?
+    };
+    let bins = Binaries::load(&lib, win64.as_deref(), &out.join("debug"))?;
+    println!("platforms: {}", bins.platforms().join(", "));
+    let fmus = write_fmus(&bins, &out)?;
+    for p in &fmus {
         println!("{}", p.display());
+    }
+    if args.ssp {
+        println!("{}", ssp::write(&out)?.display());
+    }
+    if let Some(dir) = args.cross_check {
+        for p in cross_check::write(&out, &dir)? {
+            println!("{}", p.display());
+        }
     }
     Ok(())
 }
 
-/// File name of the cdylib cargo builds.
-pub const LIB_FILE: &str = "libsealdrag.so";
-
-/// Package every model; returns the written .fmu paths.
+/// Package every model from the cdylib `lib` and, when built, the win64 DLL beside it
+/// ([`binaries::win64_beside`]); returns the written .fmu paths.
 pub fn package_all(lib: &Path, out_dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
-    if !cfg!(all(target_os = "linux", target_arch = "x86_64")) {
-        bail!("only linux64 binaries can be packaged (binaries/linux64/)");
-    }
-    let binary = std::fs::read(lib).with_context(|| {
-        format!(
-            "cannot read the FMU binary {} (build it first: cargo build --release --lib)",
-            lib.display()
-        )
-    })?;
-    if binary.len() < 4 || &binary[..4] != b"\x7fELF" {
-        bail!("{} is not an ELF shared library", lib.display());
-    }
+    let win64 = binaries::win64_beside(lib);
+    let bins = Binaries::load(lib, win64.as_deref(), &out_dir.join("debug"))?;
+    write_fmus(&bins, out_dir)
+}
+
+/// Write `<out_dir>/<modelIdentifier>.fmu` for every model.
+pub fn write_fmus(bins: &Binaries, out_dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
     std::fs::create_dir_all(out_dir)
         .with_context(|| format!("cannot create {}", out_dir.display()))?;
     let mut written = Vec::new();
     for desc in crate::models::DESCRIPTORS {
         let path = out_dir.join(format!("{}.fmu", desc.model_identifier));
-        let bytes = fmu_bytes(desc, &binary)?;
-        // Write to a temporary name and rename, so a reader never sees half a zip.
-        let tmp = out_dir.join(format!(
-            ".{}.fmu.{}.tmp",
-            desc.model_identifier,
-            std::process::id()
-        ));
-        std::fs::write(&tmp, &bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
-        std::fs::rename(&tmp, &path).with_context(|| format!("cannot write {}", path.display()))?;
+        write_atomic(&path, &fmu_bytes(desc, bins)?)?;
         written.push(path);
     }
     Ok(written)
 }
 
-/// The .fmu (zip) of one model, in memory.
-pub fn fmu_bytes(desc: &ModelDescriptor, binary: &[u8]) -> anyhow::Result<Vec<u8>> {
-    let mut entries: Vec<(String, Vec<u8>, u32)> = vec![
-        (
-            "modelDescription.xml".into(),
-            desc.model_description_xml.as_bytes().to_vec(),
-            0o644,
-        ),
-        (
-            format!("binaries/linux64/{}.so", desc.model_identifier),
-            binary.to_vec(),
-            0o755,
-        ),
-        (
-            "resources/parameters.json".into(),
-            parameters_json(desc)?.into_bytes(),
-            0o644,
-        ),
-        (
-            "documentation/index.html".into(),
-            documentation_html(desc).into_bytes(),
-            0o644,
-        ),
-    ];
+/// Write to a temporary name and rename, so a reader never sees half a file.
+pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    std::fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
+/// A deterministic zip of `(name, bytes, unix mode)` entries, in sorted order.
+pub(crate) fn zip_bytes(mut entries: Vec<(String, Vec<u8>, u32)>) -> anyhow::Result<Vec<u8>> {
     entries.sort_by(|a, b| a.0.cmp(&b.0));
     let mut zip = ZipWriter::new(std::io::Cursor::new(Vec::new()));
     for (name, data, mode) in entries {
@@ -120,6 +137,38 @@ pub fn fmu_bytes(desc: &ModelDescriptor, binary: &[u8]) -> anyhow::Result<Vec<u8
         zip.write_all(&data)?;
     }
     Ok(zip.finish()?.into_inner())
+}
+
+/// The .fmu (zip) of one model, in memory.
+pub fn fmu_bytes(desc: &ModelDescriptor, bins: &Binaries) -> anyhow::Result<Vec<u8>> {
+    let mut entries: Vec<(String, Vec<u8>, u32)> = vec![
+        (
+            "modelDescription.xml".into(),
+            desc.model_description_xml.as_bytes().to_vec(),
+            0o644,
+        ),
+        (
+            "resources/parameters.json".into(),
+            parameters_json(desc)?.into_bytes(),
+            0o644,
+        ),
+        (
+            "documentation/index.html".into(),
+            documentation_html(desc, &bins.platforms()).into_bytes(),
+            0o644,
+        ),
+    ];
+    for (platform, ext, bytes) in bins.entries() {
+        entries.push((
+            format!("binaries/{platform}/{}.{ext}", desc.model_identifier),
+            bytes.to_vec(),
+            0o755,
+        ));
+    }
+    for (name, text) in docs::extra_files(desc) {
+        entries.push((name, text.into_bytes(), 0o644));
+    }
+    zip_bytes(entries)
 }
 
 fn start_json(v: &VarInfo) -> serde_json::Value {
@@ -158,66 +207,4 @@ pub fn parameters_json(desc: &ModelDescriptor) -> anyhow::Result<String> {
         "parameters": params,
     });
     Ok(serde_json::to_string_pretty(&doc)? + "\n")
-}
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-fn opt_num(x: Option<f64>) -> String {
-    x.map(|v| v.to_string()).unwrap_or_default()
-}
-
-/// `documentation/index.html`: the model in short, the variable table, references.
-pub fn documentation_html(desc: &ModelDescriptor) -> String {
-    let mut rows = String::new();
-    for v in desc.variables {
-        let start = match v.start {
-            Some(Start::Real(x)) => x.to_string(),
-            Some(Start::Integer(x)) => x.to_string(),
-            Some(Start::Boolean(x)) => x.to_string(),
-            Some(Start::String(x)) => x.to_string(),
-            None => String::new(),
-        };
-        rows.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{:?}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            esc(v.name),
-            v.vr,
-            v.ty,
-            v.causality,
-            v.variability,
-            esc(v.unit.unwrap_or("")),
-            esc(v.display_unit.unwrap_or("")),
-            esc(&start),
-            opt_num(v.min),
-            opt_num(v.max),
-            esc(v.description)
-        ));
-    }
-    format!(
-        r#"<!DOCTYPE html>
-<html lang="en">
-<head><meta charset="utf-8"><title>{id}</title>
-<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #999;padding:2px 6px;font-size:90%}}</style>
-</head>
-<body>
-<h1>{id}</h1>
-<p>{desc}</p>
-<p>FMI 2.0 Co-Simulation, GUID <code>{guid}</code>, binary for linux64 only.</p>
-{doc}
-<h2>Variables</h2>
-<table>
-<tr><th>name</th><th>vr</th><th>type</th><th>causality</th><th>variability</th><th>unit</th><th>display unit</th><th>start</th><th>min</th><th>max</th><th>description</th></tr>
-{rows}</table>
-</body>
-</html>
-"#,
-        id = esc(desc.model_identifier),
-        desc = esc(desc.description),
-        guid = esc(desc.guid),
-        doc = desc.documentation_html,
-    )
 }

@@ -33,32 +33,53 @@ fn packaging_twice_gives_identical_bytes() {
     let _ = std::fs::remove_dir_all(base);
 }
 
+/// The FMI platform folders the packaged FMUs must carry: linux64, and win64 when the DLL of
+/// this target directory and profile has been built (`sealdrag package` builds it).
+fn expected_platforms() -> Vec<&'static str> {
+    let mut p = vec!["linux64"];
+    if sealdrag::package::binaries::win64_beside(&fmi_support::cdylib()).is_some() {
+        p.push("win64");
+    }
+    p
+}
+
+fn source_xml(id: &str) -> String {
+    std::fs::read_to_string(format!(
+        "{}/modelDescription/{id}.xml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
 #[test]
 fn fmu_layout_and_contents() {
-    let lib_bytes = std::fs::read(fmi_support::cdylib()).unwrap();
+    let platforms = expected_platforms();
     for desc in sealdrag::models::DESCRIPTORS {
         let path = fmi_support::packaged().join(format!("{}.fmu", desc.model_identifier));
         let e = entries(&std::fs::read(&path).unwrap());
         let names: Vec<&str> = e.iter().map(|x| x.0.as_str()).collect();
-        let so = format!("binaries/linux64/{}.so", desc.model_identifier);
+        let binaries: Vec<String> = platforms
+            .iter()
+            .map(|p| {
+                let ext = if *p == "win64" { "dll" } else { "so" };
+                format!("binaries/{p}/{}.{ext}", desc.model_identifier)
+            })
+            .collect();
         let mut want = vec![
             "modelDescription.xml",
-            so.as_str(),
             "resources/parameters.json",
             "documentation/index.html",
+            "documentation/closed_loop_example.py",
         ];
+        want.extend(binaries.iter().map(String::as_str));
         want.sort();
         assert_eq!(names, want, "sorted entries");
         let get = |n: &str| &e.iter().find(|x| x.0 == n).unwrap().1;
-        // modelDescription.xml is the source XML byte for byte.
-        let src = std::fs::read(format!(
-            "{}/modelDescription/{}.xml",
-            env!("CARGO_MANIFEST_DIR"),
-            desc.model_identifier
-        ))
-        .unwrap();
-        assert!(get("modelDescription.xml") == &src);
-        assert!(get(&so) == &lib_bytes, "binary is the cdylib");
+        // modelDescription.xml is the source XML with its content GUID filled in.
+        let (guid, xml) =
+            sealdrag::content_guid::content_guid(&source_xml(desc.model_identifier)).unwrap();
+        assert_eq!(guid, desc.guid);
+        assert!(get("modelDescription.xml") == xml.as_bytes());
         // parameters.json: every parameter with its start value.
         let json: serde_json::Value =
             serde_json::from_slice(get("resources/parameters.json")).unwrap();
@@ -108,4 +129,129 @@ fn cdylib_exports_exactly_the_fmi2_functions() {
     let mut want = FMI2_CS_FUNCTIONS.to_vec();
     want.sort();
     assert_eq!(syms, want);
+}
+
+/// The binaries of one packaged FMU: (platform, bytes).
+fn shipped_binaries(fmu: &std::path::Path) -> Vec<(String, Vec<u8>)> {
+    entries(&std::fs::read(fmu).unwrap())
+        .into_iter()
+        .filter_map(|(n, d)| {
+            let rest = n.strip_prefix("binaries/")?;
+            Some((rest.split('/').next()?.to_string(), d))
+        })
+        .collect()
+}
+
+fn tool_output(tool: &str, args: &[&str], file: &std::path::Path) -> String {
+    let out = std::process::Command::new(tool)
+        .args(args)
+        .arg(file)
+        .output()
+        .unwrap_or_else(|e| panic!("{tool} must be installed: {e}"));
+    assert!(out.status.success(), "{tool} {args:?} failed");
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// Names in the export table printed by `objdump -p` of a PE file.
+fn pe_exports(objdump_p: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut inside = false;
+    for line in objdump_p.lines() {
+        if line.contains("[Ordinal/Name Pointer] Table") {
+            inside = true;
+            continue;
+        }
+        if inside {
+            let l = line.trim();
+            if l.is_empty() {
+                break;
+            }
+            // "[   0] fmi2CancelStep"
+            if let Some(name) = l.split(']').nth(1) {
+                out.push(name.trim().to_string());
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn shipped_binaries_export_only_fmi2_and_carry_no_debug_info() {
+    let mut want: Vec<String> = FMI2_CS_FUNCTIONS.iter().map(|s| s.to_string()).collect();
+    want.sort();
+    let dir = fmi_support::profile_dir().join("fmu-binaries-test");
+    std::fs::create_dir_all(&dir).unwrap();
+    let fmu = fmi_support::seal_fmu();
+    let bins = shipped_binaries(&fmu);
+    let platforms: Vec<&str> = bins.iter().map(|b| b.0.as_str()).collect();
+    assert_eq!(platforms, expected_platforms());
+    for (platform, bytes) in &bins {
+        let file = dir.join(platform);
+        std::fs::write(&file, bytes).unwrap();
+        let (objdump, mut syms) = match platform.as_str() {
+            "linux64" => {
+                let nm = tool_output("nm", &["-D", "--defined-only"], &file);
+                let syms: Vec<String> = nm
+                    .lines()
+                    .filter_map(|l| l.split_whitespace().nth(2).map(str::to_string))
+                    .collect();
+                ("objdump", syms)
+            }
+            "win64" => {
+                let p = tool_output("x86_64-w64-mingw32-objdump", &["-p"], &file);
+                ("x86_64-w64-mingw32-objdump", pe_exports(&p))
+            }
+            other => panic!("unexpected platform {other}"),
+        };
+        syms.sort();
+        assert_eq!(syms, want, "{platform}: exports");
+        let sections = tool_output(objdump, &["-h"], &file);
+        assert!(
+            !sections.contains(".debug_"),
+            "{platform}: debug sections shipped:\n{sections}"
+        );
+    }
+    // The debug info is kept beside the FMUs.
+    let debug = fmi_support::packaged().join("debug");
+    let kept = tool_output("objdump", &["-h"], &debug.join("libsealdrag.so.debug"));
+    assert!(kept.contains(".debug_info"), "{kept}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn guid_follows_the_model_description_content() {
+    use sealdrag::content_guid::{GUID_PLACEHOLDER, content_guid};
+    let mut guids = Vec::new();
+    for desc in sealdrag::models::DESCRIPTORS {
+        let src = source_xml(desc.model_identifier);
+        let (guid, xml) = content_guid(&src).unwrap();
+        // The GUID compiled into the binary is that of the current source.
+        assert_eq!(guid, desc.guid);
+        assert!(xml.contains(&format!("guid=\"{guid}\"")));
+        assert!(!xml.contains(GUID_PLACEHOLDER));
+        // An RFC 9562 version-8 UUID in braces.
+        let b = guid.as_bytes();
+        assert_eq!((b.len(), b[0], b[37]), (38, b'{', b'}'), "{guid}");
+        assert_eq!(b[15], b'8', "{guid}: version 8");
+        assert!(b"89ab".contains(&b[20]), "{guid}: variant");
+        // Unchanged content keeps it, also checked out with CRLF line ends.
+        assert_eq!(content_guid(&src).unwrap().0, guid);
+        assert_eq!(content_guid(&src.replace('\n', "\r\n")).unwrap().0, guid);
+        // Any change of a variable changes it.
+        let first = desc.variables[0].name;
+        let renamed = src.replacen(
+            &format!("name=\"{first}\""),
+            &format!("name=\"{first}_x\""),
+            1,
+        );
+        assert_ne!(renamed, src);
+        assert_ne!(content_guid(&renamed).unwrap().0, guid);
+        let widened = src.replacen("max=\"", "max=\"1", 1);
+        assert_ne!(content_guid(&widened).unwrap().0, guid);
+        // No placeholder, or two, is refused.
+        assert!(content_guid(&src.replace(GUID_PLACEHOLDER, "guid=\"{x}\"")).is_err());
+        assert!(content_guid(&format!("{src}<!-- {GUID_PLACEHOLDER} -->")).is_err());
+        guids.push(guid);
+    }
+    assert_ne!(guids[0], guids[1]);
 }

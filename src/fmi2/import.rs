@@ -226,6 +226,7 @@ struct Functions {
 /// A dlopen'ed shared library, closed on drop.
 struct Library(*mut c_void);
 
+#[cfg(unix)]
 impl Library {
     fn open(path: &Path) -> Result<Self, ImportError> {
         let c = CString::new(path.as_os_str().as_encoded_bytes())
@@ -250,6 +251,7 @@ impl Library {
     }
 }
 
+#[cfg(unix)]
 impl Drop for Library {
     fn drop(&mut self) {
         // SAFETY: handle from dlopen, closed once.
@@ -257,6 +259,23 @@ impl Drop for Library {
     }
 }
 
+// The win64 build of this crate is the FMU binary (issue 14); the importer, a host-side tool
+// for our master and tests, loads FMU binaries on linux only and says so on Windows.
+#[cfg(windows)]
+impl Library {
+    fn open(path: &Path) -> Result<Self, ImportError> {
+        Err(err(format!(
+            "{}: this importer loads FMU binaries on linux only",
+            path.display()
+        )))
+    }
+
+    fn sym(&self, name: &str) -> Result<*mut c_void, ImportError> {
+        Err(err(format!("{name}: no library loaded ({:p})", self.0)))
+    }
+}
+
+#[cfg(unix)]
 fn dlerror() -> String {
     // SAFETY: dlerror returns NULL or a valid C string.
     let e = unsafe { libc::dlerror() };

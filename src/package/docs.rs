@@ -1,0 +1,206 @@
+//! `documentation/index.html` of each FMU: the model in short (its descriptor's HTML), how to
+//! use it in a closed loop (signals with their signs and units, a diagram, the communication
+//! step, what a discard means), a runnable fmpy example of the loop, the variable table.
+//! Every fact comes from where it is defined: the connections from [`super::ssp::CONNECTIONS`],
+//! units and descriptions from the modelDescription, the step from [`CosimParams`].
+
+use crate::cosim::CosimParams;
+use crate::fmi2::{ModelDescriptor, Start};
+
+use super::ssp::CONNECTIONS;
+
+/// The fmpy closed-loop example, shipped as `documentation/closed_loop_example.py` and shown
+/// in index.html. python_tests/test_ssp.py runs it as extracted from the FMU.
+pub const CLOSED_LOOP_EXAMPLE: &str = include_str!("doc/closed_loop_example.py");
+
+/// The source paper's citation, as far as the copy the models were built from gives it
+/// (`/work/shared/seeds/000_0209a8052ee313f5.txt`: the article type and the title; it names no
+/// authors, journal, year, volume or DOI, and its newest references are of 2025).
+const PAPER_CITATION_HTML: &str = r#"<h2>Citing the source paper</h2>
+<p><i>Piston Retraction-Induced Braking Drag Mechanism of Commercial Vehicle Disc Brake Under
+Dynamic Working Conditions.</i> Research article. The text these models were built from gives the
+title only: it names no authors, journal, year, volume or DOI (its newest references are of 2025),
+so none is given here; look the title up for the publication details.</p>"#;
+
+/// Files shipped in `documentation/` besides index.html.
+pub fn extra_files(_desc: &ModelDescriptor) -> Vec<(String, String)> {
+    vec![(
+        "documentation/closed_loop_example.py".into(),
+        CLOSED_LOOP_EXAMPLE.into(),
+    )]
+}
+
+pub(crate) fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn opt_num(x: Option<f64>) -> String {
+    x.map(|v| v.to_string()).unwrap_or_default()
+}
+
+fn model(id: &str) -> Option<&'static ModelDescriptor> {
+    crate::models::descriptor_by_identifier(id)
+}
+
+/// (unit, description) of `model.var` from its modelDescription.
+fn unit_and_description(model_id: &str, var: &str) -> (String, String) {
+    model(model_id)
+        .and_then(|d| d.by_name(var))
+        .map(|v| (v.unit.unwrap_or("").to_string(), v.description.to_string()))
+        .unwrap_or_default()
+}
+
+/// The wiring table and an SVG diagram of the three connections.
+fn wiring_html() -> String {
+    let mut rows = String::new();
+    for c in CONNECTIONS {
+        let (unit, from_desc) = unit_and_description(c.from.0, c.from.1);
+        let (_, to_desc) = unit_and_description(c.to.0, c.to.1);
+        rows.push_str(&format!(
+            "<tr><td><code>{}.{}</code></td><td><code>{}.{}</code></td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            c.from.0,
+            c.from.1,
+            c.to.0,
+            c.to.1,
+            esc(&unit),
+            esc(&from_desc),
+            esc(&to_desc)
+        ));
+    }
+    let mut arrows = String::new();
+    for (i, c) in CONNECTIONS.iter().enumerate() {
+        let y = 40 + 35 * i;
+        let (x1, x2) = if c.from.0 == "SealDrag" {
+            (440, 200)
+        } else {
+            (200, 440)
+        };
+        arrows.push_str(&format!(
+            "<line x1=\"{x1}\" y1=\"{y}\" x2=\"{x2}\" y2=\"{y}\" stroke=\"black\" marker-end=\"url(#a)\"/>\
+<text x=\"320\" y=\"{}\" text-anchor=\"middle\" font-size=\"12\">{} &#8594; {}</text>\n",
+            y - 5,
+            c.from.1,
+            c.to.1
+        ));
+    }
+    let h = 40 + 35 * CONNECTIONS.len();
+    format!(
+        r##"<table>
+<tr><th>from (output)</th><th>to (input)</th><th>unit</th><th>output</th><th>input</th></tr>
+{rows}</table>
+<svg xmlns="http://www.w3.org/2000/svg" width="640" height="{h}" role="img" aria-label="wiring diagram">
+<defs><marker id="a" markerWidth="10" markerHeight="7" refX="10" refY="3.5" orient="auto"><polygon points="0 0, 10 3.5, 0 7"/></marker></defs>
+<rect x="10" y="10" width="190" height="{hb}" fill="#eef" stroke="black"/><text x="105" y="{ht}" text-anchor="middle">BrakeHydraulics (or your hydraulic model)</text>
+<rect x="440" y="10" width="190" height="{hb}" fill="#efe" stroke="black"/><text x="535" y="{ht}" text-anchor="middle">SealDrag</text>
+{arrows}</svg>
+<p>Signs: velocity, displacement and force are positive towards the disc (piston extension);
+<code>friction_force</code> is the force of the seal <em>on the piston</em>, so in your piston's
+force balance it is added as it comes (it is negative, pulling the piston back, while the piston
+extends). Pressures are gauge pressures in Pa. Temperatures are in K.
+<code>seal_temperature</code> is not connected in this loop: set it (default 296.15 K = 23 degC) or
+connect it to a thermal model.</p>"##,
+        hb = h - 20,
+        ht = h - 20,
+    )
+}
+
+/// The communication step and why; what a discard means and what to do.
+fn step_and_discard_html() -> String {
+    let h = CosimParams::default().step_s;
+    format!(
+        r#"<h2>Communication step</h2>
+<p>Use <b>{h_ms} ms</b> ({h} s), the step of the project's own master. The seal grips the
+piston like a stiff spring (about 1e7 N/m) on a piston of under 1 kg: the oscillation of that
+pair has a period of about 1.7 ms, and the seal force reaches the hydraulics one communication
+step late in any non-iterative master, so the step must stay well below a tenth of that period
+for the coupling to stay stable and accurate. At {h} s, halving the step changes drag torque,
+clearance and piston displacement by less than 2 % (the project's convergence test). A longer
+step lets the loop oscillate or the seal solver discard steps. Inputs are held over a step
+(<code>canInterpolateInputs="false"</code>): set them as step values, not as ramps.</p>
+<h2>When a step is discarded</h2>
+<p><code>fmi2DoStep</code> returns <code>fmi2Discard</code> when the seal solver finds no contact
+solution for the step (no convergence, or inputs outside the physics: see the
+<code>logStatusDiscard</code> message). The FMU's state is as before the step;
+<code>fmi2GetRealStatus(fmi2LastSuccessfulTime)</code> gives the last good time, and
+<code>fmi2GetBooleanStatus(fmi2Terminated)</code> is true, so a master that does not retry (fmpy's
+<code>simulate_fmu</code>) stops there. No number is made up for the failed step. What to do:
+save the state before each step (<code>fmi2GetFMUstate</code>; the FMU can serialise it), and on a
+discard restore it (<code>fmi2SetFMUstate</code>) and retry the interval in smaller steps (the
+FMU handles a variable step); check that the inputs are in the declared ranges (the log says
+which); if a discard persists at one operating point, report the inputs: that point has no
+steady contact solution in the model.</p>"#,
+        h_ms = h * 1e3,
+    )
+}
+
+/// `documentation/index.html`: the model in short, the closed loop, the variable table,
+/// references; `platforms` are the binaries this FMU carries.
+pub fn documentation_html(desc: &ModelDescriptor, platforms: &[&str]) -> String {
+    let mut rows = String::new();
+    for v in desc.variables {
+        let start = match v.start {
+            Some(Start::Real(x)) => x.to_string(),
+            Some(Start::Integer(x)) => x.to_string(),
+            Some(Start::Boolean(x)) => x.to_string(),
+            Some(Start::String(x)) => x.to_string(),
+            None => String::new(),
+        };
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{:?}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            esc(v.name),
+            v.vr,
+            v.ty,
+            v.causality,
+            v.variability,
+            esc(v.unit.unwrap_or("")),
+            esc(v.display_unit.unwrap_or("")),
+            esc(&start),
+            opt_num(v.min),
+            opt_num(v.max),
+            esc(v.description)
+        ));
+    }
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en">
+<head><meta charset="utf-8"><title>{id}</title>
+<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #999;padding:2px 6px;font-size:90%}}pre{{background:#f4f4f4;padding:6px}}</style>
+</head>
+<body>
+<h1>{id}</h1>
+<p>{desc}</p>
+<p>FMI 2.0 Co-Simulation, GUID <code>{guid}</code> (derived from the modelDescription content),
+binaries for: {platforms}. No binary for darwin (macOS): it cannot be built where these FMUs are
+made.</p>
+<h2>Wiring SealDrag to a hydraulic model</h2>
+<p>SealDrag stands for the caliper piston seal in a brake hydraulic model; BrakeHydraulics is
+such a model (pedal, master cylinder, lines, caliper piston, pads). Three signals close the loop:</p>
+{wiring}
+{step}
+<h2>The closed loop in fmpy</h2>
+<p>Also in this FMU as <code>documentation/closed_loop_example.py</code>; it runs as written in a
+folder holding both FMUs.</p>
+<pre><code>{example}</code></pre>
+{citation}
+{doc}
+<h2>Variables</h2>
+<table>
+<tr><th>name</th><th>vr</th><th>type</th><th>causality</th><th>variability</th><th>unit</th><th>display unit</th><th>start</th><th>min</th><th>max</th><th>description</th></tr>
+{rows}</table>
+</body>
+</html>
+"#,
+        id = esc(desc.model_identifier),
+        desc = esc(desc.description),
+        guid = esc(desc.guid),
+        platforms = platforms.join(", "),
+        wiring = wiring_html(),
+        step = step_and_discard_html(),
+        example = esc(CLOSED_LOOP_EXAMPLE),
+        citation = PAPER_CITATION_HTML,
+        doc = desc.documentation_html,
+    )
+}
