@@ -38,9 +38,6 @@ pub const CONNECTIONS: [Connection; 3] = [
     },
 ];
 
-/// Inputs no connection feeds, which the master drives: (model identifier, variable).
-pub const DRIVEN_INPUTS: [(&str, &str); 1] = [("BrakeHydraulics", "pedal_travel")];
-
 /// (element name in the SSD, model identifier).
 pub const COMPONENTS: [(&str, &str); 2] = [("hydraulics", "BrakeHydraulics"), ("seal", "SealDrag")];
 
@@ -83,22 +80,18 @@ fn connected(model_id: &str, var: &str) -> bool {
         .any(|c| c.from == (model_id, var) || c.to == (model_id, var))
 }
 
-/// The `ssd:Component` of one model: its connectors (every output; the inputs the loop
-/// connects, and the inputs a master must drive, here the pedal travel) and its default
-/// parameter set. Other inputs (the seal temperature) are not connectors, so they keep their
-/// start value: fmpy's SSP master sets every input connector, connected or not, each step.
+/// The `ssd:Component` of one model: its connectors (every output, and the inputs the loop
+/// connects) and its default parameter set. The other inputs (the pedal travel, the seal
+/// temperature) are not connectors: they keep their start value unless the master sets them
+/// (libcosim and ecos set any FMU variable); fmpy's SSP master needs a connection for every
+/// input connector and sets each of them every step.
 fn component_xml(element: &str, desc: &ModelDescriptor) -> String {
     let mut connectors = String::new();
     let mut params = String::new();
     for v in desc.variables {
         let ty = type_element(v.ty);
         let kind = match v.causality {
-            Causality::Input
-                if connected(desc.model_identifier, v.name)
-                    || DRIVEN_INPUTS.contains(&(desc.model_identifier, v.name)) =>
-            {
-                Some("input")
-            }
+            Causality::Input if connected(desc.model_identifier, v.name) => Some("input"),
             Causality::Output => Some("output"),
             _ => None,
         };
