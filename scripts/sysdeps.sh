@@ -109,3 +109,66 @@ ensure() {
   echo "  $name: still missing after installing $*"
   return 1
 }
+
+# --- issue 14: the win64 FMU binary, its test under wine, ecos -------------------------------
+
+# mingw-w64 for x86_64 as the win64 build uses it: the linker x86_64-w64-mingw32-gcc (Rust's
+# linker for x86_64-pc-windows-gnu, and the C harness's compiler), its objcopy/objdump (packaging
+# strips the DLL, tests read its export table) and the Windows import libraries it links against
+# (libkernel32.a, from mingw-w64-x86-64-dev). All three come with gcc-mingw-w64-x86-64.
+find_mingw_w64() {
+  local gcc lib t
+  gcc=$(command -v x86_64-w64-mingw32-gcc 2>/dev/null) || { echo "missing"; return 1; }
+  for t in x86_64-w64-mingw32-objcopy x86_64-w64-mingw32-objdump; do
+    command -v "$t" >/dev/null 2>&1 || { echo "missing"; return 1; }
+  done
+  lib=$("$gcc" -print-file-name=libkernel32.a 2>/dev/null)
+  if [ "${lib#/}" = "$lib" ] || [ ! -f "$lib" ]; then
+    echo "missing"
+    return 1
+  fi
+  echo "$gcc"
+  return 0
+}
+
+# wine able to run a 64-bit Windows program: the `wine` launcher and the 64-bit loader (Debian
+# package wine64: /usr/lib/wine/wine64, or wine64 on PATH). A 32-bit-only wine cannot load the
+# win64 DLL. Argument: the folder of the loader instead of /usr/lib/wine (the self-test).
+find_wine64() {
+  local dir=${1:-/usr/lib/wine} wine
+  wine=$(command -v wine 2>/dev/null) || { echo "missing"; return 1; }
+  if [ -x "$dir/wine64" ] || command -v wine64 >/dev/null 2>&1; then
+    echo "$wine"
+    return 0
+  fi
+  echo "missing"
+  return 1
+}
+
+# libtbb.so.12, which ecospy's native library loads (Debian package libtbb12). Arguments:
+# folders to search instead of the system's.
+find_libtbb12() {
+  local dirs=("$@") d
+  [ ${#dirs[@]} -eq 0 ] && dirs=(/usr/lib/x86_64-linux-gnu /usr/lib64 /usr/lib /usr/local/lib)
+  for d in "${dirs[@]}"; do
+    if [ -e "$d/libtbb.so.12" ]; then
+      echo "$d/libtbb.so.12"
+      return 0
+    fi
+  done
+  echo "missing"
+  return 1
+}
+
+# A Rust target's standard library in the active toolchain (rustup target add installs it; it is
+# not a Debian package). Arguments: the target, and optionally the sysroot to look in.
+find_rust_target() {
+  local target=$1 sysroot=${2:-}
+  [ -n "$sysroot" ] || sysroot=$(rustc --print sysroot 2>/dev/null) || { echo "missing"; return 1; }
+  if [ -d "$sysroot/lib/rustlib/$target/lib" ]; then
+    echo "$sysroot/lib/rustlib/$target"
+    return 0
+  fi
+  echo "missing"
+  return 1
+}

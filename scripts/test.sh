@@ -4,8 +4,9 @@
 #
 #   bash scripts/test.sh
 #
-# Stages: system packages (detected exactly, installed when missing: scripts/sysdeps.sh) -> cargo fmt --check -> cargo clippy ->
-# cargo build --release -> sealdrag package (target/fmu/*.fmu) -> Python venv with the pinned
+# Stages: system packages (detected exactly, installed when missing: scripts/sysdeps.sh) -> win64
+# toolchain, wine, libtbb12 -> cargo fmt --check -> cargo clippy -> cargo build --release ->
+# sealdrag package --ssp (target/fmu/*.fmu with linux64 and win64, BrakeDrag.ssp) -> Python venv with the pinned
 # python_tests/requirements.txt -> cargo test --release -> pytest python_tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,6 +30,31 @@ ensure "clang builtin headers" find_clang_builtin_headers libclang-dev || fail "
 # python3 -m venv with ensurepip: the pytest environment.
 ensure "python3 venv" find_python_venv python3-venv || fail "system package python3-venv"
 
+# --- win64 binary, wine, SSP masters (issue 14) ----------------------------------------------
+# The win64 DLL is cross-built with mingw-w64 by `sealdrag package` (below) when the Rust target
+# and the linker are there; python_tests/test_win64.py runs it under wine against linux64, and
+# test_ssp.py runs BrakeDrag.ssp in libcosim and ecos (libtbb12). When all of them are installed
+# here, SEALDRAG_REQUIRE_WIN64=1 turns those tests' skips into failures; when one cannot be
+# installed, the run goes on and says which checks are skipped.
+stage "win64 toolchain, wine, libtbb12 (issue 14)"
+WIN64_OK=1
+ensure "mingw-w64 (x86_64)" find_mingw_w64 gcc-mingw-w64-x86-64 binutils-mingw-w64-x86-64 mingw-w64-x86-64-dev || WIN64_OK=0
+ensure "wine (64-bit)" find_wine64 wine wine64 || WIN64_OK=0
+ensure libtbb12 find_libtbb12 libtbb12 || WIN64_OK=0
+if found=$(find_rust_target x86_64-pc-windows-gnu); then
+  echo "  rust target x86_64-pc-windows-gnu: $found"
+elif rustup target add x86_64-pc-windows-gnu && found=$(find_rust_target x86_64-pc-windows-gnu); then
+  echo "  rust target x86_64-pc-windows-gnu: $found (installed)"
+else
+  echo "  rust target x86_64-pc-windows-gnu: missing (rustup target add failed)"
+  WIN64_OK=0
+fi
+if [ "$WIN64_OK" -eq 1 ]; then
+  export SEALDRAG_REQUIRE_WIN64=1
+else
+  echo "  NOTE: a win64 dependency is missing: the FMUs carry linux64 only and the win64/wine/ecos checks skip"
+fi
+
 # --- Rust: format, lints, build, package -----------------------------------------------------
 stage "cargo fmt --check"
 cargo fmt --check || fail "cargo fmt --check (run cargo fmt)"
@@ -38,8 +64,13 @@ stage "cargo build --release"
 cargo build --release || fail "cargo build --release"
 
 stage "sealdrag package"
-./target/release/sealdrag package || fail "sealdrag package"
+./target/release/sealdrag package --ssp || fail "sealdrag package"
 ls -l target/fmu 2>/dev/null || true
+if [ "${SEALDRAG_REQUIRE_WIN64:-0}" = 1 ]; then
+  for f in target/fmu/SealDrag.fmu target/fmu/BrakeHydraulics.fmu; do
+    python3 -c 'import sys, zipfile; sys.exit(not any(n.startswith("binaries/win64/") for n in zipfile.ZipFile(sys.argv[1]).namelist()))' "$f" || fail "sealdrag package: $f carries no binaries/win64"
+  done
+fi
 
 # --- Python environment ----------------------------------------------------------------------
 stage "python venv (.venv) with python_tests/requirements.txt"

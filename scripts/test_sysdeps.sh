@@ -69,5 +69,43 @@ printf '#!/bin/sh\nexit 1\n' >"$TMP/nopip-python"
 chmod +x "$TMP/nopip-python"
 check "python without venv/ensurepip" missing "$(find_python_venv "$TMP/nopip-python")"
 
+# mingw-w64: stand-ins on a temporary PATH. Only gcc is not enough; gcc must find the import
+# library libkernel32.a.
+mkdir -p "$TMP/mingw-bin" "$TMP/mingw-lib"
+printf '#!/bin/sh\necho "%s"\n' "$TMP/mingw-lib/libkernel32.a" >"$TMP/mingw-bin/x86_64-w64-mingw32-gcc"
+chmod +x "$TMP/mingw-bin/x86_64-w64-mingw32-gcc"
+check "mingw gcc without binutils" missing "$(PATH="$TMP/mingw-bin" find_mingw_w64)"
+for t in objcopy objdump; do
+  printf '#!/bin/sh\nexit 0\n' >"$TMP/mingw-bin/x86_64-w64-mingw32-$t"
+  chmod +x "$TMP/mingw-bin/x86_64-w64-mingw32-$t"
+done
+check "mingw without import libraries" missing "$(PATH="$TMP/mingw-bin" find_mingw_w64)"
+touch "$TMP/mingw-lib/libkernel32.a"
+check "mingw complete" "$TMP/mingw-bin/x86_64-w64-mingw32-gcc" "$(PATH="$TMP/mingw-bin" find_mingw_w64)"
+check "no mingw at all" missing "$(PATH="$TMP/empty" find_mingw_w64)"
+
+# wine: the launcher alone (32-bit only) is not enough; the 64-bit loader must be there.
+mkdir -p "$TMP/wine-bin" "$TMP/wine-lib"
+printf '#!/bin/sh\nexit 0\n' >"$TMP/wine-bin/wine"
+chmod +x "$TMP/wine-bin/wine"
+check "wine without wine64" missing "$(PATH="$TMP/wine-bin" find_wine64 "$TMP/wine-lib")"
+cp "$TMP/wine-bin/wine" "$TMP/wine-lib/wine64"
+check "wine with wine64" "$TMP/wine-bin/wine" "$(PATH="$TMP/wine-bin" find_wine64 "$TMP/wine-lib")"
+check "no wine at all" missing "$(PATH="$TMP/empty" find_wine64 "$TMP/wine-lib")"
+
+# libtbb12: the versioned runtime library, not libtbb.so (libtbb-dev) or another version.
+mkdir -p "$TMP/tbb"
+touch "$TMP/tbb/libtbb.so" "$TMP/tbb/libtbb.so.2"
+check "libtbb.so and libtbb.so.2 only" missing "$(find_libtbb12 "$TMP/tbb")"
+touch "$TMP/tbb/libtbb.so.12"
+check "libtbb.so.12" "$TMP/tbb/libtbb.so.12" "$(find_libtbb12 "$TMP/tbb")"
+
+# A Rust target: its lib folder in the sysroot.
+mkdir -p "$TMP/sysroot/lib/rustlib/x86_64-unknown-linux-gnu/lib"
+check "rust target missing" missing "$(find_rust_target x86_64-pc-windows-gnu "$TMP/sysroot")"
+mkdir -p "$TMP/sysroot/lib/rustlib/x86_64-pc-windows-gnu/lib"
+check "rust target present" "$TMP/sysroot/lib/rustlib/x86_64-pc-windows-gnu" \
+  "$(find_rust_target x86_64-pc-windows-gnu "$TMP/sysroot")"
+
 echo "sysdeps: $PASS passed, $FAIL failed"
 [ "$FAIL" -eq 0 ]
