@@ -115,7 +115,7 @@ fn step_and_discard_html() -> String {
 <p>Use <b>{h_ms} ms</b> ({h} s), the step of the project's own master. The seal grips the
 piston like a stiff spring (about 1e7 N/m) on a piston of under 1 kg: the oscillation of that
 pair has a period of about 1.7 ms, and the seal force reaches the hydraulics one communication
-step late in any non-iterative master, so the step must stay well below a tenth of that period
+step late in any non-iterative master, so the step must stay below about a tenth of that period
 for the coupling to stay stable and accurate. At {h} s, halving the step changes drag torque,
 clearance and piston displacement by less than 2 % (the project's convergence test). A longer
 step lets the loop oscillate or the seal solver discard steps. Inputs are held over a step
