@@ -246,7 +246,8 @@ fn random_histories_within_the_declared_ranges_never_fail() {
 }
 
 /// Issue 11 (4): time-step convergence of the transient on a sliding stroke (extension at
-/// 5 mm/s under a 0 → 5 MPa ramp, then retraction): the friction at fixed instants for
+/// 5 mm/s under a 0 → 5 MPa ramp, then retraction): the friction at fixed instants of the
+/// sliding extension for
 /// h = 0.4, 0.2, 0.1, 0.05 ms. Backward Euler is first order: the observed order
 /// log2(|F_0.4 − F_0.2| / |F_0.2 − F_0.1|) is about 1 (0.6–1.6 accepted: the stick/slip
 /// switch times are resolved to one step).
@@ -263,9 +264,11 @@ fn time_step_convergence_is_first_order() {
             input(-5e-3, 5e6 * (1.0 - (t - 0.3) / 0.3).max(0.0), 23.0)
         }
     };
-    let sample = [0.1, 0.15, 0.2, 0.5];
+    let sample = [0.1, 0.15, 0.2, 0.25];
     let run_h = |h: f64| -> Vec<f64> {
         let mut seal = SealDrag::new(p.clone()).unwrap();
+        // The film solved in every step: the discretisation in time is what is measured.
+        seal.film_defer_max_s = 0.0;
         let n = (0.55 / h).round() as usize;
         let mut f = vec![0.0; sample.len()];
         for k in 0..n {
@@ -293,4 +296,42 @@ fn time_step_convergence_is_first_order() {
     eprintln!("max differences {d1:.3e} {d2:.3e} {d3:.3e} N; observed orders {o1:.2} {o2:.2}");
     assert!(d3 < d2 && d2 < d1, "{d1} {d2} {d3}");
     assert!((0.6..1.6).contains(&o2), "order {o2}");
+}
+
+/// Deferring the film solve of stuck steps (`SealDrag::film_defer_max_s`, 2 ms) against
+/// solving it every step, over a brake-like stroke (apply at 2 mm/s under a 0 → 5 MPa ramp,
+/// hold, release): a slip is found at most 2 ms late, so the elastic force can overshoot by
+/// at most k_t·|v|·2 ms (hand value 2.53e5 N/m · 2 mm/s · 2 ms = 1.01 N; plus 0.05 N for the
+/// film's own lag), and the deferral does skip many stuck solves.
+#[test]
+fn deferred_stuck_film_solves_change_the_forces_little() {
+    let p = SealParams::default();
+    let mut every = SealDrag::new(p.clone()).unwrap();
+    every.film_defer_max_s = 0.0;
+    let mut deferred = SealDrag::new(p).unwrap();
+    let dt = 1e-4;
+    let at = |t: f64| {
+        if t < 1.0 {
+            input(2e-3, 5e6 * t, 23.0)
+        } else if t < 2.0 {
+            input(0.0, 5e6, 23.0)
+        } else {
+            input(-2e-3, 5e6 * (3.0 - t).max(0.0), 23.0)
+        }
+    };
+    let bound = every.shear_stiffness_n_per_m(23.0) * 2e-3 * deferred.film_defer_max_s + 0.05;
+    let (mut worst, mut fmax, mut skipped) = (0.0f64, 0.0f64, 0);
+    for k in 0..30_000 {
+        let inp = at(k as f64 * dt);
+        let a = every.step(&inp, dt).unwrap();
+        let b = deferred.step(&inp, dt).unwrap();
+        worst = worst.max((a.friction_force_n - b.friction_force_n).abs());
+        fmax = fmax.max(a.friction_force_n.abs());
+        if b.stuck && b.solver_iterations == 0 {
+            skipped += 1;
+        }
+    }
+    eprintln!("worst force difference {worst:.3e} N of {fmax:.2} N; {skipped} deferred steps");
+    assert!(worst <= bound, "{worst} N vs the bound {bound} N");
+    assert!(skipped > 5_000, "{skipped}");
 }

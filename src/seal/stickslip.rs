@@ -43,6 +43,18 @@ use super::{ParamError, SealInput, SealParams, SolveError, StepOutput, wear};
 pub const VELOCITY_EPS_MPS: f64 = 1e-9;
 /// A film step that does not converge is retried with up to 2^MAX_HALVINGS sub-steps.
 pub const MAX_HALVINGS: u32 = 12;
+/// Deferred film steps while stuck (performance): the film solve of a stuck step is put off
+/// — its time added to the next solve's implicit step — while the predicted elastic force
+/// stays below this fraction of the last breakaway, the film is at most
+/// [`SealDrag::film_defer_max_s`] behind, and the pressure and temperature have moved less
+/// than the two limits below since the last solve. The force while stuck is −k_t·d whatever
+/// the film does; only the breakaway that decides the slip (so a slip is found at most
+/// `film_defer_max_s` late) and the film diagnostics lag.
+pub const DEFER_FORCE_MARGIN: f64 = 1.0;
+pub const DEFER_PRESSURE_PA: f64 = 2e4;
+pub const DEFER_TEMPERATURE_K: f64 = 0.1;
+/// Default of [`SealDrag::film_defer_max_s`] [s].
+pub const DEFAULT_FILM_DEFER_MAX_S: f64 = 2e-3;
 
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 enum Phase {
@@ -76,6 +88,10 @@ pub struct FilmState {
     level: FilmLevel,
     /// Breakaway friction f_c·∫p_c of this state [N]: tested by the next step's predictor.
     breakaway_n: f64,
+    /// Time by which the film lags the seal [s]: deferred stuck steps, integrated by the next
+    /// film solve.
+    #[serde(default)]
+    lag_s: f64,
 }
 
 impl Clone for FilmState {
@@ -86,9 +102,14 @@ impl Clone for FilmState {
     }
     /// Field-wise, reusing the buffers (the FMU's per-step backup must not allocate).
     fn clone_from(&mut self, src: &Self) {
-        let Self { level, breakaway_n } = src;
+        let Self {
+            level,
+            breakaway_n,
+            lag_s,
+        } = src;
         self.level.clone_from(level);
         self.breakaway_n = *breakaway_n;
+        self.lag_s = *lag_s;
     }
 }
 
@@ -107,6 +128,7 @@ impl FilmState {
     ) {
         self.level.set_from(params, input, sol, ws);
         self.breakaway_n = sol.breakaway_friction_n;
+        self.lag_s = 0.0;
     }
 
     /// Sizes and values a restored state must have (a restored state is host input).
@@ -139,6 +161,9 @@ impl FilmState {
         {
             return Err("film state: velocity, pressure and temperature must be finite".into());
         }
+        if !(self.lag_s.is_finite() && (0.0..=1.0).contains(&self.lag_s)) {
+            return Err("film state: lag must be in [0, 1] s".into());
+        }
         if !(self.breakaway_n.is_finite() && self.breakaway_n >= 0.0) {
             return Err("film state: breakaway must be finite and >= 0".into());
         }
@@ -155,6 +180,10 @@ pub struct SealDrag {
     state: SlipState,
     wear_m: Vec<f64>,
     film: FilmState,
+    /// Longest deferral of the film solve while stuck [s] (see [`DEFER_FORCE_MARGIN`]);
+    /// 0 = solve the film in every step.
+    #[serde(default = "default_defer")]
+    pub film_defer_max_s: f64,
     #[serde(skip)]
     ws: Workspace,
     /// Solutions of the step in progress: the stuck hypothesis and the slip (scratch).
@@ -176,6 +205,10 @@ pub struct SealDrag {
     wear_max_m: Option<f64>,
 }
 
+fn default_defer() -> f64 {
+    DEFAULT_FILM_DEFER_MAX_S
+}
+
 impl Clone for SealDrag {
     /// The state; the workspace and the scratch are not copied.
     fn clone(&self) -> Self {
@@ -195,6 +228,7 @@ impl Clone for SealDrag {
             state,
             wear_m,
             film,
+            film_defer_max_s,
             wear_max_m,
             ws: _,
             sol_stick: _,
@@ -208,6 +242,7 @@ impl Clone for SealDrag {
         self.state = *state;
         self.wear_m.clone_from(wear_m);
         self.film.clone_from(film);
+        self.film_defer_max_s = *film_defer_max_s;
         self.wear_max_m = *wear_max_m;
     }
 }
@@ -259,6 +294,18 @@ fn march(
     })
 }
 
+/// The outcome of one return mapping (not yet committed).
+struct Mapped {
+    s: SlipState,
+    slipped: bool,
+    /// The film was solved this step (false: deferred, see [`DEFER_FORCE_MARGIN`]).
+    solved: bool,
+    /// Slip speed [m/s] (0 when stuck).
+    v_slip: f64,
+    /// Force of the seal on the piston [N].
+    friction: f64,
+}
+
 impl SealDrag {
     fn empty(params: SealParams) -> Self {
         Self {
@@ -267,6 +314,7 @@ impl SealDrag {
             state: SlipState::default(),
             wear_m: Vec::new(),
             film: FilmState::default(),
+            film_defer_max_s: DEFAULT_FILM_DEFER_MAX_S,
             ws: Workspace::default(),
             sol_stick: ContactSolution::default(),
             sol_slip: ContactSolution::default(),
@@ -389,8 +437,8 @@ impl SealDrag {
                 .set_from(&self.params, &rest, &self.sol_stick, &self.ws);
         }
         let s0 = self.state;
-        let (s, slipped, v_slip, friction) = self.return_mapping(input, dt_s, kt)?;
-        self.commit(input, dt_s, s0, s, slipped, v_slip, friction);
+        let m = self.return_mapping(input, dt_s, kt)?;
+        self.commit(input, dt_s, s0, m);
         Ok(self.last)
     }
 
@@ -402,12 +450,13 @@ impl SealDrag {
         input: &SealInput,
         dt: f64,
         kt: f64,
-    ) -> Result<(SlipState, bool, f64, f64), SolveError> {
+    ) -> Result<Mapped, SolveError> {
         let Self {
             params,
             state,
             wear_m,
             film,
+            film_defer_max_s,
             ws,
             sol_stick,
             sol_slip,
@@ -426,21 +475,57 @@ impl SealDrag {
         let d_trial = s.deflection_m + input.velocity_mps * dt;
         let mut fb = from.breakaway_n;
         let mut slip = (kt * d_trial).abs() > fb;
+        // The film's step: this one and any deferred before it.
+        let dt_film = dt + from.lag_s;
+        let defer = !film.is_empty()
+            && level.velocity_mps == 0.0
+            && (kt * d_trial).abs() <= DEFER_FORCE_MARGIN * fb
+            && dt_film <= *film_defer_max_s
+            && (input.pressure_pa - level.pressure_pa).abs() <= DEFER_PRESSURE_PA
+            && (input.temperature_c - level.temperature_c).abs() <= DEFER_TEMPERATURE_K;
+        if defer {
+            s.deflection_m = d_trial;
+            s.slip_dir = 0;
+            return Ok(Mapped {
+                s,
+                slipped: false,
+                solved: false,
+                v_slip: 0.0,
+                friction: -kt * d_trial,
+            });
+        }
         if !slip {
-            *substeps += march(params, &at(0.0), wear_m, ws, level, dt, film_tmp, sol_stick)?;
+            *substeps += march(
+                params,
+                &at(0.0),
+                wear_m,
+                ws,
+                level,
+                dt_film,
+                film_tmp,
+                sol_stick,
+            )?;
             fb = sol_stick.breakaway_friction_n;
             slip = (kt * d_trial).abs() > fb;
         }
         if !slip {
             s.deflection_m = d_trial;
             s.slip_dir = 0;
-            return Ok((s, false, 0.0, -kt * d_trial));
+            return Ok(Mapped {
+                s,
+                slipped: false,
+                solved: true,
+                v_slip: 0.0,
+                friction: -kt * d_trial,
+            });
         }
         let dir = d_trial.signum();
         // The deflection the slip returns to: the last one when the seal was already slipping
-        // this way (the slip rate is then v − ḋ with ḋ ≈ 0, i.e. the piston speed), else the
-        // breakaway deflection (the first slip: only the overshoot of the trial slips).
-        let limit = if s.slip_dir as f64 == dir {
+        // this way and the piston still moves that way (the slip rate is then v − ḋ with
+        // ḋ ≈ 0, i.e. the piston speed), else the breakaway deflection (a first slip, or a
+        // breakaway that fell under a held deflection: only the excess of the trial slips).
+        let continuing = s.slip_dir as f64 == dir && input.velocity_mps * dir > 0.0;
+        let limit = if continuing {
             s.deflection_m.abs()
         } else {
             fb / kt
@@ -452,7 +537,7 @@ impl SealDrag {
             wear_m,
             ws,
             level,
-            dt,
+            dt_film,
             film_tmp,
             sol_slip,
         )?;
@@ -465,29 +550,46 @@ impl SealDrag {
         }
         s.deflection_m = dir * fk / kt;
         s.slip_dir = dir as i8;
-        Ok((s, true, v_slip, -dir * fk))
+        Ok(Mapped {
+            s,
+            slipped: true,
+            solved: true,
+            v_slip,
+            friction: -dir * fk,
+        })
     }
 
     /// Commit a step: film state, wear (while slipping, over the slip distance), stroke
     /// bookkeeping and outputs.
-    #[allow(clippy::too_many_arguments)]
-    fn commit(
-        &mut self,
-        input: &SealInput,
-        dt: f64,
-        s0: SlipState,
-        mut s: SlipState,
-        slipped: bool,
-        v_slip: f64,
-        friction: f64,
-    ) {
+    fn commit(&mut self, input: &SealInput, dt: f64, s0: SlipState, m: Mapped) {
+        let Mapped {
+            mut s,
+            slipped,
+            solved,
+            v_slip,
+            friction,
+        } = m;
         let sol = if slipped {
             &self.sol_slip
         } else {
             &self.sol_stick
         };
-        self.film.set_from(&self.params, input, sol, &self.ws);
-        let fb = sol.breakaway_friction_n;
+        // (film ratio min, mean, asperity share, iterations) of this step's film.
+        let film_out;
+        if solved {
+            self.film.set_from(&self.params, input, sol, &self.ws);
+            film_out = (
+                sol.film_ratio_min,
+                sol.film_ratio_mean,
+                sol.asperity_load_share,
+                sol.iterations,
+            );
+        } else {
+            self.film.lag_s += dt;
+            let l = &self.last;
+            film_out = (l.film_ratio_min, l.film_ratio_mean, l.asperity_load_share, 0);
+        }
+        let fb = self.film.breakaway_n;
         if slipped {
             // Wear (eqs. 25–27) over the slip distance |v_slip|·Δt.
             let sigma = self.params.composite_roughness_m();
@@ -548,12 +650,12 @@ impl SealDrag {
             restoring_force_n: s.restoring_n,
             first_restoring_force_n: s.first_restoring_n,
             sliding_resistance_n: s.sliding_resistance_n,
-            film_ratio_min: sol.film_ratio_min,
-            film_ratio_mean: sol.film_ratio_mean,
-            asperity_load_share: sol.asperity_load_share,
+            film_ratio_min: film_out.0,
+            film_ratio_mean: film_out.1,
+            asperity_load_share: film_out.2,
             stuck: !slipped,
             wear_depth_max_m: wear_max,
-            solver_iterations: sol.iterations,
+            solver_iterations: film_out.3,
             breakaway_friction_n: fb,
             seal_deflection_m: s.deflection_m,
             slip_speed_mps: v_slip,
