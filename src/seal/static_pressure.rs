@@ -44,7 +44,7 @@ pub struct StaticContact {
     /// Seal modulus used [Pa] and whether T was outside the E(T) fit range.
     pub seal_modulus_pa: f64,
     pub temperature_clamped: bool,
-    /// Radial strain ε_z = −(interference + ū_rod)/section (eq. 19, eq. 21 added).
+    /// Radial strain ε_z = −s − ū_rod/h_free (eq. 19 with the squeeze s, eq. 21 added).
     pub eps_z: f64,
     /// Mean static contact pressure of eq. 19 [Pa] (floored at 0).
     pub mean_pa: f64,
@@ -103,18 +103,19 @@ pub fn static_contact_into(
     let (e, clamped) = seal_modulus_pa(p, t_c);
     let nu = p.seal_poisson_ratio;
     let dth = t_c - p.reference_temperature_c;
-    let b = p.radial_section_m();
+    // Eq. 19's ε_z: the installation squeeze plus the piston's radial growth (eq. 21), both
+    // as compression of the free section h_free (ε_z = −s at rest).
+    let h_free = p.free_radial_section_m();
     let u_rod = piston_radial_expansion_m(p, p_cyl, t_c);
-    let eps_z = -(p.seal_radial_interference_m + u_rod) / b;
+    let eps_z = -p.seal_squeeze - u_rod / h_free;
     let eps_y = p.seal_circumferential_strain;
     // Eq. 19.
     let mean = (e / (1.0 - nu * nu)
         * ((1.0 + nu) * p.seal_thermal_expansion_per_k * dth - nu * eps_y - eps_z)
         + nu / (1.0 - nu) * p_cyl)
         .max(0.0);
-    // Eq. 34 with ΔR = the interference (b + ΔR = free radial section).
-    let c =
-        -(eps_z - p.seal_thermal_expansion_per_k * dth) * (b + p.seal_radial_interference_m) / 2.0;
+    // Eq. 34: c = half the radial compression of the free section.
+    let c = -(eps_z - p.seal_thermal_expansion_per_k * dth) * h_free / 2.0;
     let r = p.seal_chamfer_radius_m;
     let y_c = chamfer_contact_root_m(r, c);
     // Eq. 33.
@@ -167,12 +168,14 @@ mod tests {
         assert!((e2 - (7.1717 - 0.01364 * 135.0) * 1e6).abs() < 1.0 && c2);
     }
 
-    /// At 23 °C, p_cyl = 0, defaults: eq. 19 by hand: E/(1−ν²) = 6.85798/0.7599 = 9.02484 MPa,
-    /// ε_z = −0.2/5 = −0.04, ν ε_y = 0.0049 → mean = 9.02484·0.0351 = 0.316772 MPa; the
-    /// discrete profile keeps this mean; the pressure term adds ν/(1−ν) = 0.960784 per Pa.
+    /// At 23 °C, p_cyl = 0, squeeze 4 % (Table 3's 0.2 mm on the 5 mm section): eq. 19 by
+    /// hand: E/(1−ν²) = 6.85798/0.7599 = 9.02484 MPa, ε_z = −0.04, ν ε_y = 0.0049 → mean =
+    /// 9.02484·0.0351 = 0.316772 MPa; the discrete profile keeps this mean; the pressure term
+    /// adds ν/(1−ν) = 0.960784 per Pa.
     #[test]
     fn eq19_mean_and_profile() {
-        let p = SealParams::default();
+        let mut p = SealParams::default();
+        p.set("seal_squeeze", 0.04).unwrap();
         let s = static_contact(&p, 0.0, 23.0, 20);
         assert!((s.mean_pa - 0.316772e6).abs() < 5.0, "{}", s.mean_pa);
         let m: f64 = s.profile_pa.iter().sum::<f64>() / 20.0;
@@ -183,6 +186,20 @@ mod tests {
         // piston shrinks by eq. 21 under pressure, so slightly less than ν/(1−ν)
         let slope = (s1.mean_pa - s.mean_pa) / 1e6;
         assert!((slope - 0.960784).abs() < 2e-3, "{slope}");
+    }
+
+    /// The default squeeze 0.20 by hand (eq. 19, 23 °C, p = 0): 9.02484·(0.20 − 0.0049) =
+    /// 1.760747 MPa; over the contact band π·50 mm·W_c (W_c = 1.01·3.5 mm, the chamfer fully
+    /// flattened since c = 0.2·6.25/2 mm > r) that is 977 N, ×f_c = 58.6 N of dry breakaway,
+    /// the paper's 58–63 N restoring force (the identification of the default).
+    #[test]
+    fn default_squeeze_gives_the_identified_contact_force() {
+        let p = SealParams::default();
+        let s = static_contact(&p, 0.0, 23.0, 20);
+        assert!((s.mean_pa - 1.760747e6).abs() < 50.0, "{}", s.mean_pa);
+        assert!((s.contact_width_m - 1.01 * 3.5e-3).abs() < 1e-12);
+        let force = s.mean_pa * std::f64::consts::PI * 0.05 * s.contact_width_m;
+        assert!((force * 0.06 - 58.65).abs() < 0.1, "{}", force * 0.06);
     }
 
     /// Eq. 34 root by hand: r = 0.3 mm, c = 0.1 mm → y_c = 0.3 − sqrt(0.06 − 0.01) mm.
