@@ -26,6 +26,12 @@
     providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1"/>
+    <Unit name="1/K">
+      <BaseUnit K="-1"/>
+    </Unit>
+    <Unit name="K">
+      <BaseUnit K="1"/>
+    </Unit>
     <Unit name="kg">
       <BaseUnit kg="1"/>
     </Unit>
@@ -137,97 +143,115 @@
     <!-- 18 --><ScalarVariable name="compensating_port_conductance" valueReference="104" causality="parameter" variability="fixed" initial="exact" description="conductance of the open compensating port / cup recuperation">
       <Real unit="m3/(s.Pa)" start="1e-8" min="1e-14" max="1e-7"/>
     </ScalarVariable>
-    <!-- 19 --><ScalarVariable name="reservoir_pressure" valueReference="105" causality="parameter" variability="fixed" initial="exact" description="gauge pressure behind the compensating port (reservoir head or residual valve)">
+    <!-- 19 --><ScalarVariable name="reservoir_pressure" valueReference="105" causality="parameter" variability="fixed" initial="exact" description="gauge pressure of the reservoir (head)">
       <Real unit="Pa" start="2500" min="0" max="1000000"/>
     </ScalarVariable>
-    <!-- 20 --><ScalarVariable name="hard_line_inner_diameter" valueReference="106" causality="parameter" variability="fixed" initial="exact" description="hard line inner diameter (Table 1)">
+    <!-- 20 --><ScalarVariable name="compensating_port_closed" valueReference="106" causality="parameter" variability="fixed" initial="exact" description="1 = compensating port held closed (no pushrod free play), 0 = opens on release">
+      <Real unit="1" start="0" min="0" max="1"/>
+    </ScalarVariable>
+    <!-- 21 --><ScalarVariable name="residual_valve_pressure" valueReference="107" causality="parameter" variability="fixed" initial="exact" description="residual check valve setting above the reservoir head (drum ~48 kPa, disc 0)">
+      <Real unit="Pa" start="0" min="0" max="1000000"/>
+    </ScalarVariable>
+    <!-- 22 --><ScalarVariable name="fluid_thermal_expansion" valueReference="108" causality="parameter" variability="fixed" initial="exact" description="cubical thermal expansion of the brake fluid">
+      <Real unit="1/K" start="0.0009" min="0" max="0.01"/>
+    </ScalarVariable>
+    <!-- 23 --><ScalarVariable name="fluid_temperature_rise" valueReference="109" causality="parameter" variability="fixed" initial="exact" description="temperature rise of the caliper-side fluid during braking">
+      <Real unit="K" start="0" min="0" max="200"/>
+    </ScalarVariable>
+    <!-- 24 --><ScalarVariable name="fluid_heating_time" valueReference="110" causality="parameter" variability="fixed" initial="exact" description="applied-pedal time over which the fluid temperature rise builds up">
+      <Real unit="s" start="10" min="0.001" max="10000"/>
+    </ScalarVariable>
+    <!-- 25 --><ScalarVariable name="hard_line_inner_diameter" valueReference="111" causality="parameter" variability="fixed" initial="exact" description="hard line inner diameter (Table 1)">
       <Real unit="m" start="0.0033" min="0.001" max="0.02"/>
     </ScalarVariable>
-    <!-- 21 --><ScalarVariable name="hard_line_wall_thickness" valueReference="107" causality="parameter" variability="fixed" initial="exact" description="hard line wall thickness (Table 1)">
+    <!-- 26 --><ScalarVariable name="hard_line_wall_thickness" valueReference="112" causality="parameter" variability="fixed" initial="exact" description="hard line wall thickness (Table 1)">
       <Real unit="m" start="0.00071" min="0.0001" max="0.01"/>
     </ScalarVariable>
-    <!-- 22 --><ScalarVariable name="hard_line_youngs_modulus" valueReference="108" causality="parameter" variability="fixed" initial="exact" description="hard line Young's modulus (steel)">
+    <!-- 27 --><ScalarVariable name="hard_line_youngs_modulus" valueReference="113" causality="parameter" variability="fixed" initial="exact" description="hard line Young's modulus (steel)">
       <Real unit="Pa" start="207000000000" min="1000000000" max="1000000000000"/>
     </ScalarVariable>
-    <!-- 23 --><ScalarVariable name="hard_line_length" valueReference="109" causality="parameter" variability="fixed" initial="exact" description="hard line length">
+    <!-- 28 --><ScalarVariable name="hard_line_length" valueReference="114" causality="parameter" variability="fixed" initial="exact" description="hard line length">
       <Real unit="m" start="1.5" min="0" max="20"/>
     </ScalarVariable>
-    <!-- 24 --><ScalarVariable name="hose_inner_diameter" valueReference="110" causality="parameter" variability="fixed" initial="exact" description="hose inner diameter (Table 1)">
+    <!-- 29 --><ScalarVariable name="hose_inner_diameter" valueReference="115" causality="parameter" variability="fixed" initial="exact" description="hose inner diameter (Table 1)">
       <Real unit="m" start="0.0032" min="0.001" max="0.02"/>
     </ScalarVariable>
-    <!-- 25 --><ScalarVariable name="hose_youngs_modulus" valueReference="111" causality="parameter" variability="fixed" initial="exact" description="hose wall Young's modulus (Table 1)">
+    <!-- 30 --><ScalarVariable name="hose_youngs_modulus" valueReference="116" causality="parameter" variability="fixed" initial="exact" description="hose wall Young's modulus (Table 1)">
       <Real unit="Pa" start="5000000000" min="1000000" max="1000000000000"/>
     </ScalarVariable>
-    <!-- 26 --><ScalarVariable name="hose_wall_thickness" valueReference="112" causality="parameter" variability="fixed" initial="exact" description="effective thin-wall hose wall thickness">
+    <!-- 31 --><ScalarVariable name="hose_wall_thickness" valueReference="117" causality="parameter" variability="fixed" initial="exact" description="effective thin-wall hose wall thickness">
       <Real unit="m" start="0.001" min="0.0001" max="0.02"/>
     </ScalarVariable>
-    <!-- 27 --><ScalarVariable name="hose_length" valueReference="113" causality="parameter" variability="fixed" initial="exact" description="hose length">
+    <!-- 32 --><ScalarVariable name="hose_length" valueReference="118" causality="parameter" variability="fixed" initial="exact" description="hose length">
       <Real unit="m" start="0.4" min="0" max="10"/>
     </ScalarVariable>
-    <!-- 28 --><ScalarVariable name="fluid_density" valueReference="114" causality="parameter" variability="fixed" initial="exact" description="brake-fluid density (Table 1)">
+    <!-- 33 --><ScalarVariable name="fluid_density" valueReference="119" causality="parameter" variability="fixed" initial="exact" description="brake-fluid density (Table 1)">
       <Real unit="kg/m3" start="850" min="500" max="2000"/>
     </ScalarVariable>
-    <!-- 29 --><ScalarVariable name="fluid_bulk_modulus" valueReference="115" causality="parameter" variability="fixed" initial="exact" description="brake-fluid bulk modulus (Table 1)">
+    <!-- 34 --><ScalarVariable name="fluid_bulk_modulus" valueReference="120" causality="parameter" variability="fixed" initial="exact" description="brake-fluid bulk modulus (Table 1)">
       <Real unit="Pa" start="1700000000" min="100000000" max="10000000000"/>
     </ScalarVariable>
-    <!-- 30 --><ScalarVariable name="fluid_kinematic_viscosity" valueReference="116" causality="parameter" variability="fixed" initial="exact" description="brake-fluid kinematic viscosity (line resistance)">
+    <!-- 35 --><ScalarVariable name="fluid_kinematic_viscosity" valueReference="121" causality="parameter" variability="fixed" initial="exact" description="brake-fluid kinematic viscosity (line resistance)">
       <Real unit="m2/s" start="1.5e-5" min="1e-7" max="0.01"/>
     </ScalarVariable>
-    <!-- 31 --><ScalarVariable name="caliper_dead_volume" valueReference="117" causality="parameter" variability="fixed" initial="exact" description="caliper dead volume (Table 1)">
+    <!-- 36 --><ScalarVariable name="caliper_dead_volume" valueReference="122" causality="parameter" variability="fixed" initial="exact" description="caliper dead volume (Table 1)">
       <Real unit="m3" start="3.5e-5" min="1e-7" max="0.001"/>
     </ScalarVariable>
-    <!-- 32 --><ScalarVariable name="caliper_piston_diameter" valueReference="118" causality="parameter" variability="fixed" initial="exact" description="caliper piston diameter (Table 1)">
+    <!-- 37 --><ScalarVariable name="caliper_piston_diameter" valueReference="123" causality="parameter" variability="fixed" initial="exact" description="caliper piston diameter (Table 1)">
       <Real unit="m" start="0.0667" min="0.01" max="0.2"/>
     </ScalarVariable>
-    <!-- 33 --><ScalarVariable name="caliper_piston_mass" valueReference="119" causality="parameter" variability="fixed" initial="exact" description="caliper piston mass incl. inner pad (Table 1)">
+    <!-- 38 --><ScalarVariable name="caliper_piston_mass" valueReference="124" causality="parameter" variability="fixed" initial="exact" description="caliper piston mass incl. inner pad (Table 1)">
       <Real unit="kg" start="0.75" min="0.01" max="10"/>
     </ScalarVariable>
-    <!-- 34 --><ScalarVariable name="seal_stiffness" valueReference="120" causality="parameter" variability="fixed" initial="exact" description="internal seal spring stiffness K_c (Table 1)">
+    <!-- 39 --><ScalarVariable name="seal_stiffness" valueReference="125" causality="parameter" variability="fixed" initial="exact" description="internal seal spring stiffness K_c (Table 1)">
       <Real unit="N/m" start="10700000" min="0" max="10000000000"/>
     </ScalarVariable>
-    <!-- 35 --><ScalarVariable name="piston_damping" valueReference="121" causality="parameter" variability="fixed" initial="exact" description="viscous damping of the piston in its bore">
+    <!-- 40 --><ScalarVariable name="piston_damping" valueReference="126" causality="parameter" variability="fixed" initial="exact" description="viscous damping of the piston in its bore">
       <Real unit="N.s/m" start="1000" min="0" max="1000000"/>
     </ScalarVariable>
-    <!-- 36 --><ScalarVariable name="pad_clearance" valueReference="122" causality="parameter" variability="fixed" initial="exact" description="single-side pad/disc clearance, each side (Table 1)">
+    <!-- 41 --><ScalarVariable name="pad_clearance" valueReference="127" causality="parameter" variability="fixed" initial="exact" description="single-side pad/disc clearance, each side (Table 1)">
       <Real unit="m" start="0.00012" min="0" max="0.005"/>
     </ScalarVariable>
-    <!-- 37 --><ScalarVariable name="pad_contact_stiffness" valueReference="123" causality="parameter" variability="fixed" initial="exact" description="pad contact stiffness K_p per pad (Table 1)">
+    <!-- 42 --><ScalarVariable name="caliper_layout" valueReference="128" causality="parameter" variability="fixed" initial="exact" description="caliper layout: 0 floating (gap each side), 1 lumped (one gap, paper's Amesim model)">
+      <Real unit="1" start="0" min="0" max="1"/>
+    </ScalarVariable>
+    <!-- 43 --><ScalarVariable name="pad_contact_stiffness" valueReference="129" causality="parameter" variability="fixed" initial="exact" description="pad contact stiffness K_p per pad (Table 1)">
       <Real unit="N/m" start="34000000" min="100000" max="10000000000"/>
     </ScalarVariable>
-    <!-- 38 --><ScalarVariable name="pad_contact_damping" valueReference="124" causality="parameter" variability="fixed" initial="exact" description="pad contact damping per pad">
+    <!-- 44 --><ScalarVariable name="pad_contact_damping" valueReference="130" causality="parameter" variability="fixed" initial="exact" description="pad contact damping per pad">
       <Real unit="N.s/m" start="1000" min="0" max="1000000"/>
     </ScalarVariable>
-    <!-- 39 --><ScalarVariable name="caliper_stiffness" valueReference="125" causality="parameter" variability="fixed" initial="exact" description="caliper stiffness K_t (Table 2, N/m)">
+    <!-- 45 --><ScalarVariable name="caliper_stiffness" valueReference="131" causality="parameter" variability="fixed" initial="exact" description="caliper stiffness K_t (Table 2, N/m)">
       <Real unit="N/m" start="125000000" min="100000" max="100000000000"/>
     </ScalarVariable>
-    <!-- 40 --><ScalarVariable name="caliper_mass" valueReference="126" causality="parameter" variability="fixed" initial="exact" description="total caliper mass, two equal masses">
+    <!-- 46 --><ScalarVariable name="caliper_mass" valueReference="132" causality="parameter" variability="fixed" initial="exact" description="total caliper mass, two equal masses">
       <Real unit="kg" start="3" min="0.1" max="50"/>
     </ScalarVariable>
-    <!-- 41 --><ScalarVariable name="caliper_damping" valueReference="127" causality="parameter" variability="fixed" initial="exact" description="damping across the caliper spring">
+    <!-- 47 --><ScalarVariable name="caliper_damping" valueReference="133" causality="parameter" variability="fixed" initial="exact" description="damping across the caliper spring">
       <Real unit="N.s/m" start="1000" min="0" max="1000000"/>
     </ScalarVariable>
-    <!-- 42 --><ScalarVariable name="pad_groove_friction" valueReference="128" causality="parameter" variability="fixed" initial="exact" description="pad-in-groove sliding resistance f_s per pad (Table 2)">
+    <!-- 48 --><ScalarVariable name="pad_groove_friction" valueReference="134" causality="parameter" variability="fixed" initial="exact" description="pad-in-groove sliding resistance f_s per pad (Table 2)">
       <Real unit="N" start="12" min="0" max="10000"/>
     </ScalarVariable>
-    <!-- 43 --><ScalarVariable name="guide_pin_friction" valueReference="129" causality="parameter" variability="fixed" initial="exact" description="guide-pin sliding resistance f_x (Table 2)">
+    <!-- 49 --><ScalarVariable name="guide_pin_friction" valueReference="135" causality="parameter" variability="fixed" initial="exact" description="guide-pin sliding resistance f_x (Table 2)">
       <Real unit="N" start="8" min="0" max="10000"/>
     </ScalarVariable>
-    <!-- 44 --><ScalarVariable name="presliding_displacement" valueReference="130" causality="parameter" variability="fixed" initial="exact" description="elastic pre-sliding displacement of the sliding resistances">
+    <!-- 50 --><ScalarVariable name="presliding_displacement" valueReference="136" causality="parameter" variability="fixed" initial="exact" description="elastic pre-sliding displacement of the sliding resistances">
       <Real unit="m" start="1e-6" min="1e-9" max="0.0001"/>
     </ScalarVariable>
-    <!-- 45 --><ScalarVariable name="pad_friction_coefficient" valueReference="131" causality="parameter" variability="fixed" initial="exact" description="pad/disc friction coefficient mu (Table 2)">
+    <!-- 51 --><ScalarVariable name="pad_friction_coefficient" valueReference="137" causality="parameter" variability="fixed" initial="exact" description="pad/disc friction coefficient mu (Table 2)">
       <Real unit="1" start="0.38" min="0" max="2"/>
     </ScalarVariable>
-    <!-- 46 --><ScalarVariable name="effective_radius" valueReference="132" causality="parameter" variability="fixed" initial="exact" description="effective braking radius R_e (Table 2)">
+    <!-- 52 --><ScalarVariable name="effective_radius" valueReference="138" causality="parameter" variability="fixed" initial="exact" description="effective braking radius R_e (Table 2)">
       <Real unit="m" start="0.1" min="0.01" max="1"/>
     </ScalarVariable>
-    <!-- 47 --><ScalarVariable name="friction_faces" valueReference="133" causality="parameter" variability="fixed" initial="exact" description="rubbing faces in the torque: 2 both pads, 1 eq. 1 literally">
+    <!-- 53 --><ScalarVariable name="friction_faces" valueReference="139" causality="parameter" variability="fixed" initial="exact" description="rubbing faces in the torque: 2 both pads, 1 eq. 1 literally">
       <Real unit="1" start="2" min="1" max="2"/>
     </ScalarVariable>
-    <!-- 48 --><ScalarVariable name="other_wheels_compliance" valueReference="134" causality="parameter" variability="fixed" initial="exact" description="lumped compliance of the other wheels on the master cylinder">
+    <!-- 54 --><ScalarVariable name="other_wheels_compliance" valueReference="140" causality="parameter" variability="fixed" initial="exact" description="lumped compliance of the other wheels on the master cylinder">
       <Real unit="m3/Pa" start="0" min="0" max="1e-9"/>
     </ScalarVariable>
-    <!-- 49 --><ScalarVariable name="max_substep" valueReference="135" causality="parameter" variability="fixed" initial="exact" description="largest internal implicit-Euler sub-step">
+    <!-- 55 --><ScalarVariable name="max_substep" valueReference="141" causality="parameter" variability="fixed" initial="exact" description="largest internal implicit-Euler sub-step">
       <Real unit="s" start="5e-5" min="1e-7" max="0.001"/>
     </ScalarVariable>
     <!-- END HydraulicParams::infos() -->

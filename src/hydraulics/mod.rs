@@ -99,12 +99,14 @@ pub struct VolumeBalance {
     pub line_expansion: f64,
     /// Other wheels' lumped consumption.
     pub other_wheels: f64,
+    /// Thermal expansion of the caliper-side fluid (a source).
+    pub thermal_expansion: f64,
 }
 
 impl VolumeBalance {
     /// `master_swept + reservoir_inflow - (everything stored)`: zero up to solver tolerance.
     pub fn error(&self) -> f64 {
-        self.master_swept + self.reservoir_inflow
+        self.master_swept + self.reservoir_inflow + self.thermal_expansion
             - (self.caliper_piston
                 + self.fluid_compression
                 + self.line_expansion
@@ -252,7 +254,7 @@ impl BrakeHydraulics {
         let p = &self.params;
         let s = &self.state;
         let f = model::forces(p, &self.derived, s, &s.unknowns(), 0.0, seal_input_n);
-        let released = model::port_open_fraction(p, s.s_m) >= 1.0;
+        let released = model::pedal_released(p, s.s_m);
         let clamp = 0.5 * (f.inner + f.outer);
         let k_torque = p.friction_faces * p.pad_friction_coefficient * p.effective_radius;
         let touching = f.inner > 0.0 || f.outer > 0.0;
@@ -267,7 +269,7 @@ impl BrakeHydraulics {
                 0.0
             };
         let inner_gap = p.pad_clearance - s.x_p;
-        let outer_gap = p.pad_clearance + s.x_2;
+        let outer_gap = p.outer_clearance_at_rest() + s.x_2;
         HydraulicOutput {
             piston_velocity_mps: s.v_p - s.v_1,
             piston_displacement_m: s.x_p - s.x_1,
@@ -313,6 +315,7 @@ impl BrakeHydraulics {
             line_expansion: (d.compliance_master - fluid_m - p.other_wheels_compliance) * dpm
                 + (d.compliance_caliper - fluid_c) * dpc,
             other_wheels: other,
+            thermal_expansion: d.thermal_volume_per_k * (s.fluid_dt - i.fluid_dt),
         }
     }
 }

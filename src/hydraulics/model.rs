@@ -48,6 +48,8 @@ pub struct Derived {
     /// Stick stiffness of the guide-pin resistance (f_x / pre-sliding displacement) [N/m].
     pub k_pin: f64,
     pub presliding: f64,
+    /// Thermal expansion of the caliper-side fluid (caliper dead volume + hose) [m³/K].
+    pub thermal_volume_per_k: f64,
 }
 
 impl Derived {
@@ -81,6 +83,7 @@ impl Derived {
             k_groove: p.pad_groove_friction / p.presliding_displacement,
             k_pin: p.guide_pin_friction / p.presliding_displacement,
             presliding: p.presliding_displacement,
+            thermal_volume_per_k: p.fluid_thermal_expansion * (p.caliper_dead_volume + v_hose),
         }
     }
 }
@@ -109,13 +112,16 @@ pub struct State {
     pub s_m: f64,
     /// Cumulative volume that entered the master chamber from the reservoir [m³].
     pub reservoir_inflow: f64,
+    /// Temperature rise of the caliper-side fluid since the start [K].
+    #[serde(default)]
+    pub fluid_dt: f64,
 }
 
 impl State {
     pub fn at_rest(p: &HydraulicParams) -> Self {
         Self {
-            p_m: p.reservoir_pressure,
-            p_c: p.reservoir_pressure,
+            p_m: p.port_back_pressure(),
+            p_c: p.port_back_pressure(),
             ..Self::default()
         }
     }
@@ -124,8 +130,24 @@ impl State {
     }
 }
 
-/// Open fraction (0..1) of the compensating port at master travel `s` [m].
+/// Open fraction (0..1) of the compensating port at master travel `s` [m]: the geometric
+/// opening, or 0 when the port is held closed (`compensating_port_closed`, no pushrod free
+/// play: the master piston never gets back behind its port).
 pub fn port_open_fraction(p: &HydraulicParams, s: f64) -> f64 {
+    if p.compensating_port_closed >= 0.5 {
+        0.0
+    } else {
+        port_geometric_fraction(p, s)
+    }
+}
+
+/// The pedal is released: the master piston is back where its port would be fully open
+/// (whether or not a closed port actually opens).
+pub fn pedal_released(p: &HydraulicParams, s: f64) -> bool {
+    port_geometric_fraction(p, s) >= 1.0
+}
+
+fn port_geometric_fraction(p: &HydraulicParams, s: f64) -> f64 {
     let s0 = p.master_cylinder_free_travel;
     let w = PORT_CLOSING_WIDTH_M.min(s0);
     if s <= s0 - w {
@@ -137,18 +159,34 @@ pub fn port_open_fraction(p: &HydraulicParams, s: f64) -> f64 {
     }
 }
 
-/// Conductance between reservoir and master chamber [m³/(s·Pa)] at master travel `s` [m] and
-/// chamber pressure `pm` [Pa]: the compensating port (open behind the cup) plus the primary-cup
-/// recuperation path, which opens only while the chamber is below the reservoir pressure.
-/// One definition for the residual and for the committed state's reservoir bookkeeping.
-fn reservoir_conductance(p: &HydraulicParams, s: f64, pm: f64) -> f64 {
+/// Inflow from the reservoir into the master chamber [m³/s] and its derivative with respect
+/// to the chamber pressure, at master travel `s` [m] and chamber pressure `pm` [Pa]: the
+/// compensating port (open behind the cup, against the port's back pressure: reservoir head
+/// plus a residual check valve if fitted) plus the primary-cup recuperation path, which opens
+/// only while the chamber is below the reservoir pressure. One definition for the residual
+/// and for the committed state's reservoir bookkeeping.
+fn reservoir_inflow(p: &HydraulicParams, s: f64, pm: f64) -> (f64, f64) {
     let g_port = p.compensating_port_conductance * port_open_fraction(p, s);
     let g_cup = if pm < p.reservoir_pressure {
         p.compensating_port_conductance
     } else {
         0.0
     };
-    g_port + g_cup
+    (
+        g_port * (p.port_back_pressure() - pm) + g_cup * (p.reservoir_pressure - pm),
+        -(g_port + g_cup),
+    )
+}
+
+/// Fluid temperature rise at the end of a sub-step [K]: it grows at
+/// `fluid_temperature_rise / fluid_heating_time` while the pedal is applied (the braking
+/// energy heats the caliper and its fluid) up to `fluid_temperature_rise`.
+pub fn fluid_heating(p: &HydraulicParams, s0: &State, st: &SubStep) -> f64 {
+    if pedal_released(p, st.s_end) || p.fluid_temperature_rise <= 0.0 {
+        return s0.fluid_dt;
+    }
+    (s0.fluid_dt + st.h * p.fluid_temperature_rise / p.fluid_heating_time)
+        .min(p.fluid_temperature_rise)
 }
 
 /// Reset-integrator (elasto-plastic) Coulomb resistance: the new pre-sliding deflection after
@@ -224,7 +262,7 @@ pub fn forces(
     let (outer, d_outer_dv2) = contact(
         p.pad_contact_stiffness,
         p.pad_contact_damping,
-        -x2 - c,
+        -x2 - p.outer_clearance_at_rest(),
         -v2,
         h,
         -1.0,
@@ -314,15 +352,15 @@ pub fn residual(
     j[(2, 2)] = d.mass_2 / h + kt * h + ct - f.d_outer_dv2 + kg * f.dz_out;
 
     // Node M: C_M dp_m = A_m ds - q dt + (port + cup recuperation) inflow dt.
-    let g_in = reservoir_conductance(p, st.s_end, pm);
-    let inflow = g_in * (p.reservoir_pressure - pm);
+    let (inflow, d_inflow) = reservoir_inflow(p, st.s_end, pm);
     r[3] = d.compliance_master * (pm - s0.p_m) - d.area_master * (st.s_end - s0.s_m) + h * q
         - h * inflow;
-    j[(3, 3)] = d.compliance_master + h * g_in;
+    j[(3, 3)] = d.compliance_master - h * d_inflow;
     j[(3, 5)] = h;
 
-    // Node C: C_C dp_c = q dt - A d(x_p - x_1).
-    r[4] = d.compliance_caliper * (pc - s0.p_c) - h * q + a * h * (vp - v1);
+    // Node C: C_C dp_c = q dt - A d(x_p - x_1) + the fluid's thermal expansion.
+    let thermal = d.thermal_volume_per_k * (fluid_heating(p, s0, st) - s0.fluid_dt);
+    r[4] = d.compliance_caliper * (pc - s0.p_c) - h * q + a * h * (vp - v1) - thermal;
     j[(4, 0)] = a * h;
     j[(4, 1)] = -a * h;
     j[(4, 4)] = d.compliance_caliper;
@@ -340,7 +378,7 @@ pub fn advance(p: &HydraulicParams, d: &Derived, s0: &State, st: &SubStep, y: &U
     let h = st.h;
     let f = forces(p, d, s0, y, h, st.seal_input_n);
     let pm = y[3];
-    let g_in = reservoir_conductance(p, st.s_end, pm);
+    let (inflow, _) = reservoir_inflow(p, st.s_end, pm);
     State {
         x_p: s0.x_p + h * y[0],
         v_p: y[0],
@@ -355,6 +393,7 @@ pub fn advance(p: &HydraulicParams, d: &Derived, s0: &State, st: &SubStep, y: &U
         z_pin: f.z_pin,
         z_out: f.z_out,
         s_m: st.s_end,
-        reservoir_inflow: s0.reservoir_inflow + h * g_in * (p.reservoir_pressure - pm),
+        reservoir_inflow: s0.reservoir_inflow + h * inflow,
+        fluid_dt: fluid_heating(p, s0, st),
     }
 }

@@ -51,9 +51,23 @@ pub struct HydraulicParams {
     /// Hydraulic conductance of the open compensating port and of the primary-cup recuperation
     /// path [m³/(s·Pa)] (not in the paper).
     pub compensating_port_conductance: f64,
-    /// Gauge pressure of the reservoir side of the compensating port [Pa]: reservoir head, or
-    /// the setting of a residual-pressure check valve (not in the paper: 2.5 kPa).
+    /// Gauge pressure of the reservoir [Pa]: its head (not in the paper: 2.5 kPa).
     pub reservoir_pressure: f64,
+    /// Residual-pressure mechanisms (docs/hydraulics.md "Residual pressure"), all off by default:
+    /// the compensating port held closed (1: no pushrod free play, the trapped fluid cannot
+    /// return to the reservoir), 0 = open when the pedal is released.
+    pub compensating_port_closed: f64,
+    /// Setting of a residual check valve above the reservoir head [Pa] (drum practice about
+    /// 7 psi = 48 kPa; disc systems have none: 0).
+    pub residual_valve_pressure: f64,
+    /// Cubical thermal expansion of the brake fluid [1/K] (not in the paper; glycol-ether
+    /// DOT 3/4 fluids about 9e-4 /K).
+    pub fluid_thermal_expansion: f64,
+    /// Temperature rise of the caliper-side fluid during the braking [K] (0 = none; the
+    /// assessment derives it from the condition's braking energy, docs/hydraulics.md).
+    pub fluid_temperature_rise: f64,
+    /// Applied-pedal time over which the fluid temperature rise builds up [s].
+    pub fluid_heating_time: f64,
     /// Hard line inner diameter [m] (Table 1: 3.3 mm).
     pub hard_line_inner_diameter: f64,
     /// Hard line wall thickness [m] (Table 1: 0.71 mm).
@@ -86,8 +100,13 @@ pub struct HydraulicParams {
     pub seal_stiffness: f64,
     /// Viscous damping of the piston relative to its bore [N·s/m] (not in the paper).
     pub piston_damping: f64,
-    /// Single-side pad/disc clearance [m] (Table 1: 0.12 mm), on each side.
+    /// Single-side pad/disc clearance [m] (Table 1: 0.12 mm): on each side of the floating
+    /// caliper; the one lumped gap (inner side) of the paper's layout.
     pub pad_clearance: f64,
+    /// Caliper layout: 0 = floating (a `pad_clearance` gap on each side, the housing slides
+    /// on its guide pins), 1 = lumped (the paper's Amesim layout, Table 1 Component 2: one
+    /// gap of `pad_clearance` on the piston side, the outer pad resting on the disc unloaded).
+    pub caliper_layout: f64,
     /// Pad contact stiffness per pad [N/m] (Table 1 / Table 2 K_p: 3.4e7).
     pub pad_contact_stiffness: f64,
     /// Pad contact damping per pad [N·s/m] (not in the paper).
@@ -130,6 +149,11 @@ impl Default for HydraulicParams {
             master_cylinder_dead_volume: 35e-6,
             compensating_port_conductance: 1e-8,
             reservoir_pressure: 2.5e3,
+            compensating_port_closed: 0.0,
+            residual_valve_pressure: 0.0,
+            fluid_thermal_expansion: 9e-4,
+            fluid_temperature_rise: 0.0,
+            fluid_heating_time: 10.0,
             hard_line_inner_diameter: 3.3e-3,
             hard_line_wall_thickness: 0.71e-3,
             hard_line_youngs_modulus: 2.07e11,
@@ -147,6 +171,7 @@ impl Default for HydraulicParams {
             seal_stiffness: 1.07e7,
             piston_damping: 1000.0,
             pad_clearance: 0.12e-3,
+            caliper_layout: 0.0,
             pad_contact_stiffness: 3.4e7,
             pad_contact_damping: 1000.0,
             caliper_stiffness: 1.25e8,
@@ -222,7 +247,42 @@ static INFOS: &[ParamInfo] = &[
         "Pa",
         0.0,
         1e6,
-        "gauge pressure behind the compensating port (reservoir head or residual valve)",
+        "gauge pressure of the reservoir (head)",
+    ),
+    info(
+        "compensating_port_closed",
+        "1",
+        0.0,
+        1.0,
+        "1 = compensating port held closed (no pushrod free play), 0 = opens on release",
+    ),
+    info(
+        "residual_valve_pressure",
+        "Pa",
+        0.0,
+        1e6,
+        "residual check valve setting above the reservoir head (drum ~48 kPa, disc 0)",
+    ),
+    info(
+        "fluid_thermal_expansion",
+        "1/K",
+        0.0,
+        1e-2,
+        "cubical thermal expansion of the brake fluid",
+    ),
+    info(
+        "fluid_temperature_rise",
+        "K",
+        0.0,
+        200.0,
+        "temperature rise of the caliper-side fluid during braking",
+    ),
+    info(
+        "fluid_heating_time",
+        "s",
+        1e-3,
+        1e4,
+        "applied-pedal time over which the fluid temperature rise builds up",
     ),
     info(
         "hard_line_inner_diameter",
@@ -332,6 +392,13 @@ static INFOS: &[ParamInfo] = &[
         "single-side pad/disc clearance, each side (Table 1)",
     ),
     info(
+        "caliper_layout",
+        "1",
+        0.0,
+        1.0,
+        "caliper layout: 0 floating (gap each side), 1 lumped (one gap, paper's Amesim model)",
+    ),
+    info(
         "pad_contact_stiffness",
         "N/m",
         1e5,
@@ -425,6 +492,22 @@ static INFOS: &[ParamInfo] = &[
 ];
 
 impl HydraulicParams {
+    /// Back pressure of the open compensating port [Pa]: the reservoir head plus a residual
+    /// check valve's setting. The released caliper settles at it.
+    pub fn port_back_pressure(&self) -> f64 {
+        self.reservoir_pressure + self.residual_valve_pressure
+    }
+
+    /// Rest gap between the outer (finger-side) pad and the disc [m]: `pad_clearance` in the
+    /// floating layout, 0 in the lumped one (its single gap is on the piston side).
+    pub fn outer_clearance_at_rest(&self) -> f64 {
+        if self.caliper_layout >= 0.5 {
+            0.0
+        } else {
+            self.pad_clearance
+        }
+    }
+
     /// Every settable real parameter, in declaration order.
     pub fn infos() -> &'static [ParamInfo] {
         INFOS
@@ -438,6 +521,11 @@ impl HydraulicParams {
             "master_cylinder_dead_volume" => &mut self.master_cylinder_dead_volume,
             "compensating_port_conductance" => &mut self.compensating_port_conductance,
             "reservoir_pressure" => &mut self.reservoir_pressure,
+            "compensating_port_closed" => &mut self.compensating_port_closed,
+            "residual_valve_pressure" => &mut self.residual_valve_pressure,
+            "fluid_thermal_expansion" => &mut self.fluid_thermal_expansion,
+            "fluid_temperature_rise" => &mut self.fluid_temperature_rise,
+            "fluid_heating_time" => &mut self.fluid_heating_time,
             "hard_line_inner_diameter" => &mut self.hard_line_inner_diameter,
             "hard_line_wall_thickness" => &mut self.hard_line_wall_thickness,
             "hard_line_youngs_modulus" => &mut self.hard_line_youngs_modulus,
@@ -455,6 +543,7 @@ impl HydraulicParams {
             "seal_stiffness" => &mut self.seal_stiffness,
             "piston_damping" => &mut self.piston_damping,
             "pad_clearance" => &mut self.pad_clearance,
+            "caliper_layout" => &mut self.caliper_layout,
             "pad_contact_stiffness" => &mut self.pad_contact_stiffness,
             "pad_contact_damping" => &mut self.pad_contact_damping,
             "caliper_stiffness" => &mut self.caliper_stiffness,
@@ -524,6 +613,16 @@ impl HydraulicParams {
         }
         if !(ip.rel_tolerance > 0.0 && ip.rel_tolerance < 1e-3) {
             return Err(HydraulicError("rel_tolerance must be in (0, 1e-3)".into()));
+        }
+        if self.compensating_port_closed != 0.0 && self.compensating_port_closed != 1.0 {
+            return Err(HydraulicError(
+                "compensating_port_closed must be 0 or 1".into(),
+            ));
+        }
+        if self.caliper_layout != 0.0 && self.caliper_layout != 1.0 {
+            return Err(HydraulicError(
+                "caliper_layout must be 0 (floating) or 1 (lumped)".into(),
+            ));
         }
         if self.friction_faces != 1.0 && self.friction_faces != 2.0 {
             return Err(HydraulicError("friction_faces must be 1 or 2".into()));
