@@ -1,20 +1,61 @@
 //! Inputs of `sealdrag assess`: `--set name=value` routing and conditions files.
 
-use sealdrag::assess::{apply_sets, builtin_conditions, conditions_from_json};
+use sealdrag::assess::{VehicleParams, apply_sets, builtin_conditions, conditions_from_json};
 use sealdrag::hydraulics::HydraulicParams;
 use sealdrag::seal::SealParams;
 
 #[test]
 fn set_routes_seal_names_and_rejects_unknown_ones_by_name() {
     let (mut s, mut h) = (SealParams::default(), HydraulicParams::default());
-    apply_sets(&["dry_friction_coefficient=0.072".into()], &mut s, &mut h).unwrap();
+    let mut v = VehicleParams::default();
+    apply_sets(
+        &["dry_friction_coefficient=0.072".into()],
+        &mut s,
+        &mut h,
+        &mut v,
+    )
+    .unwrap();
     assert_eq!(s.get("dry_friction_coefficient"), Some(0.072));
-    let e = apply_sets(&["no_such_knob=1".into()], &mut s, &mut h).unwrap_err();
+    let e = apply_sets(&["no_such_knob=1".into()], &mut s, &mut h, &mut v).unwrap_err();
     assert!(e.to_string().contains("no_such_knob"), "{e}");
-    assert!(apply_sets(&["dry_friction_coefficient".into()], &mut s, &mut h).is_err());
-    assert!(apply_sets(&["dry_friction_coefficient=abc".into()], &mut s, &mut h).is_err());
+    assert!(apply_sets(&["dry_friction_coefficient".into()], &mut s, &mut h, &mut v).is_err());
+    assert!(
+        apply_sets(
+            &["dry_friction_coefficient=abc".into()],
+            &mut s,
+            &mut h,
+            &mut v
+        )
+        .is_err()
+    );
     // Out of range for the seal: the seal's own error comes back.
-    assert!(apply_sets(&["dry_friction_coefficient=-1".into()], &mut s, &mut h).is_err());
+    assert!(
+        apply_sets(
+            &["dry_friction_coefficient=-1".into()],
+            &mut s,
+            &mut h,
+            &mut v
+        )
+        .is_err()
+    );
+    // Hydraulic and vehicle names, and the caliper layout by name.
+    apply_sets(
+        &[
+            "caliper=lumped".into(),
+            "vehicle_mass_kg=2000".into(),
+            "seal_squeeze=0.15".into(),
+        ],
+        &mut s,
+        &mut h,
+        &mut v,
+    )
+    .unwrap();
+    assert_eq!(h.caliper_layout, 1.0);
+    assert_eq!(v.mass_kg, 2000.0);
+    assert_eq!(s.seal_squeeze, 0.15);
+    apply_sets(&["caliper=floating".into()], &mut s, &mut h, &mut v).unwrap();
+    assert_eq!(h.caliper_layout, 0.0);
+    assert!(apply_sets(&["caliper=sliding".into()], &mut s, &mut h, &mut v).is_err());
 }
 
 #[test]

@@ -11,6 +11,7 @@ fn spec(x: f64, r: f64, t: f64, n: u32, rel: Option<f64>) -> ProfileSpec {
         braking_time_s: t,
         apply_cycles: n,
         release_rate_mmps: rel,
+        final_hold_mm: 0.0,
     }
 }
 

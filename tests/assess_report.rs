@@ -79,29 +79,37 @@ fn json_has_exactly_the_documented_keys_in_order() {
         name: "c".into(),
         indices: Indices {
             drag_torque_nm: 1.5,
+            drag_torque_paper_nm: 0.76,
             residual_pressure_pa: 2e5,
             clearance_double_m: 1e-4,
             piston_displacement_m: 2e-5,
+            piston_advance_m: 1e-5,
+            inner_pad_force_n: 0.0,
+            peak_pressure_pa: 1.5e6,
+            restoring_force_first_n: 59.0,
             restoring_force_n: 60.0,
             sliding_resistance_n: 61.0,
             restoring_below_sliding: true,
             verdict: Verdict {
                 drag: false,
-                by_displacement: false,
+                by_inner_pad: false,
+                by_advance: false,
                 by_torque: false,
             },
         },
         steady: true,
         t_end_s: 1.0,
         reference_displacement_m: 0.0,
+        peak_pedal_m: 0.02,
+        target_pressure_pa: None,
         history: vec![],
         steps: 1,
         held_seal_steps: 0,
     };
-    let text = serde_json::to_string(&json_of(&[run])).unwrap();
+    let text = serde_json::to_string(&json_of(&[run], None)).unwrap();
     assert_eq!(
         text,
-        r#"{"conditions":[{"name":"c","drag_torque_nm":1.5,"residual_pressure_mpa":0.19999999999999998,"clearance_double_mm":0.1,"piston_displacement_mm":0.02,"restoring_force_n":60.0,"sliding_resistance_n":61.0,"drag":false}]}"#
+        r#"{"conditions":[{"name":"c","drag":false,"drag_reason":"none","drag_torque_nm":1.5,"drag_torque_paper_eq12_nm":0.76,"residual_pressure_mpa":0.19999999999999998,"clearance_double_mm":0.1,"piston_displacement_mm":0.02,"piston_advance_mm":0.01,"inner_pad_force_n":0.0,"peak_pressure_mpa":1.5,"peak_pedal_mm":20.0,"restoring_force_first_n":59.0,"restoring_force_n":60.0,"sliding_resistance_n":61.0,"restoring_below_sliding":true}]}"#
     );
 }
 
@@ -134,21 +142,29 @@ fn retraction_budget_reads_release_start_peak_and_end() {
         name: "constructed".into(),
         indices: Indices {
             drag_torque_nm: 1.4,
+            drag_torque_paper_nm: 1.18,
             residual_pressure_pa: 2500.0,
             clearance_double_m: -1e-6,
             piston_displacement_m: 0.241e-3,
+            piston_advance_m: 0.121e-3,
+            inner_pad_force_n: 11.0,
+            peak_pressure_pa: 1e6,
+            restoring_force_first_n: 20.0,
             restoring_force_n: 20.0,
             sliding_resistance_n: 21.0,
             restoring_below_sliding: true,
             verdict: Verdict {
                 drag: true,
-                by_displacement: true,
+                by_inner_pad: true,
+                by_advance: true,
                 by_torque: false,
             },
         },
         steady: true,
         t_end_s: 8.0,
         reference_displacement_m: 1e-5,
+        peak_pedal_m: 0.01,
+        target_pressure_pa: None,
         history,
         steps: 9,
         held_seal_steps: 0,
@@ -166,4 +182,85 @@ fn retraction_budget_reads_release_start_peak_and_end() {
         md.contains("| constructed | 0.4000 | 0.2410 | 0.1590 | 0.0800 | -12.50 | 9.50 | 11.00 |")
     );
     assert!(md.contains("Ended with both pads on the disc: constructed."));
+}
+
+/// The verdict map's `--json` shape (issue 12): `{"conditions": [...], "map": [{"params":
+/// {...}, "is_default", "conditions": [{"name", "drag", "drag_reason", "drag_torque_nm",
+/// ...}]}]}`, a failed run as `{"name", "error"}`; and its SVG has one cell per (point,
+/// condition).
+#[test]
+fn verdict_map_json_shape_and_svg_cells() {
+    use sealdrag::assess::map::{Axis, Point, VerdictMap, svg};
+    use sealdrag::assess::{ConditionRun, Indices, Verdict, json_of};
+    let run = |torque: f64, drag: bool| ConditionRun {
+        name: "condition 2".into(),
+        indices: Indices {
+            drag_torque_nm: torque,
+            drag_torque_paper_nm: 0.0,
+            residual_pressure_pa: 0.0,
+            clearance_double_m: 0.0,
+            piston_displacement_m: 0.0,
+            piston_advance_m: 0.0,
+            inner_pad_force_n: if drag { 50.0 } else { 0.0 },
+            peak_pressure_pa: 1.8e6,
+            restoring_force_first_n: 58.0,
+            restoring_force_n: 58.0,
+            sliding_resistance_n: 59.0,
+            restoring_below_sliding: true,
+            verdict: Verdict {
+                drag,
+                by_inner_pad: drag,
+                by_advance: false,
+                by_torque: torque >= 5.0,
+            },
+        },
+        steady: true,
+        t_end_s: 1.0,
+        reference_displacement_m: 0.0,
+        peak_pedal_m: 0.02,
+        target_pressure_pa: Some(1.8e6),
+        history: vec![],
+        steps: 1,
+        held_seal_steps: 0,
+    };
+    let m = VerdictMap {
+        axes: vec![Axis {
+            name: "seal_squeeze".into(),
+            values: vec![0.1, 0.2],
+        }],
+        defaults: vec![0.2],
+        conditions: vec!["condition 2".into()],
+        points: vec![
+            Point {
+                params: vec![("seal_squeeze".into(), 0.1)],
+                is_default: false,
+                runs: vec![Ok(run(12.0, true))],
+            },
+            Point {
+                params: vec![("seal_squeeze".into(), 0.2)],
+                is_default: true,
+                runs: vec![Err("seal step failed".into())],
+            },
+        ],
+    };
+    let v: serde_json::Value = serde_json::to_value(json_of(&[], Some(&m))).unwrap();
+    let pts = v["map"].as_array().unwrap();
+    assert_eq!(pts.len(), 2);
+    assert_eq!(pts[0]["params"]["seal_squeeze"], 0.1);
+    assert_eq!(pts[1]["is_default"], true);
+    let c = &pts[0]["conditions"][0];
+    assert_eq!(c["name"], "condition 2");
+    assert_eq!(c["drag"], true);
+    assert_eq!(c["drag_reason"], "torque+inner_pad_loaded");
+    assert_eq!(c["drag_torque_nm"], 12.0);
+    assert_eq!(pts[1]["conditions"][0]["error"], "seal step failed");
+    assert!(v["conditions"].as_array().unwrap().is_empty());
+    let s = svg(&m);
+    assert!(s.starts_with("<svg") && s.trim_end().ends_with("</svg>"));
+    assert_eq!(
+        s.matches("<rect x=").count(),
+        2,
+        "one cell per point and condition"
+    );
+    assert!(s.contains("DRAG") && s.contains("failed") && s.contains("(defaults)"));
 }

@@ -20,6 +20,7 @@ fn run(step_s: f64) -> sealdrag::assess::ConditionRun {
         braking_time_s: 0.6,
         apply_cycles: 1,
         release_rate_mmps: Some(150.0),
+        final_hold_mm: 0.0,
     };
     let profile = build_profile(&spec, &ProfileRule::default()).unwrap();
     let mut sim = in_process(
@@ -121,6 +122,7 @@ fn run_spring(step_s: f64) -> sealdrag::assess::ConditionRun {
         braking_time_s: 0.6,
         apply_cycles: 1,
         release_rate_mmps: Some(150.0),
+        final_hold_mm: 0.0,
     };
     let profile = build_profile(&spec, &ProfileRule::default()).unwrap();
     let hyd = sealdrag::cosim::InProcessHydraulics(

@@ -76,6 +76,7 @@ fn fmu_assessment_indices_match_in_process() {
         braking_time_s: 1.0,
         apply_cycles: 1,
         release_rate_mmps: None,
+        final_hold_mm: 0.0,
     };
     let profile = build_profile(&spec, &ProfileRule::default()).unwrap();
     let opts = RunOptions {

@@ -1,4 +1,4 @@
-//! Table 6's drag indices and the QC/T 592-2013 verdict as the paper applies it (§5.2).
+//! Table 6's drag indices and the QC/T 592-2013 verdict (§5.2), applied in the disc frame.
 
 use super::AssessError;
 use serde::Serialize;
@@ -22,63 +22,147 @@ impl Default for VerdictLimits {
     }
 }
 
-/// Why a condition drags (or does not).
+/// Which criterion fired. Criteria (paper §5.2 after QC/T 592-2013, applied in the frame of
+/// the disc, DESIGN §5): the inner pad is still loaded at the end, or the piston's advance
+/// relative to the disc exceeds the single-side clearance, or the drag torque reaches the
+/// threshold. In the paper's lumped layout "piston displacement > 0.12 mm" is the same test
+/// as the advance; in a floating caliper the travel in the bore also holds the housing's
+/// slide and is not compared with a clearance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub struct Verdict {
     pub drag: bool,
-    /// The piston relative displacement exceeds the single-side clearance.
-    pub by_displacement: bool,
+    /// The inner (piston-side) pad carries a contact force at the end.
+    pub by_inner_pad: bool,
+    /// The piston's advance relative to the disc exceeds the single-side clearance.
+    pub by_advance: bool,
     /// The drag torque reaches the torque threshold.
     pub by_torque: bool,
 }
 
-/// The verdict: drag when the piston displacement *exceeds* the single-side clearance or the
-/// drag torque *reaches or exceeds* the threshold (the paper's wording, §5.2). Non-finite
-/// inputs are an error rather than a silent "no drag".
+impl Verdict {
+    /// The criteria that fired, `+`-joined in a fixed order (`torque`, `inner_pad_loaded`,
+    /// `piston_advance`), or `none`.
+    pub fn reason(&self) -> String {
+        let names: Vec<&str> = [
+            (self.by_torque, "torque"),
+            (self.by_inner_pad, "inner_pad_loaded"),
+            (self.by_advance, "piston_advance"),
+        ]
+        .iter()
+        .filter(|(b, _)| *b)
+        .map(|(_, n)| *n)
+        .collect();
+        if names.is_empty() {
+            "none".into()
+        } else {
+            names.join("+")
+        }
+    }
+}
+
+/// The verdict from the end state in the disc frame: `advance_m` is the piston's advance
+/// towards the disc since the start of the first apply (disc frame), `inner_pad_force_n` the
+/// inner pad's contact force at the end, `drag_torque_nm` the steady drag torque. Drag when
+/// the pad is loaded, the advance *exceeds* the clearance, or the torque *reaches* the
+/// threshold (the paper's wording, §5.2). Non-finite inputs are an error rather than a silent
+/// "no drag".
 pub fn verdict(
-    piston_displacement_m: f64,
+    advance_m: f64,
+    inner_pad_force_n: f64,
     drag_torque_nm: f64,
     limits: &VerdictLimits,
 ) -> Result<Verdict, AssessError> {
-    if !piston_displacement_m.is_finite() || !drag_torque_nm.is_finite() {
+    if !advance_m.is_finite() || !inner_pad_force_n.is_finite() || !drag_torque_nm.is_finite() {
         return Err(AssessError::Result(format!(
-            "verdict of non-finite indices: displacement {piston_displacement_m} m, \
-             torque {drag_torque_nm} N·m"
+            "verdict of non-finite indices: advance {advance_m} m, inner pad force \
+             {inner_pad_force_n} N, torque {drag_torque_nm} N·m"
         )));
     }
-    let by_displacement = piston_displacement_m > limits.single_side_clearance_m;
+    let by_inner_pad = inner_pad_force_n > 0.0;
+    let by_advance = advance_m > limits.single_side_clearance_m;
     let by_torque = drag_torque_nm >= limits.drag_torque_nm;
     Ok(Verdict {
-        drag: by_displacement || by_torque,
-        by_displacement,
+        drag: by_inner_pad || by_advance || by_torque,
+        by_inner_pad,
+        by_advance,
         by_torque,
     })
 }
 
-/// Table 6's indices of one condition, at the end of the settled run. Definitions (see
-/// `docs/assessment.md`):
+/// The constants of the paper's eq. 1/2 read as written: one rubbing face,
+/// `T = μ·R_e·(F_Δ + f_s + f_x)` with F_Δ the inner pad's residual contact force, while a pad
+/// touches the disc (Table 2: μ = 0.38, R_e = 0.1 m, f_s = 12 N, f_x = 8 N, as the hydraulic
+/// model's parameters).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PaperTorque {
+    pub mu: f64,
+    pub effective_radius_m: f64,
+    /// f_s + f_x [N].
+    pub sliding_resistances_n: f64,
+}
+
+impl PaperTorque {
+    pub fn of(h: &crate::hydraulics::HydraulicParams) -> Self {
+        Self {
+            mu: h.pad_friction_coefficient,
+            effective_radius_m: h.effective_radius,
+            sliding_resistances_n: h.pad_groove_friction + h.guide_pin_friction,
+        }
+    }
+    /// Eq. 1 with eq. 2's F_s, one face; 0 when neither pad touches.
+    pub fn torque_nm(&self, inner_pad_force_n: f64, outer_clearance_m: f64) -> f64 {
+        if inner_pad_force_n > 0.0 || outer_clearance_m < 0.0 {
+            self.mu * self.effective_radius_m * (inner_pad_force_n + self.sliding_resistances_n)
+        } else {
+            0.0
+        }
+    }
+}
+
+impl Default for PaperTorque {
+    fn default() -> Self {
+        Self::of(&crate::hydraulics::HydraulicParams::default())
+    }
+}
+
+/// Table 6's indices of one condition, at the end of the settled run, and what the verdict
+/// reads. Definitions (see `docs/assessment.md`):
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Indices {
-    /// Steady residual drag torque: the hydraulics' `drag_torque` (paper eq. 2) at the end of
-    /// the settled run [N·m].
+    /// Steady residual drag torque at the end of the settled run [N·m]: eq. 1 on both pads'
+    /// residual contact forces (the hydraulics' braking torque, which equals its
+    /// `drag_torque` once the pedal is released and also counts a pedal still held).
     pub drag_torque_nm: f64,
-    /// Residual caliper pressure at the end of the settled run [Pa].
+    /// The paper's eq. 1/2 as written (one face, f_s + f_x added while a pad touches) [N·m].
+    pub drag_torque_paper_nm: f64,
+    /// Residual caliper pressure at the end of the settled run [Pa] (gauge).
     pub residual_pressure_pa: f64,
     /// Double-sided brake clearance: the sum of the inner (piston-side) and outer (finger-side)
     /// pad/disc gaps at the end of the settled run, negative = pads compressed [m]: the
     /// hydraulics' `brake_clearance_double` output.
     pub clearance_double_m: f64,
-    /// Piston relative displacement: piston position at the end of the settled run minus its
-    /// position at the start of the first apply (the un-retracted part) [m].
+    /// Piston relative displacement in the bore (Table 6's column as the paper words it):
+    /// piston position in the bore at the end minus at the start of the first apply [m].
     pub piston_displacement_m: f64,
-    /// Restoring force: the seal's breakaway friction at the start of the last extension, as
-    /// the seal's `restoring_force` output gives it when the last release begins [N].
+    /// Piston advance relative to the disc: inner gap at the start of the first apply minus
+    /// at the end [m] (what the verdict compares with the clearance).
+    pub piston_advance_m: f64,
+    /// Inner pad contact force at the end [N].
+    pub inner_pad_force_n: f64,
+    /// Largest caliper pressure of the run [Pa].
+    pub peak_pressure_pa: f64,
+    /// Restoring force of the first extension: the seal's breakaway at its start, as the
+    /// seal's `restoring_force` output gives it when the first release begins [N] (the
+    /// paper's, most likely: it quotes one value per condition).
+    pub restoring_force_first_n: f64,
+    /// Restoring force of the last extension, read when the last release begins [N].
     pub restoring_force_n: f64,
     /// Sliding resistance: the largest `sliding_resistance` output (largest friction during
     /// the retraction) from the start of the last release to the end of the run [N].
     pub sliding_resistance_n: f64,
-    /// The paper's primary criterion (§6 (2)): the seal cannot pull the piston back when its
-    /// restoring force is below the sliding resistance.
+    /// The paper's mechanism (§2.2, §5.2): the seal cannot pull the piston back when its
+    /// restoring force (last extension) is below the sliding resistance. Reported beside the
+    /// verdict, not a verdict.
     pub restoring_below_sliding: bool,
     pub verdict: Verdict,
 }

@@ -4,19 +4,24 @@
 //! - [`profile`]: the pedal-travel rule;
 //! - [`runner`]: one condition through a [`crate::cosim::CoSimulation`], settled to steady state;
 //! - [`indices`]: Table 6's indices, the verdict function and the steady-state test;
+//! - [`vehicle`]: the caliper pressure from a condition's deceleration and a stated vehicle;
+//! - [`map`]: the verdict map over parameters the paper leaves open;
 //! - [`report`]: console table, CSV, SVG (Figs. 17–19), `report.md`.
 //!
 //! See `docs/assessment.md` for the definitions and the reasons behind them.
 
 pub mod indices;
+pub mod map;
 pub mod profile;
 pub mod report;
 pub mod runner;
+pub mod vehicle;
 
 pub use crate::conditions::{ConditionsFile, TypicalCondition, paper_table5};
-pub use indices::{Indices, SettleParams, Verdict, VerdictLimits, verdict};
+pub use indices::{Indices, PaperTorque, SettleParams, Verdict, VerdictLimits, verdict};
 pub use profile::{PedalProfile, ProfileRule, ProfileSpec, build_profile};
 pub use runner::{ConditionRun, RunOptions, run_condition};
+pub use vehicle::VehicleParams;
 
 use crate::cosim::{CoSimulation, CosimError, CosimParams, HydraulicsUnit, SealUnit};
 use crate::hydraulics::HydraulicParams;
@@ -71,8 +76,76 @@ impl ConditionSpec {
             braking_time_s: c.braking_time_s,
             apply_cycles: c.apply_cycles,
             release_rate_mmps: self.release_rate_mmps,
+            final_hold_mm: 0.0,
         }
     }
+}
+
+/// Table 4: a segment ending at or below this speed ends in the idling state [km/h].
+pub const STANDSTILL_KMH: f64 = 5.0;
+
+/// How one condition is driven on a given setup: its pedal profile and the hydraulic
+/// parameters of its run (the per-condition fluid heating), and the caliper pressure the
+/// vehicle asks for (None on the Table 5 pedal route).
+#[derive(Debug, Clone)]
+pub struct Drive {
+    pub profile: PedalProfile,
+    pub hydraulics: HydraulicParams,
+    pub target_pressure_pa: Option<f64>,
+}
+
+/// Time the profile spends above `x_m` of pedal travel [s] (sampled at 1 ms).
+fn time_above(profile: &PedalProfile, x_m: f64) -> f64 {
+    let dt = 1e-3;
+    let n = (profile.braking_end_s / dt).ceil() as usize;
+    (0..n)
+        .filter(|&k| profile.travel_m((k as f64 + 0.5) * dt) > x_m)
+        .count() as f64
+        * dt
+}
+
+/// The drive of one condition (docs/assessment.md, "Pressure from the vehicle"): on the
+/// vehicle route the pedal peak is the travel at which the hydraulics reach the pressure the
+/// condition's deceleration needs, with Table 5's apply and release times kept (rates scaled
+/// by the same factor); a condition ending at standstill keeps `standstill_pedal_hold_mm`;
+/// with a closed compensating port the fluid heats by the condition's braking energy over
+/// the time the pedal is applied.
+pub fn drive_of(setup: &Setup, spec: &ConditionSpec) -> Result<Drive, AssessError> {
+    let c = &spec.condition;
+    let mut ps = spec.profile_spec();
+    let mut hyd = setup.hydraulics.clone();
+    let mut target = None;
+    if setup.vehicle.from_vehicle() {
+        let p = vehicle::caliper_pressure_pa(&setup.vehicle, &hyd, c.max_decel_mps2);
+        let x_mm = vehicle::pedal_travel_for_pressure_m(&hyd, p)
+            .map_err(|e| AssessError::Condition(format!("{}: {e}", c.name)))?
+            * 1e3;
+        let k = x_mm / ps.max_pedal_mm;
+        ps.max_pedal_mm = x_mm;
+        ps.avg_pedal_rate_mmps *= k;
+        ps.release_rate_mmps = ps.release_rate_mmps.map(|r| r * k);
+        target = Some(p);
+    }
+    if c.final_speed_kmh <= STANDSTILL_KMH {
+        ps.final_hold_mm = setup.vehicle.standstill_pedal_hold_mm;
+    }
+    let profile = build_profile(&ps, &setup.rule)?;
+    if hyd.compensating_port_closed >= 0.5 {
+        hyd.fluid_temperature_rise = vehicle::fluid_temperature_rise_k(
+            &setup.vehicle,
+            &hyd,
+            c.initial_speed_kmh,
+            c.final_speed_kmh,
+        )
+        .min(200.0);
+        let applied = time_above(&profile, hyd.pedal_ratio * hyd.master_cylinder_free_travel);
+        hyd.fluid_heating_time = applied.max(1e-3);
+    }
+    Ok(Drive {
+        profile,
+        hydraulics: hyd,
+        target_pressure_pa: target,
+    })
 }
 
 /// The built-in conditions: the paper's Table 5, condition 3 with a fast release.
@@ -121,34 +194,75 @@ pub fn conditions_from_json(text: &str) -> Result<Vec<ConditionSpec>, AssessErro
     Ok(out)
 }
 
-/// Apply `name=value` settings: a seal parameter if `SealParams` knows the name, else a
-/// hydraulic one; an unknown name is an error that names it.
+/// Parse one `name=value`: a number, or `caliper=floating|lumped` (→ `caliper_layout` 0/1).
+pub fn parse_setting(s: &str) -> Result<(String, f64), AssessError> {
+    let (name, value) = s
+        .split_once('=')
+        .ok_or_else(|| AssessError::Parameter(format!("'{s}': expected name=value")))?;
+    let (name, value) = (name.trim(), value.trim());
+    if name == "caliper" {
+        return match value {
+            "floating" => Ok(("caliper_layout".into(), 0.0)),
+            "lumped" => Ok(("caliper_layout".into(), 1.0)),
+            _ => Err(AssessError::Parameter(format!(
+                "caliper={value}: expected floating or lumped"
+            ))),
+        };
+    }
+    let v: f64 = value
+        .parse()
+        .map_err(|_| AssessError::Parameter(format!("{name}: '{value}' is not a number")))?;
+    Ok((name.to_string(), v))
+}
+
+/// Set one parameter by name: a seal parameter if `SealParams` knows the name, else a
+/// hydraulic one, else a vehicle one; an unknown name is an error that names it.
+pub fn set_param(
+    name: &str,
+    value: f64,
+    seal: &mut SealParams,
+    hyd: &mut HydraulicParams,
+    veh: &mut VehicleParams,
+) -> Result<(), AssessError> {
+    if seal.get(name).is_some() {
+        seal.set(name, value)
+            .map_err(|e| AssessError::Parameter(format!("seal: {e}")))
+    } else if hyd.get(name).is_some() {
+        hyd.set(name, value)
+            .map_err(|e| AssessError::Parameter(format!("hydraulics: {e}")))
+    } else if veh.get(name).is_some() {
+        veh.set(name, value)
+    } else {
+        Err(AssessError::Parameter(format!(
+            "unknown parameter '{name}' (not a SealParams, HydraulicParams or VehicleParams name)"
+        )))
+    }
+}
+
+/// Apply `name=value` settings (see [`parse_setting`], [`set_param`]).
 pub fn apply_sets(
     sets: &[String],
     seal: &mut SealParams,
     hyd: &mut HydraulicParams,
+    veh: &mut VehicleParams,
 ) -> Result<(), AssessError> {
     for s in sets {
-        let (name, value) = s
-            .split_once('=')
-            .ok_or_else(|| AssessError::Parameter(format!("--set '{s}': expected name=value")))?;
-        let name = name.trim();
-        let value: f64 = value.trim().parse().map_err(|_| {
-            AssessError::Parameter(format!("--set {name}: '{}' is not a number", value.trim()))
-        })?;
-        if seal.get(name).is_some() {
-            seal.set(name, value)
-                .map_err(|e| AssessError::Parameter(format!("seal: {e}")))?;
-        } else if hyd.get(name).is_some() {
-            hyd.set(name, value)
-                .map_err(|e| AssessError::Parameter(format!("hydraulics: {e}")))?;
-        } else {
-            return Err(AssessError::Parameter(format!(
-                "unknown parameter '{name}' (neither a SealParams nor a HydraulicParams name)"
-            )));
-        }
+        let (name, value) = parse_setting(s)?;
+        set_param(&name, value, seal, hyd, veh)?;
     }
     Ok(())
+}
+
+impl Setup {
+    /// This setup with one more parameter set by name; the verdict's clearance follows
+    /// `pad_clearance` (the hydraulic model's own gap is the threshold).
+    pub fn with(&self, name: &str, value: f64) -> Result<Setup, AssessError> {
+        let mut s = self.clone();
+        set_param(name, value, &mut s.seal, &mut s.hydraulics, &mut s.vehicle)?;
+        s.run.limits.single_side_clearance_m = s.hydraulics.pad_clearance;
+        s.run.paper_torque = PaperTorque::of(&s.hydraulics);
+        Ok(s)
+    }
 }
 
 /// Which implementation of the two units the loop runs.
@@ -166,6 +280,7 @@ pub struct Setup {
     pub seal: SealParams,
     pub hydraulics: HydraulicParams,
     pub cosim: CosimParams,
+    pub vehicle: VehicleParams,
     pub rule: ProfileRule,
     pub run: RunOptions,
     pub backend: Backend,
@@ -190,28 +305,31 @@ pub fn run_one(
     spec: &ConditionSpec,
     on_steps: &mut dyn FnMut(u64),
 ) -> Result<ConditionRun, AssessError> {
-    let profile = build_profile(&spec.profile_spec(), &setup.rule)?;
-    match setup.backend {
+    let drive = drive_of(setup, spec)?;
+    let profile = &drive.profile;
+    let mut run = match setup.backend {
         Backend::InProcess => {
             let sim = crate::cosim::in_process(
                 setup.seal.clone(),
-                setup.hydraulics.clone(),
+                drive.hydraulics.clone(),
                 setup.cosim.clone(),
             )
             .map_err(AssessError::Cosim)?;
-            run_generic(sim, &profile, &setup.run, on_steps)
+            run_generic(sim, profile, &setup.run, on_steps)
         }
         Backend::Fmu => {
             let sim = crate::cosim::fmu::load(
                 &setup.fmu_dir,
                 &setup.seal,
-                &setup.hydraulics,
+                &drive.hydraulics,
                 setup.cosim.clone(),
             )
             .map_err(AssessError::Cosim)?;
-            run_generic(sim, &profile, &setup.run, on_steps)
+            run_generic(sim, profile, &setup.run, on_steps)
         }
-    }
+    }?;
+    run.target_pressure_pa = drive.target_pressure_pa;
+    Ok(run)
 }
 
 /// Command-line arguments of `sealdrag assess`.
@@ -229,6 +347,14 @@ pub struct AssessArgs {
     /// Also run seal modulus, dry friction and viscosity at ±20 % and report verdict changes.
     #[arg(long)]
     pub sensitivity: bool,
+    /// A verdict-map axis `NAME=v1,v2,...` (repeatable; the grid is their product), e.g.
+    /// `--map seal_squeeze=0.10,0.15,0.20,0.25`. Without it, the built-in conditions get the
+    /// default map (squeeze 10–25 % × vehicle mass) unless `--no-map`.
+    #[arg(long = "map", value_name = "NAME=V1,V2,...")]
+    pub map: Vec<String>,
+    /// Skip the default verdict map.
+    #[arg(long)]
+    pub no_map: bool,
     /// Output directory (default out/assess).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -260,43 +386,65 @@ pub const SENSITIVITY_PARAMS: [&str; 3] = [
     "fluid_viscosity_factor",
 ];
 
-/// One row of `--json`, fields in the documented order.
+/// One row of `--json`, fields in the documented order (docs/assessment.md).
 #[derive(Debug, serde::Serialize)]
 pub struct JsonRow<'a> {
     pub name: &'a str,
+    pub drag: bool,
+    /// The criteria that fired ([`Verdict::reason`]).
+    pub drag_reason: String,
     pub drag_torque_nm: f64,
+    pub drag_torque_paper_eq12_nm: f64,
     pub residual_pressure_mpa: f64,
     pub clearance_double_mm: f64,
     pub piston_displacement_mm: f64,
+    pub piston_advance_mm: f64,
+    pub inner_pad_force_n: f64,
+    pub peak_pressure_mpa: f64,
+    pub peak_pedal_mm: f64,
+    pub restoring_force_first_n: f64,
     pub restoring_force_n: f64,
     pub sliding_resistance_n: f64,
-    pub drag: bool,
+    pub restoring_below_sliding: bool,
+}
+
+impl<'a> JsonRow<'a> {
+    pub fn of(r: &'a ConditionRun) -> Self {
+        let i = &r.indices;
+        JsonRow {
+            name: &r.name,
+            drag: i.verdict.drag,
+            drag_reason: i.verdict.reason(),
+            drag_torque_nm: i.drag_torque_nm,
+            drag_torque_paper_eq12_nm: i.drag_torque_paper_nm,
+            residual_pressure_mpa: i.residual_pressure_pa * 1e-6,
+            clearance_double_mm: i.clearance_double_m * 1e3,
+            piston_displacement_mm: i.piston_displacement_m * 1e3,
+            piston_advance_mm: i.piston_advance_m * 1e3,
+            inner_pad_force_n: i.inner_pad_force_n,
+            peak_pressure_mpa: i.peak_pressure_pa * 1e-6,
+            peak_pedal_mm: r.peak_pedal_m * 1e3,
+            restoring_force_first_n: i.restoring_force_first_n,
+            restoring_force_n: i.restoring_force_n,
+            sliding_resistance_n: i.sliding_resistance_n,
+            restoring_below_sliding: i.restoring_below_sliding,
+        }
+    }
 }
 
 #[derive(Debug, serde::Serialize)]
 pub struct JsonOut<'a> {
     pub conditions: Vec<JsonRow<'a>>,
+    /// The verdict map, when one ran.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub map: Option<Vec<map::JsonPoint<'a>>>,
 }
 
-/// The `--json` document of `runs`.
-pub fn json_of(runs: &[ConditionRun]) -> JsonOut<'_> {
+/// The `--json` document of `runs` (and of a verdict map).
+pub fn json_of<'a>(runs: &'a [ConditionRun], grid: Option<&'a map::VerdictMap>) -> JsonOut<'a> {
     JsonOut {
-        conditions: runs
-            .iter()
-            .map(|r| {
-                let i = &r.indices;
-                JsonRow {
-                    name: &r.name,
-                    drag_torque_nm: i.drag_torque_nm,
-                    residual_pressure_mpa: i.residual_pressure_pa * 1e-6,
-                    clearance_double_mm: i.clearance_double_m * 1e3,
-                    piston_displacement_mm: i.piston_displacement_m * 1e3,
-                    restoring_force_n: i.restoring_force_n,
-                    sliding_resistance_n: i.sliding_resistance_n,
-                    drag: i.verdict.drag,
-                }
-            })
-            .collect(),
+        conditions: runs.iter().map(JsonRow::of).collect(),
+        map: grid.map(map::json_points),
     }
 }
 
@@ -305,20 +453,24 @@ fn write(path: &Path, text: &str) -> Result<(), AssessError> {
 }
 
 /// What differs between our models and the paper's by construction (not by result), so a
-/// reader can weigh the two tables. See docs/hydraulics.md "Doubts" and docs/assessment.md.
+/// reader can weigh the two tables. See docs/hydraulics.md and docs/assessment.md.
 pub const COMPARISON_NOTES: &str = "## Reading ours beside the paper's\n\n\
 - Profiles: Table 5 gives maximum travel, average rate and duration only; our rule (apply at \
 the average rate, hold, release at the same rate or faster so the braking time holds; \
 condition 3 released at 3x its apply rate, \"fast release\") is in docs/assessment.md.\n\
-- Pedal to pressure: pedal ratio, free travel and the other wheels' consumption are not in the \
-paper; our defaults are in docs/hydraulics.md.\n\
+- Pressure: by default from the condition's deceleration and a stated vehicle \
+(docs/assessment.md, \"Pressure from the vehicle\"); the pedal peak is the travel at which our \
+hydraulics reach it, Table 5's apply and release times kept. The paper gives no \
+pedal-to-pressure map.\n\
 - Residual pressure: our master cylinder has a compensating port, so a released caliper settles \
-at the reservoir pressure (a few kPa); the paper's 0.05-0.15 MPa would need trapped fluid or a \
-residual-pressure valve (docs/hydraulics.md).\n\
-- Double-sided clearance: ours is the sum of both pad gaps (0.24 mm at rest); the paper's values \
-behave like one lumped 0.12 mm gap minus the piston displacement.\n\
-- Verdict: as the paper words QC/T 592-2013 (displacement > 0.12 mm or torque >= 5 N.m); in \
-our floating caliper the piston must travel 0.24 mm before both pads touch.\n\
+at the reservoir head (2.5 kPa) unless a stated mechanism holds pressure (closed port with \
+fluid heating, a pedal held at standstill, a residual valve: docs/hydraulics.md).\n\
+- Double-sided clearance: ours is the sum of both pad gaps (0.24 mm at rest in the floating \
+caliper, 0.12 mm in the lumped one).\n\
+- Verdict: QC/T 592-2013 as the paper words it, applied in the disc frame: drag when the inner \
+pad is loaded at the end, the piston's advance relative to the disc exceeds the clearance, or \
+the torque reaches 5 N.m. Restoring force vs sliding resistance is the paper's mechanism and is \
+reported beside the verdict, not as one.\n\
 - The paper's Table 6 rows are quoted from the paper for comparison; nothing in the code uses \
 them.\n";
 
@@ -348,13 +500,33 @@ pub fn write_outputs(
     );
     let _ = writeln!(
         md,
-        "Verdict (paper §5.2 after QC/T 592-2013): drag when the piston relative displacement \
-         exceeds {:.3} mm or the drag torque reaches {} N·m. Rows \"paper Table 6\" are the paper's \
-         published values, quoted for comparison only.\n",
+        "Verdict (paper §5.2 after QC/T 592-2013, in the disc frame): drag when the inner pad is \
+         loaded at the end (`inner_pad_loaded`), the piston's advance relative to the disc \
+         exceeds {:.3} mm (`piston_advance`), or the drag torque reaches {} N·m (`torque`). \
+         Caliper: {}. Pressure: {}. Rows \"paper Table 6\" are the paper's published values, \
+         quoted for comparison only.\n",
         setup.run.limits.single_side_clearance_m * 1e3,
-        setup.run.limits.drag_torque_nm
+        setup.run.limits.drag_torque_nm,
+        if setup.hydraulics.caliper_layout >= 0.5 {
+            "lumped (one gap, the paper's Amesim layout)"
+        } else {
+            "floating (a gap on each side)"
+        },
+        if setup.vehicle.from_vehicle() {
+            format!(
+                "from the deceleration of a {:.0} kg vehicle (front share {}, tyre radius {} m)",
+                setup.vehicle.mass_kg, setup.vehicle.front_brake_share, setup.vehicle.tyre_radius_m
+            )
+        } else {
+            format!(
+                "Table 5's pedal travel at pedal ratio {}",
+                setup.hydraulics.pedal_ratio
+            )
+        }
     );
     md.push_str(&report::table_markdown(runs));
+    md.push('\n');
+    md.push_str(&report::mechanism_markdown(runs));
     md.push('\n');
     let seal_c = setup.cosim.seal_temperature_k - crate::cosim::KELVIN_OFFSET;
     let k_t = crate::seal::SealDrag::new(setup.seal.clone())
@@ -362,7 +534,7 @@ pub fn write_outputs(
         .unwrap_or(f64::NAN);
     md.push_str(&report::retraction_markdown(
         runs,
-        2.0 * setup.hydraulics.pad_clearance,
+        setup.hydraulics.pad_clearance + setup.hydraulics.outer_clearance_at_rest(),
         k_t,
     ));
     for r in runs {
@@ -385,8 +557,8 @@ pub fn write_outputs(
         )?;
         let _ = writeln!(
             md,
-            "## {}\n\n{} steps, ended at {:.3} s ({}); restoring force {} sliding resistance. \
-             Time history: [{s}.csv]({s}.csv).\n\n\
+            "## {}\n\n{} steps, ended at {:.3} s ({}); restoring force (last extension) {} \
+             sliding resistance (the paper's mechanism). Time history: [{s}.csv]({s}.csv).\n\n\
              ![velocity]({s}_fig17_velocity.svg)\n\n![pressure]({s}_fig17_pressure.svg)\n\n\
              ![friction]({s}_fig18_friction.svg)\n",
             r.name,
@@ -437,21 +609,33 @@ fn progress(total: u64, hidden: bool) -> indicatif::ProgressBar {
     pb
 }
 
-/// Run all conditions with one progress bar.
-/// Run all conditions with one progress bar; one result per condition, in order (a failed
-/// condition does not stop the others).
+/// Run all conditions of one setup with one progress bar; one result per condition, in
+/// order (a failed condition does not stop the others).
 fn run_all(
     setup: &Setup,
     specs: &[ConditionSpec],
     label: &str,
 ) -> Result<Vec<Result<ConditionRun, AssessError>>, AssessError> {
+    let tasks: Vec<(&Setup, &ConditionSpec)> = specs.iter().map(|s| (setup, s)).collect();
+    let names: Vec<&str> = specs.iter().map(|s| s.condition.name.as_str()).collect();
+    run_tasks(setup.jobs, &tasks, &format!("{label}{}", names.join(", ")))
+}
+
+/// Run independent (setup, condition) loops on a work queue of `jobs` threads (FMU instances
+/// share nothing) with one progress bar; results in task order.
+pub(crate) fn run_tasks(
+    jobs: usize,
+    tasks: &[(&Setup, &ConditionSpec)],
+    label: &str,
+) -> Result<Vec<Result<ConditionRun, AssessError>>, AssessError> {
     let mut total = 0;
-    for s in specs {
+    for (setup, s) in tasks {
         let p = build_profile(&s.profile_spec(), &setup.rule)?;
         total += runner::max_steps(&p, &setup.run.settle, setup.cosim.step_s);
     }
     let pb = progress(total, false);
-    let one = |s: &ConditionSpec| -> Result<ConditionRun, AssessError> {
+    let one = |(setup, s): &(&Setup, &ConditionSpec)| -> Result<ConditionRun, AssessError> {
+        // The Table 5 profile's length bounds the steps (the vehicle route keeps its times).
         let p = build_profile(&s.profile_spec(), &setup.rule)?;
         let budget = runner::max_steps(&p, &setup.run.settle, setup.cosim.step_s);
         let mut done = 0;
@@ -464,24 +648,21 @@ fn run_all(
         pb.inc(budget.saturating_sub(done));
         Ok(r)
     };
-    let names: Vec<&str> = specs.iter().map(|s| s.condition.name.as_str()).collect();
-    pb.set_message(format!("{label}{}", names.join(", ")));
-    let jobs = setup.jobs.clamp(1, specs.len().max(1));
+    pb.set_message(label.to_string());
+    let jobs = jobs.clamp(1, tasks.len().max(1));
     let results: Vec<Result<ConditionRun, AssessError>> = if jobs == 1 {
-        specs.iter().map(one).collect()
+        tasks.iter().map(one).collect()
     } else {
-        // Conditions are independent loops (FMU instances share nothing): a work queue of
-        // `jobs` threads, results kept in condition order.
         let next = std::sync::atomic::AtomicUsize::new(0);
         let slots: Vec<std::sync::Mutex<Option<Result<ConditionRun, AssessError>>>> =
-            specs.iter().map(|_| std::sync::Mutex::new(None)).collect();
+            tasks.iter().map(|_| std::sync::Mutex::new(None)).collect();
         std::thread::scope(|scope| {
             for _ in 0..jobs {
                 scope.spawn(|| {
                     loop {
                         let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                        let Some(s) = specs.get(k) else { break };
-                        let r = one(s);
+                        let Some(t) = tasks.get(k) else { break };
+                        let r = one(t);
                         if let Ok(mut slot) = slots[k].lock() {
                             *slot = Some(r);
                         }
@@ -601,15 +782,15 @@ pub fn run(args: AssessArgs) -> anyhow::Result<()> {
     };
     let mut seal = SealParams::default();
     let mut hydraulics = HydraulicParams::default();
-    apply_sets(&args.set, &mut seal, &mut hydraulics)?;
+    let mut vehicle = VehicleParams::default();
+    apply_sets(&args.set, &mut seal, &mut hydraulics, &mut vehicle)?;
     // The verdict's single-side clearance is the hydraulic model's own pad clearance (Table 1:
     // 0.12 mm), so `--set pad_clearance=...` moves the threshold with the geometry.
     let limits = VerdictLimits {
-        single_side_clearance_m: hydraulics
-            .get("pad_clearance")
-            .unwrap_or(VerdictLimits::default().single_side_clearance_m),
+        single_side_clearance_m: hydraulics.pad_clearance,
         ..VerdictLimits::default()
     };
+    let paper_torque = PaperTorque::of(&hydraulics);
     let setup = Setup {
         seal,
         hydraulics,
@@ -618,6 +799,7 @@ pub fn run(args: AssessArgs) -> anyhow::Result<()> {
             seal_temperature_k: args.temperature + crate::cosim::KELVIN_OFFSET,
             seal_failure: args.seal_failure,
         },
+        vehicle,
         rule: ProfileRule::default(),
         run: RunOptions {
             settle: SettleParams {
@@ -626,6 +808,7 @@ pub fn run(args: AssessArgs) -> anyhow::Result<()> {
                 ..SettleParams::default()
             },
             limits,
+            paper_torque,
             ..RunOptions::default()
         },
         backend: args.backend,
@@ -661,12 +844,34 @@ pub fn run(args: AssessArgs) -> anyhow::Result<()> {
     } else {
         None
     };
+    let axes: Vec<map::Axis> = if !args.map.is_empty() {
+        args.map
+            .iter()
+            .map(|a| map::parse_axis(a))
+            .collect::<Result<_, _>>()?
+    } else if args.conditions.is_none() && !args.no_map {
+        map::default_axes(&setup)
+    } else {
+        Vec::new()
+    };
+    let grid = if axes.is_empty() {
+        None
+    } else {
+        Some(map::run_map(&setup, &specs, &axes)?)
+    };
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out/assess"));
     let elapsed = started.elapsed().as_secs_f64();
-    let mut extra = sens.clone().unwrap_or_default();
+    let mut extra = String::new();
+    if let Some(g) = &grid {
+        std::fs::create_dir_all(&out)
+            .map_err(|e| AssessError::Io(format!("{}: {e}", out.display())))?;
+        write(&out.join("verdict_map.svg"), &map::svg(g))?;
+        extra.push_str(&map::markdown(g));
+    }
+    extra.push_str(&sens.clone().unwrap_or_default());
     if !failures.is_empty() {
         extra.push_str("## Conditions that failed\n\n");
         for f in &failures {
@@ -677,11 +882,15 @@ pub fn run(args: AssessArgs) -> anyhow::Result<()> {
     write_outputs(&out, &runs, &setup, Some(&extra), elapsed)?;
     if args.json {
         // serde_json writes NaN as null, which keeps the document valid.
-        let text = serde_json::to_string(&json_of(&runs))
+        let text = serde_json::to_string(&json_of(&runs, grid.as_ref()))
             .map_err(|e| AssessError::Io(format!("JSON: {e}")))?;
         println!("{text}");
     } else {
         println!("{}", report::table_markdown(&runs));
+        println!("{}", report::mechanism_markdown(&runs));
+        if let Some(g) = &grid {
+            println!("{}", map::markdown(g));
+        }
         if let Some(s) = &sens {
             println!("{s}");
         }

@@ -52,6 +52,9 @@ pub struct ProfileSpec {
     pub apply_cycles: u32,
     /// Release rate [mm/s]; `None` → `ProfileRule::release_rate_factor · r`.
     pub release_rate_mmps: Option<f64>,
+    /// Pedal travel kept after the last release [mm] (0: the pedal returns to rest; > 0: a
+    /// driver holding the vehicle at standstill).
+    pub final_hold_mm: f64,
 }
 
 /// A piecewise-linear pedal-travel history.
@@ -96,6 +99,16 @@ impl PedalProfile {
             .rev()
             .find(|p| p.1 >= peak)
             .map_or(0.0, |p| p.0)
+    }
+
+    /// Start of the first release: the first knot at the peak travel that is followed by a
+    /// lower one [s].
+    pub fn first_release_start_s(&self) -> f64 {
+        let peak = self.peak_m();
+        self.knots
+            .windows(2)
+            .find(|w| w[0].1 >= peak && w[1].1 < w[0].1)
+            .map_or_else(|| self.last_release_start_s(), |w| w[0].0)
     }
 
     /// Largest travel [m].
@@ -162,6 +175,18 @@ pub fn build_profile(spec: &ProfileSpec, rule: &ProfileRule) -> Result<PedalProf
         // End each cycle exactly at its nominal time so rounding cannot accumulate.
         t = t_start + cycle;
         knots.push((t, 0.0));
+    }
+    if spec.final_hold_mm > 0.0 {
+        // The last release stops at the held travel (a hold above the peak is refused).
+        if spec.final_hold_mm >= x_mm {
+            return Err(AssessError::Condition(format!(
+                "condition '{n}': final hold {} mm must be below the peak travel {x_mm} mm",
+                spec.final_hold_mm
+            )));
+        }
+        if let Some(k) = knots.last_mut() {
+            k.1 = spec.final_hold_mm * 1e-3;
+        }
     }
     Ok(PedalProfile {
         name: spec.name.clone(),

@@ -40,24 +40,19 @@ fn yes_no(b: bool) -> &'static str {
 }
 
 /// The console/markdown table: ours, and the paper's where a condition has the same name.
+/// The verdict names the criterion that fired (`drag_reason`).
 pub fn table_markdown(runs: &[ConditionRun]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| condition | source | drag torque [N·m] | residual pressure [MPa] | clearance, double-sided [mm] | piston rel. displacement [mm] | restoring force [N] | sliding resistance [N] | verdict |"
+        "| condition | source | drag torque [N·m] | eq. 1/2 as written [N·m] | residual pressure [MPa] | clearance, double-sided [mm] | piston rel. displacement, bore [mm] | piston advance, disc [mm] | peak pressure [MPa] | peak pedal [mm] | verdict (criterion) |"
     );
-    let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|---:|---|");
+    let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|");
     for r in runs {
         let i = &r.indices;
-        let why = match (i.verdict.by_displacement, i.verdict.by_torque) {
-            (true, true) => " (displacement, torque)",
-            (true, false) => " (displacement)",
-            (false, true) => " (torque)",
-            _ => "",
-        };
         let _ = writeln!(
             s,
-            "| {} | ours{}{} | {:.4} | {:.4} | {:.4} | {:.4} | {:.2} | {:.2} | {}{} |",
+            "| {} | ours{}{} | {:.4} | {:.4} | {:.4} | {:.4} | {:.4} | {:.4} | {:.3} | {:.2} | {} ({}) |",
             r.name,
             if r.steady { "" } else { " (not steady)" },
             if r.held_seal_steps > 0 {
@@ -69,27 +64,69 @@ pub fn table_markdown(runs: &[ConditionRun]) -> String {
                 String::new()
             },
             i.drag_torque_nm,
+            i.drag_torque_paper_nm,
             i.residual_pressure_pa * 1e-6,
             i.clearance_double_m * 1e3,
             i.piston_displacement_m * 1e3,
-            i.restoring_force_n,
-            i.sliding_resistance_n,
+            i.piston_advance_m * 1e3,
+            i.peak_pressure_pa * 1e-6,
+            r.peak_pedal_m * 1e3,
             yes_no(i.verdict.drag),
-            why
+            i.verdict.reason()
         );
         if let Some(p) = paper_row(&r.name) {
+            // The paper's own reading (§5.2): displacement > 0.12 mm or torque >= 5 N·m.
             let paper_drag = p[3] > 0.12 || p[0] >= 5.0;
             let _ = writeln!(
                 s,
-                "| {} | paper Table 6 | {} | {} | {} | {} | {} | {} | {} |",
+                "| {} | paper Table 6 | {} | — | {} | {} | {} | — | — | — | {} |",
                 r.name,
                 p[0],
                 p[1],
                 p[2],
                 p[3],
+                yes_no(paper_drag)
+            );
+        }
+    }
+    s
+}
+
+/// The paper's mechanism beside the verdict (§2.2, §5.2): the restoring force (breakaway at
+/// the start of an extension; first and last extension) against the sliding resistance
+/// (largest friction during the last retraction). Not a verdict.
+pub fn mechanism_markdown(runs: &[ConditionRun]) -> String {
+    let mut s = String::from(
+        "## Restoring force and sliding resistance (the paper's mechanism, not a verdict)\n\n",
+    );
+    let _ = writeln!(
+        s,
+        "| condition | source | restoring force, first extension [N] | restoring force, last extension [N] | sliding resistance [N] | restoring < sliding |"
+    );
+    let _ = writeln!(s, "|---|---|---:|---:|---:|---|");
+    for r in runs {
+        let i = &r.indices;
+        let _ = writeln!(
+            s,
+            "| {} | ours | {:.2} | {:.2} | {:.2} | {} |",
+            r.name,
+            i.restoring_force_first_n,
+            i.restoring_force_n,
+            i.sliding_resistance_n,
+            if i.restoring_below_sliding {
+                "yes"
+            } else {
+                "no"
+            }
+        );
+        if let Some(p) = paper_row(&r.name) {
+            let _ = writeln!(
+                s,
+                "| {} | paper (text on Fig. 18) | {} | — | {} | {} |",
+                r.name,
                 p[4],
                 p[5],
-                yes_no(paper_drag)
+                if p[4] < p[5] { "yes" } else { "no" }
             );
         }
     }

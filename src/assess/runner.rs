@@ -1,7 +1,7 @@
 //! One condition through the closed loop: profile, release, settle to steady state, indices.
 
 use super::AssessError;
-use super::indices::{Indices, SettleParams, VerdictLimits, Window, verdict};
+use super::indices::{Indices, PaperTorque, SettleParams, VerdictLimits, Window, verdict};
 use super::profile::PedalProfile;
 use crate::cosim::{CoSimulation, HydraulicsUnit, Sample, SealUnit};
 
@@ -10,6 +10,8 @@ use crate::cosim::{CoSimulation, HydraulicsUnit, Sample, SealUnit};
 pub struct RunOptions {
     pub settle: SettleParams,
     pub limits: VerdictLimits,
+    /// Constants of the paper's eq. 1/2 torque reported beside ours.
+    pub paper_torque: PaperTorque,
     /// Keep every n-th sample in the history (1 = all); the indices use every step.
     pub record_every: u64,
 }
@@ -19,6 +21,7 @@ impl Default for RunOptions {
         Self {
             settle: SettleParams::default(),
             limits: VerdictLimits::default(),
+            paper_torque: PaperTorque::default(),
             // 1 ms at the default 0.1 ms step: smooth plots, CSVs of ~30k rows.
             record_every: 10,
         }
@@ -36,6 +39,10 @@ pub struct ConditionRun {
     pub t_end_s: f64,
     /// Piston displacement at the start of the first apply [m].
     pub reference_displacement_m: f64,
+    /// Largest pedal travel of the profile run [m].
+    pub peak_pedal_m: f64,
+    /// The caliper pressure the vehicle asks for (vehicle route), None on the pedal route.
+    pub target_pressure_pa: Option<f64>,
     /// Decimated history (always including the last sample).
     pub history: Vec<Sample>,
     /// Communication steps taken.
@@ -78,9 +85,16 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
     // the last release begins, and the largest sliding resistance the seal reports from then
     // on (a late tiny re-extension while settling would reset the seal's bookkeeping).
     let t_last_release = profile.last_release_start_s();
+    let t_first_release = profile.first_release_start_s();
     let mut restoring: Option<f64> = None;
+    let mut restoring_first: Option<f64> = None;
     let mut sliding = 0.0_f64;
+    let mut peak_pressure = f64::NEG_INFINITY;
     let mut track = |s: &Sample| {
+        peak_pressure = peak_pressure.max(s.hydraulics.caliper_pressure_pa);
+        if restoring_first.is_none() && s.t_s >= t_first_release - 0.5 * h {
+            restoring_first = Some(s.seal.restoring_force_n);
+        }
         if s.t_s >= t_last_release - 0.5 * h {
             if restoring.is_none() {
                 restoring = Some(s.seal.restoring_force_n);
@@ -91,14 +105,21 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
     // Apply/hold/release phase.
     let n_profile = (profile.braking_end_s / h).ceil() as u64;
     let mut last = *sim.last();
+    // (piston displacement in the bore, inner pad gap) at the start of the first apply.
+    let refs = |s: &Sample| {
+        (
+            s.hydraulics.piston_displacement_m,
+            s.hydraulics.brake_clearance_m,
+        )
+    };
     if profile.braking_start_s <= 0.0 {
-        reference = Some(last.hydraulics.piston_displacement_m);
+        reference = Some(refs(&last));
     }
     while steps < n_profile {
         last = take(sim, &mut steps)?;
         track(&last);
         if reference.is_none() && last.t_s >= profile.braking_start_s - 0.5 * h {
-            reference = Some(last.hydraulics.piston_displacement_m);
+            reference = Some(refs(&last));
         }
         if steps % opts.record_every == 0 {
             history.push(last);
@@ -108,7 +129,7 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
         }
     }
     on_steps(steps % 1000);
-    let reference = reference.unwrap_or(0.0);
+    let (reference, reference_gap) = reference.unwrap_or((0.0, 0.0));
     // Settle phase: pedal at zero (the profile is 0 past its end); stop when one window meets
     // the tolerances after at least min_settle_s.
     let watch = |s: &Sample| {
@@ -150,16 +171,26 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
     }
     let hy = &last.hydraulics;
     let piston_displacement_m = hy.piston_displacement_m - reference;
+    let piston_advance_m = reference_gap - hy.brake_clearance_m;
     let restoring = restoring.unwrap_or(last.seal.restoring_force_n);
+    // The braking torque at the end: equal to the hydraulics' drag torque once the pedal is
+    // released, and the torque of a pedal still held at standstill otherwise.
+    let torque = hy.braking_torque_nm;
+    let inner = hy.pad_contact_force_n;
     let indices = Indices {
-        drag_torque_nm: hy.drag_torque_nm,
-        residual_pressure_pa: hy.residual_pressure_pa,
+        drag_torque_nm: torque,
+        drag_torque_paper_nm: opts.paper_torque.torque_nm(inner, hy.outer_clearance_m),
+        residual_pressure_pa: hy.caliper_pressure_pa,
         clearance_double_m: hy.brake_clearance_double_m,
         piston_displacement_m,
+        piston_advance_m,
+        inner_pad_force_n: inner,
+        peak_pressure_pa: peak_pressure,
+        restoring_force_first_n: restoring_first.unwrap_or(restoring),
         restoring_force_n: restoring,
         sliding_resistance_n: sliding,
         restoring_below_sliding: restoring < sliding,
-        verdict: verdict(piston_displacement_m, hy.drag_torque_nm, &opts.limits)?,
+        verdict: verdict(piston_advance_m, inner, torque, &opts.limits)?,
     };
     Ok(ConditionRun {
         name: profile.name.clone(),
@@ -167,6 +198,8 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
         steady,
         t_end_s: last.t_s,
         reference_displacement_m: reference,
+        peak_pedal_m: profile.peak_m(),
+        target_pressure_pa: None,
         history,
         steps,
         held_seal_steps: sim.held_seal_steps(),

@@ -1,0 +1,419 @@
+//! The verdict map (issue 12): the assessment over a grid of parameters the paper leaves
+//! open, so the verdicts are shown with what they hang on. `--map NAME=v1,v2,...` (repeatable)
+//! spans a grid; every (grid point, condition) is an independent closed loop, run in
+//! parallel over `--jobs`. Output: a markdown table, an SVG (conditions × grid points, the
+//! drag torque as colour, drag/clear as text and frame) and JSON.
+
+use super::{AssessError, ConditionRun, ConditionSpec, Setup, parse_setting};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+/// One axis of the grid: a parameter name and its values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    pub name: String,
+    pub values: Vec<f64>,
+}
+
+/// Parse `NAME=v1,v2,...` (values as `--set` takes them: numbers, or `floating`/`lumped`
+/// for `caliper`).
+pub fn parse_axis(arg: &str) -> Result<Axis, AssessError> {
+    let (name, list) = arg
+        .split_once('=')
+        .ok_or_else(|| AssessError::Parameter(format!("--map '{arg}': expected NAME=v1,v2,...")))?;
+    let mut out = Axis {
+        name: String::new(),
+        values: Vec::new(),
+    };
+    for v in list.split(',').filter(|v| !v.trim().is_empty()) {
+        let (n, x) = parse_setting(&format!("{}={}", name.trim(), v.trim()))?;
+        out.name = n;
+        out.values.push(x);
+    }
+    if out.values.is_empty() {
+        return Err(AssessError::Parameter(format!("--map '{arg}': no values")));
+    }
+    Ok(out)
+}
+
+/// The default map: the two least determined parameters (docs/assessment.md): the seal
+/// squeeze over 10–25 % (practice 10–20 %, the paper's restoring force about 20 %) and the
+/// pressure scale, the vehicle mass from an empty light van to the N1 maximum (or the pedal
+/// ratio on the Table 5 pedal route).
+pub fn default_axes(setup: &Setup) -> Vec<Axis> {
+    let scale = if setup.vehicle.from_vehicle() {
+        Axis {
+            name: "vehicle_mass_kg".into(),
+            values: vec![2000.0, 2750.0, 3500.0],
+        }
+    } else {
+        Axis {
+            name: "pedal_ratio".into(),
+            values: vec![3.0, 4.0, 5.0],
+        }
+    };
+    vec![
+        Axis {
+            name: "seal_squeeze".into(),
+            values: vec![0.10, 0.15, 0.20, 0.25],
+        },
+        scale,
+    ]
+}
+
+/// One grid point and its runs (in condition order).
+#[derive(Debug)]
+pub struct Point {
+    /// (name, value) per axis.
+    pub params: Vec<(String, f64)>,
+    /// Every axis at the base setup's value.
+    pub is_default: bool,
+    pub runs: Vec<Result<ConditionRun, String>>,
+}
+
+/// The map: axes, the base setup's value on each, condition names and the points.
+#[derive(Debug)]
+pub struct VerdictMap {
+    pub axes: Vec<Axis>,
+    pub defaults: Vec<f64>,
+    pub conditions: Vec<String>,
+    pub points: Vec<Point>,
+}
+
+/// The grid points in axis order (the last axis varies fastest).
+fn grid(axes: &[Axis]) -> Vec<Vec<f64>> {
+    let mut pts: Vec<Vec<f64>> = vec![vec![]];
+    for a in axes {
+        pts = pts
+            .into_iter()
+            .flat_map(|p| {
+                a.values.iter().map(move |v| {
+                    let mut q = p.clone();
+                    q.push(*v);
+                    q
+                })
+            })
+            .collect();
+    }
+    pts
+}
+
+fn base_value(setup: &Setup, name: &str) -> Option<f64> {
+    setup
+        .seal
+        .get(name)
+        .or_else(|| setup.hydraulics.get(name))
+        .or_else(|| setup.vehicle.get(name))
+}
+
+/// Run the map: every grid point × condition on `setup.jobs` threads.
+pub fn run_map(
+    setup: &Setup,
+    specs: &[ConditionSpec],
+    axes: &[Axis],
+) -> Result<VerdictMap, AssessError> {
+    let mut defaults = Vec::new();
+    for a in axes {
+        defaults.push(base_value(setup, &a.name).ok_or_else(|| {
+            AssessError::Parameter(format!("--map: unknown parameter '{}'", a.name))
+        })?);
+    }
+    let pts = grid(axes);
+    let mut setups = Vec::with_capacity(pts.len());
+    for p in &pts {
+        let mut s = setup.clone();
+        for (a, v) in axes.iter().zip(p) {
+            s = s.with(&a.name, *v)?;
+        }
+        setups.push(s);
+    }
+    let tasks: Vec<(&Setup, &ConditionSpec)> = setups
+        .iter()
+        .flat_map(|s| specs.iter().map(move |c| (s, c)))
+        .collect();
+    let mut results = super::run_tasks(setup.jobs, &tasks, "verdict map ")?.into_iter();
+    let points = pts
+        .iter()
+        .map(|p| Point {
+            params: axes.iter().map(|a| a.name.clone()).zip(p.clone()).collect(),
+            is_default: p
+                .iter()
+                .zip(&defaults)
+                .all(|(v, d)| (v - d).abs() <= 1e-12 * d.abs()),
+            runs: (0..specs.len())
+                .map(|_| {
+                    results
+                        .next()
+                        .unwrap_or_else(|| Err(AssessError::Result("missing run".into())))
+                        .map_err(|e| e.to_string())
+                })
+                .collect(),
+        })
+        .collect();
+    Ok(VerdictMap {
+        axes: axes.to_vec(),
+        defaults,
+        conditions: specs.iter().map(|s| s.condition.name.clone()).collect(),
+        points,
+    })
+}
+
+fn label(p: &Point) -> String {
+    p.params
+        .iter()
+        .map(|(n, v)| format!("{n}={v}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn cell_text(r: &Result<ConditionRun, String>) -> String {
+    match r {
+        Ok(r) => {
+            let i = &r.indices;
+            if i.verdict.drag {
+                format!("DRAG ({}) {:.2} N·m", i.verdict.reason(), i.drag_torque_nm)
+            } else {
+                format!("clear {:.2} N·m", i.drag_torque_nm)
+            }
+        }
+        Err(e) => format!("failed: {}", e.replace('|', "/")),
+    }
+}
+
+/// The map as a markdown section (one row per grid point, defaults in bold).
+pub fn markdown(m: &VerdictMap) -> String {
+    let mut s = String::from("## Verdict map\n\n");
+    let defaults: Vec<String> = m
+        .axes
+        .iter()
+        .zip(&m.defaults)
+        .map(|(a, d)| format!("{}={d}", a.name))
+        .collect();
+    let _ = writeln!(
+        s,
+        "Each cell: verdict (criterion), steady drag torque, peak pressure. Built-in/`--set` \
+         values: {} (**bold** row). ![verdict map](verdict_map.svg)\n",
+        defaults.join(", ")
+    );
+    let _ = write!(s, "| grid point |");
+    for c in &m.conditions {
+        let _ = write!(s, " {c} |");
+    }
+    s.push_str("\n|---|");
+    for _ in &m.conditions {
+        s.push_str("---|");
+    }
+    s.push('\n');
+    for p in &m.points {
+        let l = label(p);
+        let _ = write!(
+            s,
+            "| {} |",
+            if p.is_default {
+                format!("**{l}** (defaults)")
+            } else {
+                l
+            }
+        );
+        for r in &p.runs {
+            let peak = r
+                .as_ref()
+                .map(|r| format!(", {:.2} MPa", r.indices.peak_pressure_pa * 1e-6))
+                .unwrap_or_default();
+            let _ = write!(s, " {}{peak} |", cell_text(r));
+        }
+        s.push('\n');
+    }
+    s.push('\n');
+    s
+}
+
+/// Colour of a drag torque: log scale from 0.1 N·m (pale) through 5 N·m (the threshold,
+/// orange) to 200 N·m (dark red).
+fn torque_colour(t: f64) -> String {
+    let x = ((t.max(0.1).log10() + 1.0) / (200f64.log10() + 1.0)).clamp(0.0, 1.0);
+    let (r, g, b) = (255.0 - 80.0 * x, 245.0 - 225.0 * x, 200.0 - 180.0 * x);
+    format!("#{:02x}{:02x}{:02x}", r as u8, g as u8, b as u8)
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// The map as SVG: a column per grid point, a row per condition.
+pub fn svg(m: &VerdictMap) -> String {
+    let (cw, ch, left, top) = (120.0, 56.0, 110.0, 120.0);
+    let w = left + cw * m.points.len() as f64 + 20.0;
+    let h = top + ch * m.conditions.len() as f64 + 60.0;
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" \
+         font-family=\"sans-serif\" font-size=\"11\">\n<rect width=\"{w}\" height=\"{h}\" fill=\"white\"/>\n\
+         <text x=\"10\" y=\"18\" font-size=\"14\">Verdict map: drag (thick frame) / clear, steady drag torque as colour</text>\n"
+    );
+    for (k, p) in m.points.iter().enumerate() {
+        let x = left + cw * k as f64;
+        for (j, (n, v)) in p.params.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\"{}>{}={v}</text>",
+                x + cw / 2.0,
+                top - 40.0 + 14.0 * j as f64,
+                if p.is_default {
+                    " font-weight=\"bold\""
+                } else {
+                    ""
+                },
+                esc(n)
+            );
+        }
+        if p.is_default {
+            let _ = writeln!(
+                s,
+                "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-weight=\"bold\">(defaults)</text>",
+                x + cw / 2.0,
+                top - 54.0
+            );
+        }
+        for (i, r) in p.runs.iter().enumerate() {
+            let y = top + ch * i as f64;
+            let (fill, line1, line2, drag) = match r {
+                Ok(r) => {
+                    let t = r.indices.drag_torque_nm;
+                    let v = &r.indices.verdict;
+                    (
+                        torque_colour(t),
+                        if v.drag {
+                            "DRAG".to_string()
+                        } else {
+                            "clear".to_string()
+                        },
+                        format!("{t:.2} N·m"),
+                        v.drag,
+                    )
+                }
+                Err(_) => ("#dddddd".into(), "failed".into(), String::new(), false),
+            };
+            let _ = writeln!(
+                s,
+                "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{fill}\" stroke=\"black\" stroke-width=\"{}\"{}/>",
+                x + 2.0,
+                y + 2.0,
+                cw - 4.0,
+                ch - 4.0,
+                if drag { 3.5 } else { 0.5 },
+                if p.is_default {
+                    " stroke-dasharray=\"6,2\""
+                } else {
+                    ""
+                }
+            );
+            let _ = writeln!(
+                s,
+                "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-weight=\"bold\">{line1}</text>\
+                 <text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{line2}</text>",
+                x + cw / 2.0,
+                y + ch / 2.0 - 3.0,
+                x + cw / 2.0,
+                y + ch / 2.0 + 12.0
+            );
+        }
+    }
+    for (i, c) in m.conditions.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "<text x=\"10\" y=\"{}\">{}</text>",
+            top + ch * i as f64 + ch / 2.0 + 4.0,
+            esc(c)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "<text x=\"10\" y=\"{}\">colour: drag torque, log scale 0.1 N·m (pale) to 200 N·m (dark red); dashed: built-in defaults</text>\n</svg>",
+        h - 20.0
+    );
+    s
+}
+
+/// One grid point of `--json`.
+#[derive(Debug, serde::Serialize)]
+pub struct JsonPoint<'a> {
+    pub params: BTreeMap<&'a str, f64>,
+    pub is_default: bool,
+    pub conditions: Vec<JsonCell<'a>>,
+}
+
+/// One condition at a grid point: its row, or the error of a failed run.
+#[derive(Debug, serde::Serialize)]
+#[serde(untagged)]
+pub enum JsonCell<'a> {
+    Run(super::JsonRow<'a>),
+    Failed { name: &'a str, error: &'a str },
+}
+
+/// The map's `--json` points.
+pub fn json_points(m: &VerdictMap) -> Vec<JsonPoint<'_>> {
+    m.points
+        .iter()
+        .map(|p| JsonPoint {
+            params: p.params.iter().map(|(n, v)| (n.as_str(), *v)).collect(),
+            is_default: p.is_default,
+            conditions: p
+                .runs
+                .iter()
+                .zip(&m.conditions)
+                .map(|(r, name)| match r {
+                    Ok(r) => JsonCell::Run(super::JsonRow::of(r)),
+                    Err(e) => JsonCell::Failed {
+                        name: name.as_str(),
+                        error: e.as_str(),
+                    },
+                })
+                .collect(),
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn axes_parse_numbers_and_caliper_names() {
+        let a = parse_axis("seal_squeeze=0.1,0.15, 0.2").unwrap();
+        assert_eq!(a.name, "seal_squeeze");
+        assert_eq!(a.values, vec![0.1, 0.15, 0.2]);
+        let c = parse_axis("caliper=floating,lumped").unwrap();
+        assert_eq!(c.name, "caliper_layout");
+        assert_eq!(c.values, vec![0.0, 1.0]);
+        assert!(parse_axis("seal_squeeze").is_err());
+        assert!(parse_axis("seal_squeeze=").is_err());
+        assert!(parse_axis("seal_squeeze=a").is_err());
+    }
+
+    #[test]
+    fn grid_is_the_cartesian_product_last_axis_fastest() {
+        let g = grid(&[
+            Axis {
+                name: "a".into(),
+                values: vec![1.0, 2.0],
+            },
+            Axis {
+                name: "b".into(),
+                values: vec![3.0, 4.0, 5.0],
+            },
+        ]);
+        assert_eq!(g.len(), 6);
+        assert_eq!(g[0], vec![1.0, 3.0]);
+        assert_eq!(g[2], vec![1.0, 5.0]);
+        assert_eq!(g[3], vec![2.0, 3.0]);
+    }
+
+    #[test]
+    fn torque_colour_darkens_with_torque() {
+        let (lo, hi) = (torque_colour(0.1), torque_colour(200.0));
+        assert_eq!(lo, "#fff5c8");
+        assert_eq!(hi, "#af1414");
+    }
+}
