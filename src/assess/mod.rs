@@ -307,6 +307,10 @@ pub fn run_one(
 ) -> Result<ConditionRun, AssessError> {
     let drive = drive_of(setup, spec)?;
     let profile = &drive.profile;
+    let opts = RunOptions {
+        target_pressure_pa: drive.target_pressure_pa,
+        ..setup.run.clone()
+    };
     let mut run = match setup.backend {
         Backend::InProcess => {
             let sim = crate::cosim::in_process(
@@ -315,7 +319,7 @@ pub fn run_one(
                 setup.cosim.clone(),
             )
             .map_err(AssessError::Cosim)?;
-            run_generic(sim, profile, &setup.run, on_steps)
+            run_generic(sim, profile, &opts, on_steps)
         }
         Backend::Fmu => {
             let sim = crate::cosim::fmu::load(
@@ -325,7 +329,7 @@ pub fn run_one(
                 setup.cosim.clone(),
             )
             .map_err(AssessError::Cosim)?;
-            run_generic(sim, profile, &setup.run, on_steps)
+            run_generic(sim, profile, &opts, on_steps)
         }
     }?;
     run.target_pressure_pa = drive.target_pressure_pa;

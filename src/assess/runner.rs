@@ -14,6 +14,11 @@ pub struct RunOptions {
     pub paper_torque: PaperTorque,
     /// Keep every n-th sample in the history (1 = all); the indices use every step.
     pub record_every: u64,
+    /// The driver's target caliper pressure [Pa] (vehicle route): once the caliper pressure
+    /// reaches it in a cycle, the pedal is held where it is until the profile's release comes
+    /// down to it (a driver brakes to a deceleration, not to a travel: in a second cycle the
+    /// piston may start nearer the disc). None: the profile's travel as it is.
+    pub target_pressure_pa: Option<f64>,
 }
 
 impl Default for RunOptions {
@@ -24,6 +29,7 @@ impl Default for RunOptions {
             paper_torque: PaperTorque::default(),
             // 1 ms at the default 0.1 ms step: smooth plots, CSVs of ~30k rows.
             record_every: 10,
+            target_pressure_pa: None,
         }
     }
 }
@@ -72,10 +78,22 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
     let mut history = Vec::new();
     let mut steps = 0_u64;
     let mut reference = None;
-    let take = |sim: &mut CoSimulation<H, S>, steps: &mut u64| -> Result<Sample, AssessError> {
+    // The driver's hold (see `RunOptions::target_pressure_pa`): the travel at which the
+    // pressure reached the target in the current cycle, cleared when the profile is back at 0.
+    let mut hold: Option<f64> = None;
+    let mut take = |sim: &mut CoSimulation<H, S>, steps: &mut u64| -> Result<Sample, AssessError> {
         let t_next = (*steps + 1) as f64 * h;
+        let wanted = profile.travel_m(t_next);
+        let last = sim.last();
+        if wanted <= 0.0 {
+            hold = None;
+        } else if let Some(p) = opts.target_pressure_pa {
+            if hold.is_none() && last.hydraulics.caliper_pressure_pa >= p {
+                hold = Some(last.pedal_travel_m);
+            }
+        }
         let s = sim
-            .step(profile.travel_m(t_next))
+            .step(hold.map_or(wanted, |x| wanted.min(x)))
             .map_err(AssessError::Cosim)?;
         *steps += 1;
         Ok(s)
@@ -90,8 +108,10 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
     let mut restoring_first: Option<f64> = None;
     let mut sliding = 0.0_f64;
     let mut peak_pressure = f64::NEG_INFINITY;
+    let mut peak_pedal = 0.0_f64;
     let mut track = |s: &Sample| {
         peak_pressure = peak_pressure.max(s.hydraulics.caliper_pressure_pa);
+        peak_pedal = peak_pedal.max(s.pedal_travel_m);
         if restoring_first.is_none() && s.t_s >= t_first_release - 0.5 * h {
             restoring_first = Some(s.seal.restoring_force_n);
         }
@@ -198,7 +218,7 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
         steady,
         t_end_s: last.t_s,
         reference_displacement_m: reference,
-        peak_pedal_m: profile.peak_m(),
+        peak_pedal_m: peak_pedal,
         target_pressure_pa: None,
         history,
         steps,
