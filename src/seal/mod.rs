@@ -20,6 +20,7 @@ pub mod elastic;
 pub mod film;
 pub mod fluid;
 pub mod friction;
+pub mod groove;
 pub mod linenewton;
 pub mod params;
 pub mod reynolds;
