@@ -244,7 +244,7 @@ fn esc(s: &str) -> String {
 
 /// The map as SVG: a column per grid point, a row per condition.
 pub fn svg(m: &VerdictMap) -> String {
-    let (cw, ch, left, top) = (120.0, 56.0, 110.0, 120.0);
+    let (cw, ch, left, top) = (100.0, 56.0, 130.0, 120.0);
     let w = left + cw * m.points.len() as f64 + 20.0;
     let h = top + ch * m.conditions.len() as f64 + 60.0;
     let mut s = format!(
@@ -254,10 +254,10 @@ pub fn svg(m: &VerdictMap) -> String {
     );
     for (k, p) in m.points.iter().enumerate() {
         let x = left + cw * k as f64;
-        for (j, (n, v)) in p.params.iter().enumerate() {
+        for (j, (_, v)) in p.params.iter().enumerate() {
             let _ = writeln!(
                 s,
-                "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\"{}>{}={v}</text>",
+                "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\"{}>{v}</text>",
                 x + cw / 2.0,
                 top - 40.0 + 14.0 * j as f64,
                 if p.is_default {
@@ -265,7 +265,6 @@ pub fn svg(m: &VerdictMap) -> String {
                 } else {
                     ""
                 },
-                esc(n)
             );
         }
         if p.is_default {
@@ -319,6 +318,15 @@ pub fn svg(m: &VerdictMap) -> String {
                 y + ch / 2.0 + 12.0
             );
         }
+    }
+    // The axis names head the rows of values above the columns.
+    for (j, a) in m.axes.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "<text x=\"10\" y=\"{}\" font-style=\"italic\">{}</text>",
+            top - 40.0 + 14.0 * j as f64,
+            esc(&a.name)
+        );
     }
     for (i, c) in m.conditions.iter().enumerate() {
         let _ = writeln!(
