@@ -116,134 +116,140 @@
     <!-- 13 --><ScalarVariable name="solver_iterations" valueReference="12" causality="output" variability="discrete" description="Iterations of the coupled seal solver in the last step">
       <Integer/>
     </ScalarVariable>
+    <!-- 14 --><ScalarVariable name="seal_deflection" valueReference="13" causality="output" variability="continuous" description="Axial deflection of the seal's contact band (stick/slip state), positive towards the disc: the rollback it stores">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- 15 --><ScalarVariable name="breakaway_force" valueReference="14" causality="output" variability="continuous" description="Breakaway (maximum static) friction at this step's pressure, speed and temperature (magnitude)">
+      <Real unit="N"/>
+    </ScalarVariable>
     <!-- BEGIN SealParams::infos() -->
-    <!-- 14 --><ScalarVariable name="piston_diameter_m" valueReference="100" causality="parameter" variability="fixed" initial="exact" description="piston outer diameter D_rod (Table 3)">
+    <!-- 16 --><ScalarVariable name="piston_diameter_m" valueReference="100" causality="parameter" variability="fixed" initial="exact" description="piston outer diameter D_rod (Table 3)">
       <Real unit="m" start="0.05" min="0.001" max="1"/>
     </ScalarVariable>
-    <!-- 15 --><ScalarVariable name="piston_inner_diameter_m" valueReference="101" causality="parameter" variability="fixed" initial="exact" description="piston inner diameter d_rod, eq. 21 (Table 3)">
+    <!-- 17 --><ScalarVariable name="piston_inner_diameter_m" valueReference="101" causality="parameter" variability="fixed" initial="exact" description="piston inner diameter d_rod, eq. 21 (Table 3)">
       <Real unit="m" start="0.047" min="0" max="1"/>
     </ScalarVariable>
-    <!-- 16 --><ScalarVariable name="cylinder_inner_diameter_m" valueReference="102" causality="parameter" variability="fixed" initial="exact" description="cylinder inner diameter; radial seal section = (D_cyl - D)/2 (Table 3)">
+    <!-- 18 --><ScalarVariable name="cylinder_inner_diameter_m" valueReference="102" causality="parameter" variability="fixed" initial="exact" description="cylinder inner diameter; radial seal section = (D_cyl - D)/2 (Table 3)">
       <Real unit="m" start="0.06" min="0.001" max="1"/>
     </ScalarVariable>
-    <!-- 17 --><ScalarVariable name="seal_width_m" valueReference="103" causality="parameter" variability="fixed" initial="exact" description="seal axial width W (Table 3)">
+    <!-- 19 --><ScalarVariable name="seal_width_m" valueReference="103" causality="parameter" variability="fixed" initial="exact" description="seal axial width W (Table 3)">
       <Real unit="m" start="0.0035" min="0.0001" max="0.1"/>
     </ScalarVariable>
-    <!-- 18 --><ScalarVariable name="seal_squeeze" valueReference="104" causality="parameter" variability="fixed" initial="exact" description="installation squeeze s = (h_free - h_groove)/h_free, eq. 19 eps_z = -s; default 0.20 identified from the paper's restoring force 58-63 N at p&lt;=0 (Sec. 5.2), upper end of practice 10-20 % (Parker ORD 5700)">
+    <!-- 20 --><ScalarVariable name="seal_squeeze" valueReference="104" causality="parameter" variability="fixed" initial="exact" description="installation squeeze s = (h_free - h_groove)/h_free, eq. 19 eps_z = -s; default 0.20 identified from the paper's restoring force 58-63 N at p&lt;=0 (Sec. 5.2), upper end of practice 10-20 % (Parker ORD 5700)">
       <Real unit="1" start="0.2" min="0" max="0.5"/>
     </ScalarVariable>
-    <!-- 19 --><ScalarVariable name="seal_circumferential_strain" valueReference="105" causality="parameter" variability="fixed" initial="exact" description="circumferential stretch eps_y of eq. 19 (assumed)">
+    <!-- 21 --><ScalarVariable name="seal_circumferential_strain" valueReference="105" causality="parameter" variability="fixed" initial="exact" description="circumferential stretch eps_y of eq. 19 (assumed)">
       <Real unit="1" start="0.01" min="-0.1" max="0.2"/>
     </ScalarVariable>
-    <!-- 20 --><ScalarVariable name="seal_chamfer_radius_m" valueReference="106" causality="parameter" variability="fixed" initial="exact" description="seal edge chamfer radius r (eq. 34) = edge fall-off length of p_sc">
+    <!-- 22 --><ScalarVariable name="seal_chamfer_radius_m" valueReference="106" causality="parameter" variability="fixed" initial="exact" description="seal edge chamfer radius r (eq. 34) = edge fall-off length of p_sc">
       <Real unit="m" start="0.0003" min="1e-6" max="0.01"/>
     </ScalarVariable>
-    <!-- 21 --><ScalarVariable name="contact_pressure_tilt" valueReference="107" causality="parameter" variability="fixed" initial="exact" description="linear tilt of p_sc(y), > 0 = higher on the fluid side">
+    <!-- 23 --><ScalarVariable name="contact_pressure_tilt" valueReference="107" causality="parameter" variability="fixed" initial="exact" description="linear tilt of p_sc(y), > 0 = higher on the fluid side">
       <Real unit="1" start="0.3" min="-0.9" max="0.9"/>
     </ScalarVariable>
-    <!-- 22 --><ScalarVariable name="piston_youngs_modulus_pa" valueReference="108" causality="parameter" variability="fixed" initial="exact" description="piston/cylinder Young's modulus (Table 3)">
+    <!-- 24 --><ScalarVariable name="piston_youngs_modulus_pa" valueReference="108" causality="parameter" variability="fixed" initial="exact" description="piston/cylinder Young's modulus (Table 3)">
       <Real unit="Pa" start="207000000000" min="1000000000" max="10000000000000"/>
     </ScalarVariable>
-    <!-- 23 --><ScalarVariable name="piston_poisson_ratio" valueReference="109" causality="parameter" variability="fixed" initial="exact" description="piston/cylinder Poisson ratio (Table 3)">
+    <!-- 25 --><ScalarVariable name="piston_poisson_ratio" valueReference="109" causality="parameter" variability="fixed" initial="exact" description="piston/cylinder Poisson ratio (Table 3)">
       <Real unit="1" start="0.3" min="0" max="0.499"/>
     </ScalarVariable>
-    <!-- 24 --><ScalarVariable name="piston_thermal_expansion_per_k" valueReference="110" causality="parameter" variability="fixed" initial="exact" description="piston thermal expansion coefficient (Table 3)">
+    <!-- 26 --><ScalarVariable name="piston_thermal_expansion_per_k" valueReference="110" causality="parameter" variability="fixed" initial="exact" description="piston thermal expansion coefficient (Table 3)">
       <Real unit="1/K" start="1.2e-5" min="0" max="0.001"/>
     </ScalarVariable>
-    <!-- 25 --><ScalarVariable name="seal_thermal_expansion_per_k" valueReference="111" causality="parameter" variability="fixed" initial="exact" description="seal thermal expansion coefficient (Table 3)">
+    <!-- 27 --><ScalarVariable name="seal_thermal_expansion_per_k" valueReference="111" causality="parameter" variability="fixed" initial="exact" description="seal thermal expansion coefficient (Table 3)">
       <Real unit="1/K" start="0.0002" min="0" max="0.01"/>
     </ScalarVariable>
-    <!-- 26 --><ScalarVariable name="seal_poisson_ratio" valueReference="112" causality="parameter" variability="fixed" initial="exact" description="seal Poisson ratio (Table 3)">
+    <!-- 28 --><ScalarVariable name="seal_poisson_ratio" valueReference="112" causality="parameter" variability="fixed" initial="exact" description="seal Poisson ratio (Table 3)">
       <Real unit="1" start="0.49" min="0" max="0.4999"/>
     </ScalarVariable>
-    <!-- 27 --><ScalarVariable name="seal_modulus_factor" valueReference="113" causality="parameter" variability="fixed" initial="exact" description="factor on E(T) = 7.1717 - 0.01364 T MPa (sensitivity)">
+    <!-- 29 --><ScalarVariable name="seal_modulus_factor" valueReference="113" causality="parameter" variability="fixed" initial="exact" description="factor on E(T) = 7.1717 - 0.01364 T MPa (sensitivity)">
       <Real unit="1" start="1" min="0.1" max="10"/>
     </ScalarVariable>
-    <!-- 28 --><ScalarVariable name="reference_temperature_c" valueReference="114" causality="parameter" variability="fixed" initial="exact" description="installation (reference) temperature theta_0">
+    <!-- 30 --><ScalarVariable name="reference_temperature_c" valueReference="114" causality="parameter" variability="fixed" initial="exact" description="installation (reference) temperature theta_0">
       <Real unit="degC" start="23" min="-40" max="135"/>
     </ScalarVariable>
-    <!-- 29 --><ScalarVariable name="seal_roughness_m" valueReference="115" causality="parameter" variability="fixed" initial="exact" description="seal RMS roughness sigma_1 (Table 3)">
+    <!-- 31 --><ScalarVariable name="seal_roughness_m" valueReference="115" causality="parameter" variability="fixed" initial="exact" description="seal RMS roughness sigma_1 (Table 3)">
       <Real unit="m" start="1.67e-6" min="1e-9" max="0.0001"/>
     </ScalarVariable>
-    <!-- 30 --><ScalarVariable name="piston_roughness_m" valueReference="116" causality="parameter" variability="fixed" initial="exact" description="piston RMS roughness sigma_2 (Table 3)">
+    <!-- 32 --><ScalarVariable name="piston_roughness_m" valueReference="116" causality="parameter" variability="fixed" initial="exact" description="piston RMS roughness sigma_2 (Table 3)">
       <Real unit="m" start="2.3e-7" min="0" max="0.0001"/>
     </ScalarVariable>
-    <!-- 31 --><ScalarVariable name="asperity_radius_m" valueReference="117" causality="parameter" variability="fixed" initial="exact" description="asperity summit radius R (assumed)">
+    <!-- 33 --><ScalarVariable name="asperity_radius_m" valueReference="117" causality="parameter" variability="fixed" initial="exact" description="asperity summit radius R (assumed)">
       <Real unit="m" start="1e-5" min="1e-8" max="0.01"/>
     </ScalarVariable>
-    <!-- 32 --><ScalarVariable name="asperity_density_radius_roughness" valueReference="118" causality="parameter" variability="fixed" initial="exact" description="GW eta*beta*sigma (assumed, 0.03-0.05 typical)">
+    <!-- 34 --><ScalarVariable name="asperity_density_radius_roughness" valueReference="118" causality="parameter" variability="fixed" initial="exact" description="GW eta*beta*sigma (assumed, 0.03-0.05 typical)">
       <Real unit="1" start="0.05" min="0.0001" max="1"/>
     </ScalarVariable>
-    <!-- 33 --><ScalarVariable name="roughness_realisation_scale" valueReference="119" causality="parameter" variability="fixed" initial="exact" description="node-level roughness realisation amplitude / sigma (eq. 6), 0 = off">
+    <!-- 35 --><ScalarVariable name="roughness_realisation_scale" valueReference="119" causality="parameter" variability="fixed" initial="exact" description="node-level roughness realisation amplitude / sigma (eq. 6), 0 = off">
       <Real unit="1" start="0" min="0" max="3"/>
     </ScalarVariable>
-    <!-- 34 --><ScalarVariable name="roughness_seed" valueReference="120" causality="parameter" variability="fixed" initial="exact" description="seed of the roughness realisation (integer)">
+    <!-- 36 --><ScalarVariable name="roughness_seed" valueReference="120" causality="parameter" variability="fixed" initial="exact" description="seed of the roughness realisation (integer)">
       <Real unit="1" start="1" min="0" max="4294967295"/>
     </ScalarVariable>
-    <!-- 35 --><ScalarVariable name="dry_friction_coefficient" valueReference="121" causality="parameter" variability="fixed" initial="exact" description="dry friction coefficient f_c (Table 3)">
+    <!-- 37 --><ScalarVariable name="dry_friction_coefficient" valueReference="121" causality="parameter" variability="fixed" initial="exact" description="dry friction coefficient f_c (Table 3)">
       <Real unit="1" start="0.06" min="0" max="1"/>
     </ScalarVariable>
-    <!-- 36 --><ScalarVariable name="wear_coefficient" valueReference="122" causality="parameter" variability="fixed" initial="exact" description="Archard dry wear coefficient k_0, eq. 26 (assumed)">
+    <!-- 38 --><ScalarVariable name="wear_coefficient" valueReference="122" causality="parameter" variability="fixed" initial="exact" description="Archard dry wear coefficient k_0, eq. 26 (assumed)">
       <Real unit="1" start="1e-5" min="0" max="1"/>
     </ScalarVariable>
-    <!-- 37 --><ScalarVariable name="seal_hardness_pa" valueReference="123" causality="parameter" variability="fixed" initial="exact" description="seal surface hardness H_m, eq. 25 (assumed)">
+    <!-- 39 --><ScalarVariable name="seal_hardness_pa" valueReference="123" causality="parameter" variability="fixed" initial="exact" description="seal surface hardness H_m, eq. 25 (assumed)">
       <Real unit="Pa" start="10000000" min="100000" max="10000000000"/>
     </ScalarVariable>
-    <!-- 38 --><ScalarVariable name="fluid_density_kg_per_m3" valueReference="124" causality="parameter" variability="fixed" initial="exact" description="brake fluid density (Table 3)">
+    <!-- 40 --><ScalarVariable name="fluid_density_kg_per_m3" valueReference="124" causality="parameter" variability="fixed" initial="exact" description="brake fluid density (Table 3)">
       <Real unit="kg/m3" start="850" min="100" max="3000"/>
     </ScalarVariable>
-    <!-- 39 --><ScalarVariable name="fluid_bulk_modulus_pa" valueReference="125" causality="parameter" variability="fixed" initial="exact" description="brake fluid bulk modulus (Table 3); Dowson-Higginson c_a = 1/K">
+    <!-- 41 --><ScalarVariable name="fluid_bulk_modulus_pa" valueReference="125" causality="parameter" variability="fixed" initial="exact" description="brake fluid bulk modulus (Table 3); Dowson-Higginson c_a = 1/K">
       <Real unit="Pa" start="1700000000" min="10000000" max="1e18"/>
     </ScalarVariable>
-    <!-- 40 --><ScalarVariable name="fluid_density_cb_per_pa" valueReference="126" causality="parameter" variability="fixed" initial="exact" description="Dowson-Higginson density constant c_b (standard value)">
+    <!-- 42 --><ScalarVariable name="fluid_density_cb_per_pa" valueReference="126" causality="parameter" variability="fixed" initial="exact" description="Dowson-Higginson density constant c_b (standard value)">
       <Real unit="1/Pa" start="1.7e-9" min="0" max="1e-6"/>
     </ScalarVariable>
-    <!-- 41 --><ScalarVariable name="fluid_viscosity_m40_m2_per_s" valueReference="127" causality="parameter" variability="fixed" initial="exact" description="kinematic viscosity at -40 degC (DOT 4, FMVSS 116)">
+    <!-- 43 --><ScalarVariable name="fluid_viscosity_m40_m2_per_s" valueReference="127" causality="parameter" variability="fixed" initial="exact" description="kinematic viscosity at -40 degC (DOT 4, FMVSS 116)">
       <Real unit="m2/s" start="0.0015" min="1e-6" max="0.1"/>
     </ScalarVariable>
-    <!-- 42 --><ScalarVariable name="fluid_viscosity_100_m2_per_s" valueReference="128" causality="parameter" variability="fixed" initial="exact" description="kinematic viscosity at 100 degC (DOT 4, FMVSS 116)">
+    <!-- 44 --><ScalarVariable name="fluid_viscosity_100_m2_per_s" valueReference="128" causality="parameter" variability="fixed" initial="exact" description="kinematic viscosity at 100 degC (DOT 4, FMVSS 116)">
       <Real unit="m2/s" start="2e-6" min="1e-7" max="0.001"/>
     </ScalarVariable>
-    <!-- 43 --><ScalarVariable name="fluid_viscosity_factor" valueReference="129" causality="parameter" variability="fixed" initial="exact" description="factor on the fluid viscosity (sensitivity)">
+    <!-- 45 --><ScalarVariable name="fluid_viscosity_factor" valueReference="129" causality="parameter" variability="fixed" initial="exact" description="factor on the fluid viscosity (sensitivity)">
       <Real unit="1" start="1" min="0.01" max="100"/>
     </ScalarVariable>
-    <!-- 44 --><ScalarVariable name="pressure_viscosity_coefficient_per_pa" valueReference="130" causality="parameter" variability="fixed" initial="exact" description="pressure-viscosity coefficient alpha (assumed)">
+    <!-- 46 --><ScalarVariable name="pressure_viscosity_coefficient_per_pa" valueReference="130" causality="parameter" variability="fixed" initial="exact" description="pressure-viscosity coefficient alpha (assumed)">
       <Real unit="1/Pa" start="1e-8" min="0" max="1e-7"/>
     </ScalarVariable>
-    <!-- 45 --><ScalarVariable name="cavitation_pressure_pa" valueReference="131" causality="parameter" variability="fixed" initial="exact" description="cavitation (gauge) pressure of the film (Christopherson); very negative = off">
+    <!-- 47 --><ScalarVariable name="cavitation_pressure_pa" valueReference="131" causality="parameter" variability="fixed" initial="exact" description="cavitation (gauge) pressure of the film (Christopherson); very negative = off">
       <Real unit="Pa" start="-101325" min="-1e12" max="0"/>
     </ScalarVariable>
-    <!-- 46 --><ScalarVariable name="seal_shear_stiffness_n_per_m" valueReference="132" causality="parameter" variability="fixed" initial="exact" description="seal axial shear stiffness k_t; 0 = G(T)*pi*D*W/section">
+    <!-- 48 --><ScalarVariable name="seal_shear_stiffness_n_per_m" valueReference="132" causality="parameter" variability="fixed" initial="exact" description="seal axial shear stiffness k_t; 0 = G(T)*pi*D*W/section">
       <Real unit="N/m" start="0" min="0" max="10000000000"/>
     </ScalarVariable>
-    <!-- 47 --><ScalarVariable name="grid_nx" valueReference="133" causality="parameter" variability="fixed" initial="exact" description="circumferential grid cells (integer, paper 40)">
+    <!-- 49 --><ScalarVariable name="grid_nx" valueReference="133" causality="parameter" variability="fixed" initial="exact" description="circumferential grid cells (integer, paper 40)">
       <Real unit="1" start="40" min="1" max="2048"/>
     </ScalarVariable>
-    <!-- 48 --><ScalarVariable name="grid_ny" valueReference="134" causality="parameter" variability="fixed" initial="exact" description="axial grid cells (integer, paper 20)">
+    <!-- 50 --><ScalarVariable name="grid_ny" valueReference="134" causality="parameter" variability="fixed" initial="exact" description="axial grid cells (integer, paper 20)">
       <Real unit="1" start="20" min="2" max="2048"/>
     </ScalarVariable>
-    <!-- 49 --><ScalarVariable name="solver" valueReference="135" causality="parameter" variability="fixed" initial="exact" description="coupled solver: 0 = fast, 1 = reference point SOR">
+    <!-- 51 --><ScalarVariable name="solver" valueReference="135" causality="parameter" variability="fixed" initial="exact" description="coupled solver: 0 = fast, 1 = reference point SOR">
       <Real unit="1" start="0" min="0" max="1"/>
     </ScalarVariable>
-    <!-- 50 --><ScalarVariable name="tolerance" valueReference="136" causality="parameter" variability="fixed" initial="exact" description="film convergence tolerance eps_h (max change / sigma; paper 1e-4)">
+    <!-- 52 --><ScalarVariable name="tolerance" valueReference="136" causality="parameter" variability="fixed" initial="exact" description="film convergence tolerance eps_h (max change / sigma; paper 1e-4)">
       <Real unit="1" start="0.0001" min="1e-12" max="0.1"/>
     </ScalarVariable>
-    <!-- 51 --><ScalarVariable name="max_iterations" valueReference="137" causality="parameter" variability="fixed" initial="exact" description="maximum coupled (outer) iterations (integer)">
+    <!-- 53 --><ScalarVariable name="max_iterations" valueReference="137" causality="parameter" variability="fixed" initial="exact" description="maximum coupled (outer) iterations (integer)">
       <Real unit="1" start="300" min="1" max="1000000"/>
     </ScalarVariable>
-    <!-- 52 --><ScalarVariable name="reynolds_sor_factor" valueReference="138" causality="parameter" variability="fixed" initial="exact" description="SOR factor of the Reynolds sweeps (paper beta_h = 1.59)">
+    <!-- 54 --><ScalarVariable name="reynolds_sor_factor" valueReference="138" causality="parameter" variability="fixed" initial="exact" description="SOR factor of the Reynolds sweeps (paper beta_h = 1.59)">
       <Real unit="1" start="1.59" min="0.05" max="1.99"/>
     </ScalarVariable>
-    <!-- 53 --><ScalarVariable name="linear_tolerance" valueReference="139" causality="parameter" variability="fixed" initial="exact" description="relative tolerance of the linear (SOR) solves">
+    <!-- 55 --><ScalarVariable name="linear_tolerance" valueReference="139" causality="parameter" variability="fixed" initial="exact" description="relative tolerance of the linear (SOR) solves">
       <Real unit="1" start="1e-9" min="1e-15" max="0.01"/>
     </ScalarVariable>
-    <!-- 54 --><ScalarVariable name="linear_max_sweeps" valueReference="140" causality="parameter" variability="fixed" initial="exact" description="maximum SOR sweeps per linear solve (integer)">
+    <!-- 56 --><ScalarVariable name="linear_max_sweeps" valueReference="140" causality="parameter" variability="fixed" initial="exact" description="maximum SOR sweeps per linear solve (integer)">
       <Real unit="1" start="200000" min="1" max="100000000"/>
     </ScalarVariable>
-    <!-- 55 --><ScalarVariable name="film_relaxation" valueReference="141" causality="parameter" variability="fixed" initial="exact" description="relaxation of the film update (eq. 36), &lt;= 1">
+    <!-- 57 --><ScalarVariable name="film_relaxation" valueReference="141" causality="parameter" variability="fixed" initial="exact" description="relaxation of the film update (eq. 36), &lt;= 1">
       <Real unit="1" start="1" min="0.01" max="1"/>
     </ScalarVariable>
-    <!-- 56 --><ScalarVariable name="film_gap_floor_ratio" valueReference="142" causality="parameter" variability="fixed" initial="exact" description="floor of the Reynolds flow gap / sigma (numerical guard)">
+    <!-- 58 --><ScalarVariable name="film_gap_floor_ratio" valueReference="142" causality="parameter" variability="fixed" initial="exact" description="floor of the Reynolds flow gap / sigma (numerical guard)">
       <Real unit="1" start="0.01" min="1e-6" max="1"/>
     </ScalarVariable>
     <!-- END SealParams::infos() -->
@@ -260,6 +266,8 @@
       <Unknown index="11"/>
       <Unknown index="12"/>
       <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="4"/>
@@ -272,6 +280,8 @@
       <Unknown index="11"/>
       <Unknown index="12"/>
       <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -42,7 +42,10 @@ on the piston is solved in mixed lubrication: static contact pressure from the i
 temperature and fluid pressure; Reynolds equation for the film pressure; Greenwood-Williamson
 asperity contact; elastic micro-deformation of piston and seal; Archard wear. While the seal grips
 the piston it deflects axially until the breakaway friction is reached, then it slides with the
-kinetic friction. The paper's drag criterion is restoring force &lt; sliding resistance.</p>
+kinetic friction. Outputs include the seal's deflection (the rollback it stores) and the
+breakaway force. The paper explains drag by restoring force &lt; sliding resistance (its mechanism,
+§2.2 and §5.2); the drag verdict is the QC/T 592-2013 criterion applied to the brake (pad contact,
+piston advance relative to the disc, drag torque), which needs the hydraulic model.</p>
 <p>Sign convention: velocity, displacement and force are positive towards the disc (extension).
 Temperature is an input in K (display degC); outside 23-135 degC, the validity range of the seal
 modulus law, the FMU returns fmi2Warning.</p>
@@ -174,6 +177,8 @@ impl Model for SealDragModel {
             VR_FILM_RATIO_MEAN => o.film_ratio_mean,
             VR_ASPERITY_LOAD_SHARE => o.asperity_load_share,
             VR_WEAR_DEPTH_MAX => o.wear_depth_max_m,
+            VR_SEAL_DEFLECTION => o.seal_deflection_m,
+            VR_BREAKAWAY_FORCE => o.breakaway_friction_n,
             _ => {
                 let name = super::real_parameter_name(VARIABLES, vr)
                     .ok_or(format!("no Real variable with value reference {vr}"))?;
