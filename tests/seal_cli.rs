@@ -100,7 +100,9 @@ fn bad_set_names_parameter_and_range() {
 /// `continuation_steps` is the solver's count, not a constant: at the fold point of
 /// tests/seal_history.rs (step 96 of the python FMU table, −0.9 mm/s, 2.664 MPa, 40 °C) the
 /// direct solve cannot converge (the branch from rest folds, docs/physics.md "Convergence"),
-/// so the JSON must report a continuation (> 0), and `iterations` includes its solves.
+/// so the JSON must report a continuation (> 0), and `iterations` includes its solves. The
+/// fold was found with the installation of the time, a 4 % squeeze (Table 3's 0.2 mm read as
+/// interference); at the 20 % default (issue 12) this point converges directly.
 #[test]
 fn solve_json_reports_the_continuation_at_the_fold_point() {
     let out = sealdrag()
@@ -112,6 +114,8 @@ fn solve_json_reports_the_continuation_at_the_fold_point() {
             "2664000",
             "--temperature",
             "40",
+            "--set",
+            "seal_squeeze=0.04",
             "--json",
         ])
         .output()

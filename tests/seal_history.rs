@@ -15,9 +15,19 @@ const REPRO: SealInput = SealInput {
     temperature_c: 40.0,
 };
 
+/// The installation the fold point was found at: Table 3's 0.2 mm read as interference, a
+/// 4 % squeeze (the default before issue 12; at the 0.20 default this point converges
+/// directly and the table's step 96 sticks).
+fn table3_installation() -> SealParams {
+    SealParams {
+        seal_squeeze: 0.04,
+        ..SealParams::default()
+    }
+}
+
 #[test]
 fn the_fold_point_converges_cold_with_a_consistent_friction() {
-    let s = solve_point(&SealParams::default(), &REPRO).expect("the reproducer converges");
+    let s = solve_point(&table3_installation(), &REPRO).expect("the reproducer converges");
     assert!(s.converged);
     // Issue 2's sign convention: on retraction (velocity < 0) the seal's force on the piston
     // points towards the disc (> 0).
@@ -35,7 +45,7 @@ fn the_fold_point_is_the_branch_reached_by_a_fine_pressure_ramp() {
     // Independent route to the same point: warm-started steps of 0.1332 MPa from 0 Pa at the
     // same velocity (no continuation needed in any step). The continuation's answer must be
     // this solution to within the solver tolerance (1e-4 of the film in σ → friction 1e-3).
-    let p = SealParams::default();
+    let p = table3_installation();
     let mut ws = Workspace::default();
     let mut start = Start::Cold;
     let mut last = None;
@@ -108,7 +118,7 @@ fn the_python_fmu_table_runs_to_the_end() {
         };
         (inp, 1e-3)
     });
-    let h = run_history(SealParams::default(), inputs);
+    let h = run_history(table3_installation(), inputs);
     // The history did cross the former failure: sliding back at −0.9 mm/s and 2.664 MPa.
     let (i96, o96) = &h[96];
     assert!((i96.velocity_mps - REPRO.velocity_mps).abs() < 1e-12);
