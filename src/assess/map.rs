@@ -176,7 +176,11 @@ fn cell_text(r: &Result<ConditionRun, String>) -> String {
                 format!("clear {:.2} N·m", i.drag_torque_nm)
             }
         }
-        Err(e) => format!("failed: {}", e.replace('|', "/")),
+        // The start of the error; the full text is in the JSON's map.
+        Err(e) => format!(
+            "failed: {}",
+            e.chars().take(90).collect::<String>().replace('|', "/")
+        ),
     }
 }
 
