@@ -135,7 +135,7 @@
     <!-- 19 --><ScalarVariable name="seal_width_m" valueReference="103" causality="parameter" variability="fixed" initial="exact" description="seal axial width W (Table 3)">
       <Real unit="m" start="0.0035" min="0.0001" max="0.1"/>
     </ScalarVariable>
-    <!-- 20 --><ScalarVariable name="seal_squeeze" valueReference="104" causality="parameter" variability="fixed" initial="exact" description="installation squeeze s = (h_free - h_groove)/h_free, eq. 19 eps_z = -s; default 0.20 identified from the paper's restoring force 58-63 N at p&lt;=0 (Sec. 5.2), upper end of practice 10-20 % (Parker ORD 5700)">
+    <!-- 20 --><ScalarVariable name="seal_squeeze" valueReference="104" causality="parameter" variability="fixed" initial="exact" description="installation squeeze s = interference/radial section, eq. 19 eps_z = -s; default 0.20 identified from the paper's restoring force 58-63 N at p&lt;=0 (Sec. 5.2), upper end of practice 10-20 % (Parker ORD 5700)">
       <Real unit="1" start="0.2" min="0" max="0.5"/>
     </ScalarVariable>
     <!-- 21 --><ScalarVariable name="seal_circumferential_strain" valueReference="105" causality="parameter" variability="fixed" initial="exact" description="circumferential stretch eps_y of eq. 19 (assumed)">

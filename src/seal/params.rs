@@ -56,12 +56,13 @@ seal_params! {
     cylinder_inner_diameter_m: 0.060, "m", 1e-3, 1.0, "cylinder inner diameter; radial seal section = (D_cyl - D)/2 (Table 3)", false;
     /// Axial seal width W [m] (Table 3).
     seal_width_m: 0.0035, "m", 1e-4, 0.1, "seal axial width W (Table 3)", false;
-    /// Installation squeeze s [-]: radial compression of the seal section in its groove,
-    /// s = (h_free − h_groove)/h_free, so eq. 19's ε_z = −s. Default 0.20: the paper's own
-    /// restoring force (58–63 N at p ≤ 0, §5.2 text of Fig. 18) identified through eq. 19
-    /// (docs/assessment.md, "Seal installation"); the upper end of dynamic-seal practice
-    /// (10–20 %, Parker O-Ring Handbook ORD 5700). Not from Table 6.
-    seal_squeeze: 0.20, "1", 0.0, 0.5, "installation squeeze s = (h_free - h_groove)/h_free, eq. 19 eps_z = -s; default 0.20 identified from the paper's restoring force 58-63 N at p<=0 (Sec. 5.2), upper end of practice 10-20 % (Parker ORD 5700)", false;
+    /// Installation squeeze s [-]: radial interference ΔR of the seal section in its groove
+    /// over the groove's radial section, s = ΔR/h_groove (Table 3's 0.2 mm on 5 mm = 0.04),
+    /// so eq. 19's ε_z = −s. Default 0.20: the paper's own restoring force (58–63 N at p ≤ 0,
+    /// §5.2 text of Fig. 18) identified through eq. 19 (docs/assessment.md, "Seal
+    /// installation"); the upper end of dynamic-seal practice (10–20 %, Parker O-Ring Handbook
+    /// ORD 5700). Not from Table 6.
+    seal_squeeze: 0.20, "1", 0.0, 0.5, "installation squeeze s = interference/radial section, eq. 19 eps_z = -s; default 0.20 identified from the paper's restoring force 58-63 N at p<=0 (Sec. 5.2), upper end of practice 10-20 % (Parker ORD 5700)", false;
     /// Circumferential installation stretch ε_y of eq. 19 [-] (assumed).
     seal_circumferential_strain: 0.01, "1", -0.1, 0.2, "circumferential stretch eps_y of eq. 19 (assumed)", false;
     /// Chamfer radius r of eq. 34 [m]; also the length over which p_sc falls at each edge.
@@ -212,10 +213,10 @@ impl SealParams {
     pub fn radial_section_m(&self) -> f64 {
         0.5 * (self.cylinder_inner_diameter_m - self.piston_diameter_m)
     }
-    /// Free (uninstalled) radial section of the seal [m]: h_free = h_groove/(1 − s), so the
-    /// installed radial interference is ΔR = s·h_free.
+    /// Free (uninstalled) radial section of the seal [m]: h_groove·(1 + s), the installed
+    /// radial interference being ΔR = s·h_groove.
     pub fn free_radial_section_m(&self) -> f64 {
-        self.radial_section_m() / (1.0 - self.seal_squeeze)
+        self.radial_section_m() * (1.0 + self.seal_squeeze)
     }
     /// Composite RMS roughness σ = sqrt(σ1² + σ2²) [m] (eq. 10).
     pub fn composite_roughness_m(&self) -> f64 {

@@ -44,7 +44,7 @@ pub struct StaticContact {
     /// Seal modulus used [Pa] and whether T was outside the E(T) fit range.
     pub seal_modulus_pa: f64,
     pub temperature_clamped: bool,
-    /// Radial strain ε_z = −s − ū_rod/h_free (eq. 19 with the squeeze s, eq. 21 added).
+    /// Radial strain ε_z = −s − ū_rod/h_groove (eq. 19 with the squeeze s, eq. 21 added).
     pub eps_z: f64,
     /// Mean static contact pressure of eq. 19 [Pa] (floored at 0).
     pub mean_pa: f64,
@@ -103,11 +103,12 @@ pub fn static_contact_into(
     let (e, clamped) = seal_modulus_pa(p, t_c);
     let nu = p.seal_poisson_ratio;
     let dth = t_c - p.reference_temperature_c;
-    // Eq. 19's ε_z: the installation squeeze plus the piston's radial growth (eq. 21), both
-    // as compression of the free section h_free (ε_z = −s at rest).
+    // Eq. 19's ε_z: the installation interference plus the piston's radial growth (eq. 21),
+    // over the groove's radial section (ε_z = −s at rest).
+    let b = p.radial_section_m();
     let h_free = p.free_radial_section_m();
     let u_rod = piston_radial_expansion_m(p, p_cyl, t_c);
-    let eps_z = -p.seal_squeeze - u_rod / h_free;
+    let eps_z = -p.seal_squeeze - u_rod / b;
     let eps_y = p.seal_circumferential_strain;
     // Eq. 19.
     let mean = (e / (1.0 - nu * nu)
@@ -190,7 +191,7 @@ mod tests {
 
     /// The default squeeze 0.20 by hand (eq. 19, 23 °C, p = 0): 9.02484·(0.20 − 0.0049) =
     /// 1.760747 MPa; over the contact band π·50 mm·W_c (W_c = 1.01·3.5 mm, the chamfer fully
-    /// flattened since c = 0.2·6.25/2 mm > r) that is 977 N, ×f_c = 58.6 N of dry breakaway,
+    /// flattened since c = 0.2·6/2 mm > r) that is 977 N, ×f_c = 58.6 N of dry breakaway,
     /// the paper's 58–63 N restoring force (the identification of the default).
     #[test]
     fn default_squeeze_gives_the_identified_contact_force() {
