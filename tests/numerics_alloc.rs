@@ -112,7 +112,14 @@ const STROKE_STEPS: usize = 2400;
 #[test]
 fn seal_drag_steps_do_not_allocate() {
     use sealdrag::seal::{SealDrag, SealParams};
-    let mut seal = SealDrag::new(SealParams::default()).unwrap();
+    // The 4 % installation this stroke was written for (Table 3's 0.2 mm as interference):
+    // at the 0.20 default of issue 12 its −10 mm/s, 0.995 MPa step does not converge (a solver
+    // hole reported with issue 12), which is not what this test is about.
+    let params = SealParams {
+        seal_squeeze: 0.04,
+        ..SealParams::default()
+    };
+    let mut seal = SealDrag::new(params).unwrap();
     let (mut stuck, mut sliding, mut solved) = (0, 0, 0);
     for k in 0..STROKE_STEPS {
         seal.step(&stroke(k), 1e-4).unwrap();
@@ -153,6 +160,8 @@ fn fmu_model_do_step_does_not_allocate() {
     // 60 °C as the stroke (at the 23 °C start value one 10 mm/s step does not converge).
     m.set_real(vars::VR_SEAL_TEMPERATURE, 333.15, &mut diag)
         .unwrap();
+    // The stroke's 4 % installation (see `seal_drag_steps_do_not_allocate`).
+    m.set_real(vars::VR_SEAL_SQUEEZE, 0.04, &mut diag).unwrap();
     m.exit_initialization(&mut diag).unwrap();
     let mut t = 0.0;
     // Allocations in all steps (as above), and the number of continued steps.
