@@ -587,7 +587,12 @@ impl SealDrag {
         } else {
             self.film.lag_s += dt;
             let l = &self.last;
-            film_out = (l.film_ratio_min, l.film_ratio_mean, l.asperity_load_share, 0);
+            film_out = (
+                l.film_ratio_min,
+                l.film_ratio_mean,
+                l.asperity_load_share,
+                0,
+            );
         }
         let fb = self.film.breakaway_n;
         if slipped {
