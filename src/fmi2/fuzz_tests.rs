@@ -20,6 +20,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::exports::*;
+use super::instance::comm_point_tolerance;
 use super::model::*;
 use super::tests::{SinkPtr, callbacks};
 use super::types::*;
@@ -761,7 +762,7 @@ impl Fuzz {
         // SAFETY: our component, plain values.
         let s = unsafe { fmi2DoStep(self.c, t, h, flag) };
         self.note(format!("fmi2DoStep(t {t:e}, h {h:e}, flag {flag}) = {s}"));
-        let tol = 1e-9 * time.abs().max(1.0);
+        let tol = comm_point_tolerance(time, h);
         let args_ok = h.is_finite()
             && h > 0.0
             && t.is_finite()
@@ -770,7 +771,7 @@ impl Fuzz {
             && self
                 .o
                 .stop
-                .is_none_or(|stop| t + h <= stop + 1e-9 * stop.abs().max(1.0));
+                .is_none_or(|stop| t + h <= stop + comm_point_tolerance(stop, h));
         if !allowed(F::DoStep, self.o.st) || !args_ok {
             self.expect("fmi2DoStep", s, &[fmi2Error]);
             self.unchanged("fmi2DoStep", &before);
@@ -781,8 +782,15 @@ impl Fuzz {
             // The model state is as before the step.
             self.unchanged("fmi2DoStep Discard", &before);
             self.o.st = StepFailed;
-            self.o.last_ok = t;
-            self.o.terminate_requested = true;
+            self.o.last_ok = time;
+            // Terminated only when the model says no step size can pass (its log says so).
+            let stop = self
+                .sink
+                .lock()
+                .unwrap()
+                .last()
+                .is_some_and(|m| m.2.contains("fmi2Terminated is now true"));
+            self.o.terminate_requested = stop;
         } else {
             self.steps_done += 1;
             self.o.time = t + h;

@@ -8,7 +8,9 @@ use std::ffi::CString;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::model::{Category, Diagnostics, Level, Model, ModelDescriptor, ModelError, VarType};
+use super::model::{
+    Category, Causality, Diagnostics, Level, Model, ModelDescriptor, ModelError, VarType,
+};
 use super::types::*;
 
 // States of FMI 2.0 Co-Simulation (spec §4.2.4), one bit each so a function's allowed states
@@ -68,11 +70,26 @@ pub fn state_name(s: u32) -> &'static str {
 }
 
 const MAGIC: u64 = 0x5EA1_D4A6_F0F0_2002;
-/// Prefix of a serialized FMU state; followed by the JSON length (u64 LE) and the JSON.
-const STATE_MAGIC: &[u8; 16] = b"sealdrag-fmu2st\n";
+
+/// Smallest spacing of f64 values at |x| (one unit in the last place).
+fn ulp(x: f64) -> f64 {
+    let a = x.abs();
+    if !a.is_finite() {
+        return f64::NAN;
+    }
+    f64::from_bits(a.to_bits() + 1) - a
+}
+
+/// How far a communication point may be from the expected one: rounding of a master that
+/// computes t as n*h or as a running sum (a few ulp of t), plus 1e-9 of the step. Absolute in
+/// ulp, so the same at any startTime (a relative 1e-9*|t| allowed 0.5 s at t = 1e9 s).
+pub fn comm_point_tolerance(expected: f64, h: f64) -> f64 {
+    4.0 * ulp(expected) + 1e-9 * h
+}
 
 /// What the layer itself keeps per instance besides the model (part of an FMU state).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 struct LayerSnapshot {
     state: u32,
     start_time: f64,
@@ -82,9 +99,10 @@ struct LayerSnapshot {
     terminate_requested: bool,
 }
 
+/// The payload of a serialized FMU state (after the checked header of [`super::blob`]).
 #[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct SerializedState {
-    guid: String,
     layer: LayerSnapshot,
     model: Value,
 }
@@ -549,63 +567,78 @@ impl Instance {
         fmi2OK
     }
 
-    pub fn do_step(&mut self, t: f64, h: f64) -> fmi2Status {
+    /// Check the arguments of fmi2DoStep against the communication point and stopTime.
+    fn check_step_args(&self, t: f64, h: f64) -> Result<(), String> {
         if !h.is_finite() || h <= 0.0 {
-            return self.error(&format!(
-                "fmi2DoStep: communicationStepSize must be finite and > 0, got {h}"
+            return Err(format!(
+                "communicationStepSize must be finite and > 0, got {h}"
             ));
         }
-        // Rounding allowance: masters compute t as n*h or as a running sum.
-        let tol = 1e-9 * self.layer.time.abs().max(1.0);
-        if !t.is_finite() || (t - self.layer.time).abs() > tol {
-            return self.error(&format!(
-                "fmi2DoStep: currentCommunicationPoint {t} does not continue the last step: expected {} (previous point plus its step)",
-                self.layer.time
+        let expected = self.layer.time;
+        let tol = comm_point_tolerance(expected, h);
+        if !t.is_finite() || (t - expected).abs() > tol {
+            return Err(format!(
+                "currentCommunicationPoint {t} does not continue the last step: expected {expected} (previous point plus its step), allowed deviation {tol:e} s (4 ulp of the time plus 1e-9 h)"
             ));
         }
         if !(t + h).is_finite() {
-            return self.error(&format!(
-                "fmi2DoStep: currentCommunicationPoint {t} + communicationStepSize {h} overflows"
+            return Err(format!(
+                "currentCommunicationPoint {t} + communicationStepSize {h} overflows"
             ));
         }
         if let Some(stop) = self.layer.stop_time {
-            if t + h > stop + 1e-9 * stop.abs().max(1.0) {
-                return self.error(&format!(
-                    "fmi2DoStep: step to {} passes the stopTime {stop} given in fmi2SetupExperiment",
+            if t + h > stop + comm_point_tolerance(stop, h) {
+                return Err(format!(
+                    "step to {} passes the stopTime {stop} given in fmi2SetupExperiment",
                     t + h
                 ));
             }
         }
+        Ok(())
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> fmi2Status {
+        if let Err(e) = self.check_step_args(t, h) {
+            return self.error(&format!("fmi2DoStep: {e}"));
+        }
         let mut diag = Diagnostics::new(self.logging_on);
-        match self.model.do_step(t, h, &mut diag) {
+        let (m, stop) = match self.model.do_step(t, h, &mut diag) {
             Ok(()) => {
                 self.layer.time = t + h;
                 self.layer.last_successful_time = t + h;
-                self.forward(diag)
-            }
-            Err(ModelError::Discard(m)) => {
-                self.forward(diag);
-                self.layer.state = STEP_FAILED;
-                self.layer.last_successful_time = t;
-                // The instance cannot go on from StepFailed (spec §4.2.3: redo a step only via
-                // fmi2SetFMUstate), so it asks to terminate; masters such as fmpy then stop
-                // cleanly at fmi2LastSuccessfulTime instead of re-stepping.
-                self.layer.terminate_requested = true;
-                self.log(
-                    fmi2Discard,
-                    "logStatusDiscard",
-                    &format!(
-                        "fmi2DoStep: step from t = {t} s with h = {h} s discarded: {m} (fmi2Terminated is now true; to retry, restore an FMU state saved before the step)"
-                    ),
-                );
-                fmi2Discard
+                return self.forward(diag);
             }
             Err(ModelError::Error(m)) => {
                 self.forward(diag);
                 self.layer.state = ERROR;
-                self.error(&format!("fmi2DoStep: {m}"))
+                return self.error(&format!("fmi2DoStep: {m}"));
             }
-        }
+            Err(ModelError::Discard(m)) => (m, false),
+            Err(ModelError::Stop(m)) => (m, true),
+        };
+        self.forward(diag);
+        // StepFailed: the master may read outputs and status, and restore an FMU state saved
+        // before the step (fmi2SetFMUstate is allowed in StepFailed) to retry with a smaller
+        // step; the model is unchanged. fmi2Terminated asks it to stop instead, only when no
+        // step size can pass (FMI 2.0 §4.2.3, fmi2GetBooleanStatus).
+        self.layer.state = STEP_FAILED;
+        // The time reached by the last successful step (t equals it within rounding).
+        self.layer.last_successful_time = self.layer.time;
+        self.layer.terminate_requested = stop;
+        let advice = if stop {
+            "no step size can pass from this state with these inputs: fmi2Terminated is now true"
+        } else {
+            "fmi2Terminated stays false: restore an FMU state saved before the step (fmi2SetFMUstate) and retry, e.g. with a smaller step"
+        };
+        self.log(
+            fmi2Discard,
+            "logStatusDiscard",
+            &format!(
+                "fmi2DoStep: step from t = {t} s with h = {h} s discarded: {m}; fmi2LastSuccessfulTime = {} s; {advice}",
+                self.layer.time
+            ),
+        );
+        fmi2Discard
     }
 
     pub fn last_successful_time(&self) -> f64 {
@@ -675,7 +708,6 @@ impl Instance {
                 }
             };
             let body = SerializedState {
-                guid: guid.to_string(),
                 layer: s.layer,
                 model,
             };
@@ -686,11 +718,7 @@ impl Instance {
                     return Err(self.error(&msg));
                 }
             };
-            let mut bytes = Vec::with_capacity(STATE_MAGIC.len() + 8 + json.len());
-            bytes.extend_from_slice(STATE_MAGIC);
-            bytes.extend_from_slice(&(json.len() as u64).to_le_bytes());
-            bytes.extend_from_slice(&json);
-            s.serialized = Some(bytes);
+            s.serialized = Some(super::blob::encode(guid, &json));
         }
         // Just filled above.
         Ok(self
@@ -721,45 +749,62 @@ impl Instance {
         fmi2OK
     }
 
+    /// Parse and validate a serialized FMU state: header and checksum ([`super::blob`]), then
+    /// every value by the rules the setters apply. Nothing is kept unless all of it passes.
     fn parse_state(&self, bytes: &[u8]) -> Result<SavedState, String> {
-        let h = STATE_MAGIC.len();
-        if bytes.len() < h + 8 || &bytes[..h] != STATE_MAGIC {
-            return Err("not a serialized FMU state of sealdrag (bad header)".into());
-        }
-        let mut len = [0u8; 8];
-        len.copy_from_slice(&bytes[h..h + 8]);
-        let len = u64::from_le_bytes(len);
-        if len != (bytes.len() - h - 8) as u64 {
+        let blob = super::blob::decode(bytes)?;
+        if blob.guid != self.desc.guid {
             return Err(format!(
-                "size {} does not match the state's recorded length {}",
-                bytes.len(),
-                len + (h + 8) as u64
+                "header field 'guid': the state belongs to GUID {} but this instance is {} ({})",
+                blob.guid, self.desc.guid, self.desc.model_identifier
             ));
         }
-        let body: SerializedState =
-            serde_json::from_slice(&bytes[h + 8..]).map_err(|e| format!("corrupt state: {e}"))?;
-        if body.guid != self.desc.guid {
-            return Err(format!(
-                "state belongs to GUID {} but this instance is {}",
-                body.guid, self.desc.guid
-            ));
-        }
-        let st = body.layer.state;
-        let valid_state = st.count_ones() == 1 && st & MASK_FREE_INSTANCE != 0;
-        let times_ok = body.layer.time.is_finite()
-            && body.layer.start_time.is_finite()
-            && body.layer.last_successful_time.is_finite()
-            && body.layer.stop_time.is_none_or(f64::is_finite);
-        if !valid_state || !times_ok {
-            return Err("state has an invalid machine state or times".into());
-        }
+        let body: SerializedState = serde_json::from_slice(blob.payload)
+            .map_err(|e| format!("payload is not a state of this build: {e}"))?;
+        validate_layer(&body.layer)?;
         let mut model = (self.desc.create)();
-        model.load_state(body.model)?;
+        model
+            .load_state(body.model)
+            .map_err(|e| format!("field 'model': {e}"))?;
+        let initialized = body.layer.state & (INSTANTIATED | INIT_MODE) == 0;
+        self.validate_model_values(model.as_ref())?;
+        model
+            .validate_state(initialized)
+            .map_err(|e| format!("field 'model': {e}"))?;
         Ok(SavedState {
             layer: body.layer,
             model,
             serialized: Some(bytes.to_vec()),
         })
+    }
+
+    /// Every variable of a restored model read back and checked as the setters and a step
+    /// would: inputs and parameters finite and inside their declared range, outputs finite.
+    fn validate_model_values(&self, model: &dyn Model) -> Result<(), String> {
+        for v in self.desc.variables {
+            let x = match v.ty {
+                VarType::Real => model.get_real(v.vr),
+                VarType::Integer => model.get_integer(v.vr).map(f64::from),
+                VarType::Boolean => model.get_boolean(v.vr).map(|_| 0.0),
+                VarType::String => continue,
+            }
+            .map_err(|e| format!("field 'model.{}': {e}", v.name))?;
+            let ranged = matches!(v.causality, Causality::Input | Causality::Parameter);
+            let outside = ranged && (v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m));
+            if !x.is_finite() || outside {
+                return Err(format!(
+                    "field 'model.{}' = {x} rejected: allowed range {} ({:?})",
+                    v.name,
+                    if ranged {
+                        v.range_text()
+                    } else {
+                        "any finite value".into()
+                    },
+                    v.causality
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// fmi2DeSerializeFMUstate: returns the key of the (new or overwritten) state.
@@ -776,4 +821,51 @@ impl Instance {
         self.saved.insert(key, b);
         Ok(key)
     }
+}
+
+/// The layer's part of a restored state: a machine state the FMU can be in, and times the
+/// setters and fmi2DoStep could have produced. Errors name the field.
+fn validate_layer(l: &LayerSnapshot) -> Result<(), String> {
+    let st = l.state;
+    if st.count_ones() != 1 || st & MASK_FMU_STATE == 0 {
+        return Err(format!(
+            "field 'layer.state' = {st:#x} is not a state an FMU state can be saved in (one of Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error)"
+        ));
+    }
+    let (t0, t, lst) = (l.start_time, l.time, l.last_successful_time);
+    if !t0.is_finite() {
+        return Err(format!("field 'layer.start_time' = {t0} must be finite"));
+    }
+    if !t.is_finite() || t < t0 {
+        return Err(format!(
+            "field 'layer.time' = {t} must be finite and >= start_time {t0}"
+        ));
+    }
+    // Every transition sets both to the time reached (a discard does not advance either).
+    if lst != t {
+        return Err(format!(
+            "field 'layer.last_successful_time' = {lst} must equal time {t} (the time reached by the last successful step)"
+        ));
+    }
+    if let Some(stop) = l.stop_time {
+        if !stop.is_finite() || stop < t0 || t > stop + comm_point_tolerance(stop, 0.0) {
+            return Err(format!(
+                "field 'layer.stop_time' = {stop} must be finite, >= start_time {t0} and >= time {t}"
+            ));
+        }
+    }
+    let before_init = st & (INSTANTIATED | INIT_MODE) != 0;
+    if before_init && (t != t0 || lst != t0) {
+        return Err(format!(
+            "field 'layer.time' = {t} / 'layer.last_successful_time' = {lst}: in state {} both must equal start_time {t0}",
+            state_name(st)
+        ));
+    }
+    if before_init && l.terminate_requested {
+        return Err(format!(
+            "field 'layer.terminate_requested' is true in state {}, before any step",
+            state_name(st)
+        ));
+    }
+    Ok(())
 }

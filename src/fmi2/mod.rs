@@ -4,11 +4,16 @@
 //! - [`model`]: the variable table and the [`Model`] trait every FMU model implements.
 //! - `instance`: one instance: state machine (spec §4.2.4), checks, logging, FMU states.
 //! - `exports`: the 34 exported `fmi2*` functions.
+//! - [`blob`]: the checked byte format of a serialized FMU state (header, CRC-32, payload).
+//! - `drive` (tests and feature `fuzzing`): a safe in-process host and the fuzz drivers.
 //! - [`import`]: a small safe importer (dlopen) for our own co-simulation master.
 //!
 //! `fmi2Instantiate` picks the model by GUID from [`crate::models::DESCRIPTORS`]; one cdylib
 //! serves every FMU. Instances share nothing mutable.
 
+pub mod blob;
+#[cfg(any(test, feature = "fuzzing"))]
+pub mod drive;
 pub mod exports;
 pub mod import;
 mod instance;
@@ -17,6 +22,8 @@ pub mod types;
 
 #[cfg(test)]
 mod fuzz_tests;
+#[cfg(test)]
+mod state_tests;
 #[cfg(test)]
 mod tests;
 

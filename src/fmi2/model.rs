@@ -151,9 +151,15 @@ impl Diagnostics {
 /// How a model call failed.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ModelError {
-    /// The step could not be completed (e.g. a solver did not converge); the instance keeps
-    /// its state from before the step and the call returns fmi2Discard.
+    /// The step could not be completed (e.g. a solver did not converge, or the step would
+    /// leave the model's domain); the instance keeps its state from before the step and the
+    /// call returns fmi2Discard. fmi2Terminated stays false: the master may restore a saved
+    /// FMU state and retry, e.g. with a smaller step.
     Discard(String),
+    /// As [`ModelError::Discard`], but no step size can pass from this state with these
+    /// inputs (e.g. the piston at the end of its stroke, driven further): fmi2Terminated
+    /// becomes true, so a master stops instead of halving h forever.
+    Stop(String),
     /// The call failed; fmi2Error.
     Error(String),
 }
@@ -161,7 +167,7 @@ pub enum ModelError {
 impl std::fmt::Display for ModelError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            ModelError::Discard(m) | ModelError::Error(m) => f.write_str(m),
+            ModelError::Discard(m) | ModelError::Stop(m) | ModelError::Error(m) => f.write_str(m),
         }
     }
 }
@@ -205,6 +211,14 @@ pub trait Model: Send {
     fn save_state(&self) -> Result<Value, String>;
     /// Inverse of [`Model::save_state`]; must reject anything inconsistent without changing `self`.
     fn load_state(&mut self, state: Value) -> Result<(), String>;
+    /// Check a state just restored by [`Model::load_state`] (into a fresh model) for what the
+    /// layer cannot see. The layer has already checked every input and parameter against its
+    /// variable's range (the rules of fmi2SetReal) and every output for finiteness; the model
+    /// checks the rest: parameter consistency, grid sizes, and its physics' own state (within
+    /// the model's domain, consistent with the parameters). `initialized`: the restored layer
+    /// state is after exitInitializationMode (the physics must exist then, and not before).
+    /// An error names the field and the allowed values.
+    fn validate_state(&self, initialized: bool) -> Result<(), String>;
 }
 
 /// What the layer needs to know about a model: its identity, its variables, and a factory.

@@ -733,6 +733,9 @@ impl Model for Flaky {
         self.x = s.as_f64().ok_or("bad")?;
         Ok(())
     }
+    fn validate_state(&self, _initialized: bool) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 static FLAKY_VARS: &[VarInfo] = &[
@@ -832,12 +835,13 @@ fn model_failure_is_discard_with_last_successful_time() {
         fmi2OK
     );
     assert!((lst - 0.3).abs() < 1e-12, "{lst}");
-    let mut term = fmi2False;
+    // A solver failure a smaller step may cure: the slave does not ask to terminate.
+    let mut term = fmi2True;
     assert_eq!(
         unsafe { fmi2GetBooleanStatus(h.c, fmi2Terminated, &mut term) },
         fmi2OK
     );
-    assert_eq!(term, fmi2True);
+    assert_eq!(term, fmi2False);
     // The output is that of the last successful step; further steps are illegal.
     assert!((h.get_real(0).1 - 0.3).abs() < 1e-12);
     assert_eq!(h.do_step(0.3, 0.1), fmi2Error);

@@ -226,11 +226,73 @@ impl Model for BrakeHydraulicsModel {
 
     fn load_state(&mut self, state: Value) -> Result<(), String> {
         let m: BrakeHydraulicsModel = serde_json::from_value(state).map_err(|e| e.to_string())?;
-        m.params.validate().map_err(|e| e.to_string())?;
-        if !(m.input.pedal_travel_m.is_finite() && m.input.seal_force_n.is_finite()) {
-            return Err("state has non-finite inputs".into());
-        }
+        m.validate_state(m.model.is_some())?;
         *self = m;
         Ok(())
+    }
+
+    fn validate_state(&self, initialized: bool) -> Result<(), String> {
+        self.params
+            .validate()
+            .map_err(|e| format!("field 'params': {e}"))?;
+        let inputs = [
+            ("pedal_travel", self.input.pedal_travel_m),
+            ("seal_force", self.input.seal_force_n),
+        ];
+        if let Some((name, x)) = inputs.iter().find(|(_, x)| !x.is_finite()) {
+            return Err(format!("field 'input.{name}' = {x} must be finite"));
+        }
+        let m = match (&self.model, initialized) {
+            (None, false) => return Ok(()),
+            (Some(m), true) => m,
+            (Some(_), false) => {
+                return Err(
+                    "field 'model': the hydraulics exist in a state before exitInitializationMode"
+                        .into(),
+                );
+            }
+            (None, true) => {
+                return Err(
+                    "field 'model' is missing in a state after exitInitializationMode".into(),
+                );
+            }
+        };
+        if m.params() != &self.params {
+            return Err(
+                "field 'model.params': the hydraulics' parameters differ from the FMU's".into(),
+            );
+        }
+        if m.derived() != &crate::hydraulics::model::Derived::new(&self.params) {
+            return Err(
+                "field 'model.derived': the derived constants do not follow from the parameters"
+                    .into(),
+            );
+        }
+        let st = m.state();
+        let fields = [
+            ("x_p", st.x_p),
+            ("v_p", st.v_p),
+            ("x_1", st.x_1),
+            ("v_1", st.v_1),
+            ("x_2", st.x_2),
+            ("v_2", st.v_2),
+            ("p_m", st.p_m),
+            ("p_c", st.p_c),
+            ("q", st.q),
+            ("z_in", st.z_in),
+            ("z_pin", st.z_pin),
+            ("z_out", st.z_out),
+            ("s_m", st.s_m),
+            ("reservoir_inflow", st.reservoir_inflow),
+        ];
+        if let Some((name, x)) = fields.iter().find(|(_, x)| !x.is_finite()) {
+            return Err(format!("field 'model.state.{name}' = {x} must be finite"));
+        }
+        if m.output() != self.out {
+            return Err(
+                "field 'out': the FMU's outputs differ from the hydraulics' last output".into(),
+            );
+        }
+        finite_outputs(&self.out).map_err(|e| format!("field 'out': {e}"))
     }
 }

@@ -246,16 +246,29 @@ impl Model for SealDragModel {
         let Some(seal) = self.seal.as_mut() else {
             return Err(ModelError::Error("seal not initialised".into()));
         };
+        // The travel of the step is known before solving: refuse a step that leaves the
+        // stroke at once (no solve, nothing changed), naming the largest h that stays inside.
+        travel_check(&self.params, &self.out, input.velocity_mps, h)?;
         // Keep the state before the step so a failed step leaves the instance as it was
         // (fmi2Discard contract). `clone_from` into the kept backup can reuse its buffers.
         match self.backup.as_mut() {
             Some(b) => b.clone_from(seal),
             None => self.backup = Some(seal.clone()),
         }
+        let before = self.out;
         let result = seal
             .step(&input, h)
-            .map_err(|e| e.to_string())
-            .and_then(|out| finite_outputs(&out).map(|()| out));
+            .map_err(|e| {
+                format!(
+                    "seal solver at piston_velocity = {} m/s, seal_pressure = {} Pa, seal_temperature = {} K, h = {h} s: {e}",
+                    input.velocity_mps, input.pressure_pa, self.temperature_k
+                )
+            })
+            .and_then(|out| {
+                check_domain(&self.params, &out)
+                    .map_err(|e| domain_message(&self.params, &before, &input, h, &e))
+                    .map(|()| out)
+            });
         match result {
             Ok(out) => {
                 diag.solver_with(|| {
@@ -271,10 +284,7 @@ impl Model for SealDragModel {
                 if let Some(b) = self.backup.as_mut() {
                     std::mem::swap(seal, b);
                 }
-                Err(ModelError::Discard(format!(
-                    "seal solver at piston_velocity = {} m/s, seal_pressure = {} Pa, seal_temperature = {} K, h = {h} s: {e}",
-                    input.velocity_mps, input.pressure_pa, self.temperature_k
-                )))
+                Err(ModelError::Discard(e))
             }
         }
     }
@@ -293,28 +303,168 @@ impl Model for SealDragModel {
 
     fn load_state(&mut self, state: Value) -> Result<(), String> {
         let m: SealDragModel = serde_json::from_value(state).map_err(|e| e.to_string())?;
-        m.params.validate().map_err(|e| e.to_string())?;
-        if !(m.velocity_mps.is_finite() && m.pressure_pa.is_finite() && m.temperature_k.is_finite())
-        {
-            return Err("state has non-finite inputs".into());
-        }
-        // The physics' own copy: the parameters are fixed after initialisation, so they must be
-        // the binding's (else get_real reports values the physics does not use), and the wear
-        // field must fit their grid (else every later step is refused).
-        if let Some(seal) = &m.seal {
-            if seal.params() != &m.params {
-                return Err("state's seal parameters differ from the FMU's parameters".into());
-            }
-            let n = m.params.nx() * m.params.ny();
-            let w = seal.wear_depth_m();
-            if w.len() != n || !w.iter().all(|x| x.is_finite() && *x >= 0.0) {
-                return Err(format!(
-                    "state's wear field has {} cells (finite, >= 0 required), the grid {n}",
-                    w.len()
-                ));
-            }
-        }
+        m.validate_state(m.seal.is_some())?;
         *self = m;
         Ok(())
     }
+
+    fn validate_state(&self, initialized: bool) -> Result<(), String> {
+        self.params
+            .validate()
+            .map_err(|e| format!("field 'params': {e}"))?;
+        let inputs = [
+            ("piston_velocity", self.velocity_mps),
+            ("seal_pressure", self.pressure_pa),
+            ("seal_temperature", self.temperature_k),
+        ];
+        if let Some((name, x)) = inputs.iter().find(|(_, x)| !x.is_finite()) {
+            return Err(format!("field '{name}' = {x} must be finite"));
+        }
+        match (&self.seal, initialized) {
+            (None, false) => Ok(()),
+            (Some(_), false) => Err(
+                "field 'seal': the physics exists in a state before exitInitializationMode".into(),
+            ),
+            (None, true) => {
+                Err("field 'seal' is missing in a state after exitInitializationMode".into())
+            }
+            (Some(seal), true) => self.validate_physics(seal),
+        }
+    }
+}
+
+/// Travel limit of the piston from its installed position, either way [m]: the piston
+/// diameter. A caliper bore is about as deep as its piston is wide, so no piston travels
+/// further; a step that would is outside the model's domain (and a master's mistake: e.g.
+/// h = 1e300 s at 10 mm/s gave a retraction of 1e298 m on a 50 mm piston before issue 13).
+pub fn stroke_m(p: &SealParams) -> f64 {
+    p.piston_diameter_m
+}
+
+/// Axial seal deflection limit [m]: the seal's radial section (D_cyl − D)/2, i.e. a shear
+/// strain of 1 of the seal body, far outside the linear shear law k_t·d of the stick phase.
+pub fn deflection_limit_m(p: &SealParams) -> f64 {
+    p.radial_section_m()
+}
+
+impl SealDragModel {
+    /// The physics of a restored state: consistent with the binding's parameters and inside
+    /// the domain a step may reach.
+    fn validate_physics(&self, seal: &SealDrag) -> Result<(), String> {
+        // The physics' own copy: the parameters are fixed after initialisation, so they must be
+        // the binding's (else get_real reports values the physics does not use), and the wear
+        // field must fit their grid (else every later step is refused).
+        if seal.params() != &self.params {
+            return Err(
+                "field 'seal.params': the physics' parameters differ from the FMU's parameters"
+                    .into(),
+            );
+        }
+        let n = self.params.nx() * self.params.ny();
+        let w = seal.wear_depth_m();
+        if w.len() != n {
+            return Err(format!(
+                "field 'seal.wear_m' has {} cells; the grid grid_nx x grid_ny has {n}",
+                w.len()
+            ));
+        }
+        if let Some((i, x)) = w
+            .iter()
+            .enumerate()
+            .find(|(_, x)| !(x.is_finite() && **x >= 0.0))
+        {
+            return Err(format!(
+                "field 'seal.wear_m[{i}]' = {x}: wear depths must be finite and >= 0"
+            ));
+        }
+        if seal.output() != self.out {
+            return Err(
+                "field 'out': the FMU's outputs differ from the physics' last step output".into(),
+            );
+        }
+        check_domain(&self.params, &self.out).map_err(|e| format!("field 'out': {e}"))
+    }
+}
+
+/// Refuse a step whose travel v·h leaves the stroke: fmi2Discard naming the limit and the
+/// largest h that stays inside, or (at the end of the stroke, driven further) a stop.
+fn travel_check(p: &SealParams, now: &StepOutput, v: f64, h: f64) -> Result<(), ModelError> {
+    let stroke = stroke_m(p);
+    let x0 = now.piston_position_m;
+    let x1 = x0 + v * h;
+    if x1.is_finite() && x1.abs() <= stroke {
+        return Ok(());
+    }
+    let room = stroke - x0 * v.signum();
+    let msg = format!(
+        "h = {h} s at piston_velocity = {v} m/s would move the piston from {x0} m to {x1} m, beyond the stroke +-{stroke} m (piston_diameter_m)"
+    );
+    if room <= 0.0 {
+        return Err(ModelError::Stop(format!(
+            "{msg}; the piston is at the end of its stroke and no step size keeps it inside at this velocity"
+        )));
+    }
+    Err(ModelError::Discard(format!(
+        "{msg}; the largest step that stays inside is h = {:e} s",
+        room / v.abs()
+    )))
+}
+
+/// The discard message of a step whose result left the domain: the limit, and what h did.
+fn domain_message(
+    p: &SealParams,
+    before: &StepOutput,
+    input: &SealInput,
+    h: f64,
+    e: &str,
+) -> String {
+    let v = input.velocity_mps.abs();
+    let room = deflection_limit_m(p) - before.seal_deflection_m.abs();
+    let hint = if v > 0.0 && room > 0.0 {
+        format!(
+            "; while the seal sticks its deflection grows by |v|·h, so h <= {:e} s stays inside",
+            room / v
+        )
+    } else {
+        String::new()
+    };
+    format!(
+        "h = {h} s at piston_velocity = {} m/s leaves the model's domain: {e}{hint}",
+        input.velocity_mps
+    )
+}
+
+/// A step output inside the model's domain: travel within the stroke, deflection within the
+/// seal's section, magnitudes that are magnitudes. Errors name the field and the limit.
+fn check_domain(p: &SealParams, o: &StepOutput) -> Result<(), String> {
+    let (stroke, dmax) = (stroke_m(p), deflection_limit_m(p));
+    finite_outputs(o)?;
+    if o.piston_position_m.abs() > stroke {
+        return Err(format!(
+            "piston position {} m is beyond the stroke +-{stroke} m (piston_diameter_m)",
+            o.piston_position_m
+        ));
+    }
+    if o.seal_deflection_m.abs() > dmax {
+        return Err(format!(
+            "seal deflection {} m is beyond the seal's radial section +-{dmax} m ((cylinder_inner_diameter_m - piston_diameter_m)/2)",
+            o.seal_deflection_m
+        ));
+    }
+    let magnitudes = [
+        ("retraction", o.retraction_m),
+        ("restoring_force", o.restoring_force_n),
+        ("sliding_resistance", o.sliding_resistance_n),
+        ("wear_depth_max", o.wear_depth_max_m),
+    ];
+    if let Some((name, x)) = magnitudes.iter().find(|(_, x)| *x < 0.0) {
+        return Err(format!("{name} = {x} must be >= 0"));
+    }
+    if o.retraction_m > 2.0 * stroke {
+        return Err(format!(
+            "retraction {} m is longer than the whole stroke 2 x {stroke} m",
+            o.retraction_m
+        ));
+    }
+    Ok(())
 }
