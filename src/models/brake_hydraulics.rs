@@ -232,9 +232,21 @@ impl Model for BrakeHydraulicsModel {
     }
 
     fn validate_state(&self, initialized: bool) -> Result<(), String> {
-        self.params
-            .validate()
-            .map_err(|e| format!("field 'params': {e}"))?;
+        // Each parameter by the setter's own rule (range, integrality), on a scratch copy.
+        let mut scratch = self.params.clone();
+        for info in HydraulicParams::infos() {
+            let x = self.params.get(info.name).unwrap_or(f64::NAN);
+            scratch
+                .set(info.name, x)
+                .map_err(|e| format!("field 'params.{}': {e}", info.name))?;
+        }
+        // Their consistency is checked at exitInitializationMode (as for the setters): a state
+        // saved before it may hold any set of individually valid values.
+        if initialized {
+            self.params
+                .validate()
+                .map_err(|e| format!("field 'params': {e}"))?;
+        }
         let inputs = [
             ("pedal_travel", self.input.pedal_travel_m),
             ("seal_force", self.input.seal_force_n),

@@ -46,6 +46,12 @@ kinetic friction. The paper's drag criterion is restoring force &lt; sliding res
 <p>Sign convention: velocity, displacement and force are positive towards the disc (extension).
 Temperature is an input in K (display degC); outside 23-135 degC, the validity range of the seal
 modulus law, the FMU returns fmi2Warning.</p>
+<p>Step size: a step is bounded by the model's domain. The piston travels at most the stroke,
+&#177;piston_diameter_m from its installed position, and the seal deflects at most its radial section
+(cylinder_inner_diameter_m &#8722; piston_diameter_m)/2. A step that would leave either is refused with
+fmi2Discard (state unchanged, fmi2Terminated false) and the log gives the largest h that stays inside:
+the maximum step size is (stroke &#8722; x&#183;sign v)/|v|, unbounded at rest. At the end of the stroke,
+driven further, no step size passes and fmi2Terminated is true.</p>
 <h2>References</h2>
 <ul>
 <li>Piston Retraction-Induced Braking Drag Mechanism of Commercial Vehicle Disc Brake Under Dynamic
@@ -309,9 +315,21 @@ impl Model for SealDragModel {
     }
 
     fn validate_state(&self, initialized: bool) -> Result<(), String> {
-        self.params
-            .validate()
-            .map_err(|e| format!("field 'params': {e}"))?;
+        // Each parameter by the setter's own rule (range, integrality), on a scratch copy.
+        let mut scratch = self.params.clone();
+        for info in SealParams::infos() {
+            let x = self.params.get(info.name).unwrap_or(f64::NAN);
+            scratch
+                .set(info.name, x)
+                .map_err(|e| format!("field 'params.{}': {e}", info.name))?;
+        }
+        // Their consistency is checked at exitInitializationMode (as for the setters): a state
+        // saved before it may hold any set of individually valid values.
+        if initialized {
+            self.params
+                .validate()
+                .map_err(|e| format!("field 'params': {e}"))?;
+        }
         let inputs = [
             ("piston_velocity", self.velocity_mps),
             ("seal_pressure", self.pressure_pa),
