@@ -78,6 +78,51 @@ find_program() {
   return 1
 }
 
+# Nightly Rust with cargo-fuzz (the fuzz stage of scripts/robust.sh): prints cargo-fuzz's
+# version. Not a Debian package: missing means the stage is skipped, saying so. Argument: the
+# cargo to ask (the self-test passes stand-ins).
+find_cargo_fuzz() {
+  local cargo=${1:-cargo} v
+  if v=$("$cargo" +nightly fuzz --version 2>/dev/null) && [[ $v == cargo-fuzz* ]]; then
+    echo "nightly $v"
+    return 0
+  fi
+  echo "missing"
+  return 1
+}
+
+# Nightly Rust's AddressSanitizer runtime (what -Zsanitizer=address links against): prints the
+# archive. Argument: a sysroot to look in instead of `rustc +nightly --print sysroot`.
+find_nightly_asan() {
+  local sysroot=${1:-}
+  [ -z "$sysroot" ] && sysroot=$(rustc +nightly --print sysroot 2>/dev/null || true)
+  local f
+  for f in "$sysroot"/lib/rustlib/x86_64-unknown-linux-gnu/lib/librustc-nightly_rt.asan.a; do
+    if [ -n "$sysroot" ] && [ -f "$f" ]; then
+      echo "$f"
+      return 0
+    fi
+  done
+  echo "missing"
+  return 1
+}
+
+# A C compiler that links -fsanitize=address programs (gcc with libasan): compiles and runs a
+# one-line program. Argument: the compiler (default gcc).
+find_cc_asan() {
+  local cc=${1:-gcc} tmp
+  tmp=$(mktemp -d)
+  printf 'int main(void){return 0;}\n' >"$tmp/t.c"
+  if "$cc" -fsanitize=address -o "$tmp/t" "$tmp/t.c" 2>/dev/null && "$tmp/t" 2>/dev/null; then
+    rm -rf "$tmp"
+    echo "$(command -v "$cc") -fsanitize=address"
+    return 0
+  fi
+  rm -rf "$tmp"
+  echo "missing"
+  return 1
+}
+
 # apt-get install, once per run, as root or through sudo. Arguments: Debian package names.
 APT_UPDATED=""
 apt_install() {

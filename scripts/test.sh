@@ -6,7 +6,8 @@
 #
 # Stages: system packages (detected exactly, installed when missing: scripts/sysdeps.sh) -> cargo fmt --check -> cargo clippy ->
 # cargo build --release -> sealdrag package (target/fmu/*.fmu) -> Python venv with the pinned
-# python_tests/requirements.txt -> cargo test --release -> pytest python_tests.
+# python_tests/requirements.txt -> cargo test --release -> pytest python_tests -> robustness
+# (scripts/robust.sh: cargo-fuzz 30 s per target, valgrind of an fmpy run, ASan C harness).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -76,6 +77,18 @@ if [ ! -s "$LOGDIR/pytest.xml" ]; then
   fail "pytest python_tests (exit $PYTEST_RC, no report: crashed?)"
 fi
 
+# --- robustness (issue 13): fuzzing, valgrind, AddressSanitizer -----------------------------
+# A separate block: scripts/robust.sh runs each cargo-fuzz target for FUZZ_SECONDS (30) when
+# nightly Rust and cargo-fuzz are present (it says so when they are not), valgrind memcheck of
+# an fmpy run of both FMUs (0 errors with our library in the stack), and the cdylib built with
+# AddressSanitizer driven by a C harness (0 reports). Its system dependencies go through
+# scripts/sysdeps.sh like the ones above. Like pytest, a failure here is reported at the end.
+stage "robustness: fuzzing, valgrind memcheck, AddressSanitizer (scripts/robust.sh)"
+set +e
+bash scripts/robust.sh 2>&1 | tee "$LOGDIR/robust.log"
+ROBUST_RC=${PIPESTATUS[0]}
+set -e
+
 # --- summary ---------------------------------------------------------------------------------
 read -r C_PASS C_FAIL C_IGN < <(awk '/^test result:/ {p+=$4; f+=$6; i+=$8} END {print p+0, f+0, i+0}' "$LOGDIR/cargo-test.log")
 read -r P_TESTS P_FAIL P_ERR P_SKIP < <(.venv/bin/python - "$LOGDIR/pytest.xml" <<'EOF'
@@ -90,5 +103,6 @@ echo
 echo "cargo test: $C_PASS passed, $C_FAIL failed, $C_IGN ignored (exit $CARGO_RC); pytest: $P_PASS passed, $((P_FAIL + P_ERR)) failed, $P_SKIP skipped (exit $PYTEST_RC); $(( $(date +%s) - T0 )) s"
 [ "$CARGO_RC" -eq 0 ] || fail "cargo test --release"
 [ "$PYTEST_RC" -eq 0 ] || fail "pytest python_tests"
+[ "$ROBUST_RC" -eq 0 ] || fail "scripts/robust.sh (fuzzing, valgrind, AddressSanitizer; log: $LOGDIR/robust.log)"
 [ "$((C_PASS + P_PASS))" -gt 0 ] || fail "no test ran"
 echo "total: $((C_PASS + P_PASS)) passed, $((C_FAIL + P_FAIL + P_ERR)) failed, $((C_IGN + P_SKIP)) skipped"

@@ -69,5 +69,27 @@ printf '#!/bin/sh\nexit 1\n' >"$TMP/nopip-python"
 chmod +x "$TMP/nopip-python"
 check "python without venv/ensurepip" missing "$(find_python_venv "$TMP/nopip-python")"
 
+# cargo-fuzz: a cargo without it, one that prints something else, and one with it.
+printf '#!/bin/sh\nexit 101\n' >"$TMP/cargo-nofuzz"
+printf '#!/bin/sh\necho cargo 1.95.0\n' >"$TMP/cargo-other"
+printf '#!/bin/sh\n[ "$1 $2 $3" = "+nightly fuzz --version" ] && echo cargo-fuzz 0.13.1\n' >"$TMP/cargo-fuzz-ok"
+chmod +x "$TMP/cargo-nofuzz" "$TMP/cargo-other" "$TMP/cargo-fuzz-ok"
+check "cargo without cargo-fuzz" missing "$(find_cargo_fuzz "$TMP/cargo-nofuzz")"
+check "cargo printing another version" missing "$(find_cargo_fuzz "$TMP/cargo-other")"
+check "cargo with cargo-fuzz" "nightly cargo-fuzz 0.13.1" "$(find_cargo_fuzz "$TMP/cargo-fuzz-ok")"
+
+# The nightly ASan runtime: a sysroot without it, and one with it.
+mkdir -p "$TMP/sysroot/lib/rustlib/x86_64-unknown-linux-gnu/lib"
+check "sysroot without the asan runtime" missing "$(find_nightly_asan "$TMP/sysroot")"
+touch "$TMP/sysroot/lib/rustlib/x86_64-unknown-linux-gnu/lib/librustc-nightly_rt.asan.a"
+check "sysroot with the asan runtime" \
+  "$TMP/sysroot/lib/rustlib/x86_64-unknown-linux-gnu/lib/librustc-nightly_rt.asan.a" \
+  "$(find_nightly_asan "$TMP/sysroot")"
+
+# A C compiler that cannot build -fsanitize=address programs.
+printf '#!/bin/sh\nexit 1\n' >"$TMP/cc-noasan"
+chmod +x "$TMP/cc-noasan"
+check "compiler without ASan" missing "$(find_cc_asan "$TMP/cc-noasan")"
+
 echo "sysdeps: $PASS passed, $FAIL failed"
 [ "$FAIL" -eq 0 ]

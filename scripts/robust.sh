@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# Robustness stages of the test command (issue 13), run by scripts/test.sh after pytest, or on
+# their own (after `cargo build --release`, `sealdrag package` and the .venv of test.sh):
+#
+#   bash scripts/robust.sh [fuzz] [valgrind] [asan]     (default: all three)
+#
+#   fuzz      each cargo-fuzz target (fuzz/) for FUZZ_SECONDS (default 30) when nightly Rust
+#             and cargo-fuzz are present; says so and skips when they are not. The corpus grows
+#             in target/fuzz-corpus/<target>; the small committed seeds are fuzz/seeds/<target>.
+#   valgrind  memcheck of an fmpy run of both FMUs (python_tests/valgrind_fmpy_run.py), with
+#             CPython suppressions; fails on any error whose stack holds our library.
+#   asan      the cdylib built with AddressSanitizer (nightly) and driven by a C harness
+#             (scripts/asan_harness.c) through a sliding stroke, discards and state calls;
+#             fails on any report. Skipped, saying so, without nightly.
+#
+# System dependencies through scripts/sysdeps.sh (ensure NAME FINDER PACKAGE...).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$(pwd)
+LOGDIR="$ROOT/target/test-logs"
+mkdir -p "$LOGDIR"
+# shellcheck source=sysdeps.sh
+source "$ROOT/scripts/sysdeps.sh"
+FUZZ_SECONDS=${FUZZ_SECONDS:-30}
+STAGES=("$@")
+[ ${#STAGES[@]} -eq 0 ] && STAGES=(fuzz valgrind asan)
+say() { printf '  robust: %s\n' "$*"; }
+die() { echo "robust.sh: FAILED: $*"; exit 1; }
+
+run_fuzz() {
+  local found
+  if ! found=$(find_cargo_fuzz); then
+    say "fuzzing SKIPPED: nightly Rust with cargo-fuzz not found ($found); install with: rustup toolchain install nightly && cargo install cargo-fuzz"
+    return 0
+  fi
+  say "fuzzing with $found, ${FUZZ_SECONDS} s per target"
+  (cd fuzz && cargo +nightly fuzz build -O) >"$LOGDIR/fuzz-build.log" 2>&1 ||
+    die "cargo fuzz build (log: $LOGDIR/fuzz-build.log)"
+  local t
+  for t in fmi_sequence state_blob set_inputs; do
+    mkdir -p "target/fuzz-corpus/$t"
+    (cd fuzz && cargo +nightly fuzz run -O "$t" "$ROOT/target/fuzz-corpus/$t" "seeds/$t" -- \
+      -jobs=1 -workers=1 -max_total_time="$FUZZ_SECONDS" -timeout=20 -rss_limit_mb=2048 \
+      -print_final_stats=1) >"$LOGDIR/fuzz-$t.log" 2>&1 ||
+      die "fuzz target $t found a failure (log: $LOGDIR/fuzz-$t.log; input in fuzz/artifacts/$t/)"
+    say "$t: $(grep -E '^stat::number_of_executed_units' "$LOGDIR/fuzz-$t.log" | awk '{print $2}') runs, corpus $(find "target/fuzz-corpus/$t" -type f | wc -l) inputs, 0 failures"
+  done
+}
+
+run_valgrind() {
+  ensure valgrind "find_program valgrind" valgrind || die "system package valgrind"
+  [ -x .venv/bin/python ] || die "no .venv (run scripts/test.sh, which creates it)"
+  [ -f target/fmu/SealDrag.fmu ] || die "no target/fmu/SealDrag.fmu (run sealdrag package)"
+  local xml="$LOGDIR/valgrind-fmpy.xml"
+  say "valgrind memcheck of an fmpy run (python_tests/valgrind_fmpy_run.py)"
+  PYTHONMALLOC=malloc valgrind --tool=memcheck --leak-check=full --errors-for-leak-kinds=definite \
+    --suppressions="$ROOT/scripts/valgrind-python.supp" --xml=yes --xml-file="$xml" \
+    .venv/bin/python python_tests/valgrind_fmpy_run.py target/fmu >"$LOGDIR/valgrind-fmpy.log" 2>&1 ||
+    die "the fmpy run under valgrind failed (log: $LOGDIR/valgrind-fmpy.log)"
+  grep -q "valgrind fmpy run: done" "$LOGDIR/valgrind-fmpy.log" || die "the fmpy run did not finish"
+  .venv/bin/python scripts/valgrind_ours.py "$xml" || die "valgrind: errors in our library ($xml)"
+}
+
+run_asan() {
+  local found
+  if ! found=$(find_nightly_asan); then
+    say "AddressSanitizer SKIPPED: nightly Rust with the ASan runtime not found ($found)"
+    return 0
+  fi
+  ensure "C compiler with AddressSanitizer" find_cc_asan gcc || die "system package gcc"
+  say "AddressSanitizer build of the cdylib ($found)"
+  RUSTFLAGS="-Zsanitizer=address" cargo +nightly build --release --lib \
+    --target x86_64-unknown-linux-gnu --target-dir target/asan >"$LOGDIR/asan-build.log" 2>&1 ||
+    die "ASan build (log: $LOGDIR/asan-build.log)"
+  local so=target/asan/x86_64-unknown-linux-gnu/release/libsealdrag.so
+  gcc -fsanitize=address -g -O1 -o target/asan/harness scripts/asan_harness.c -ldl ||
+    die "compile scripts/asan_harness.c"
+  local g_seal g_hyd
+  g_seal=$(grep -o 'guid="[^"]*"' modelDescription/SealDrag.xml | head -1 | cut -d'"' -f2)
+  g_hyd=$(grep -o 'guid="[^"]*"' modelDescription/BrakeHydraulics.xml | head -1 | cut -d'"' -f2)
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1 ./target/asan/harness "$so" "$g_seal" "$g_hyd" \
+    >"$LOGDIR/asan-harness.log" 2>&1 || die "ASan harness (log: $LOGDIR/asan-harness.log)"
+  if grep -q "ERROR: AddressSanitizer\|ERROR: LeakSanitizer" "$LOGDIR/asan-harness.log"; then
+    die "AddressSanitizer reports (log: $LOGDIR/asan-harness.log)"
+  fi
+  say "ASan harness: $(tail -1 "$LOGDIR/asan-harness.log"), 0 reports"
+}
+
+for s in "${STAGES[@]}"; do
+  case "$s" in
+    fuzz) run_fuzz ;;
+    valgrind) run_valgrind ;;
+    asan) run_asan ;;
+    *) die "unknown stage $s (fuzz, valgrind, asan)" ;;
+  esac
+done
