@@ -109,9 +109,10 @@ static void seal(const char *guid) {
   EXPECT(fmi2DeSerializeFMUstate(c, buf, 7, &bad), 3);         /* truncated */
   EXPECT(fmi2DeSerializeFMUstate(c, NULL, n, &bad), 3);        /* NULL bytes */
   free(buf);
-  /* a step too long for the stroke: discard, Terminated false, restore, retry with h/2^k */
-  set(c, 0, 1.0);
-  EXPECT(fmi2DoStep(c, t, 1.0, 1), 2);
+  /* a step too long for the stroke (20 mm/s for 4 s = 80 mm): discard, Terminated false,
+     restore, retry with h/2 (40 mm: passes) */
+  set(c, 0, 0.02);
+  EXPECT(fmi2DoStep(c, t, 4.0, 1), 2);
   int term = 1;
   EXPECT(fmi2GetBooleanStatus(c, 3, &term), 0);
   if (term) {
@@ -120,17 +121,21 @@ static void seal(const char *guid) {
   }
   double lst = -1;
   EXPECT(fmi2GetRealStatus(c, 2, &lst), 0);
-  EXPECT(fmi2DoStep(c, t, 0.5, 1), 3);                          /* StepFailed: illegal */
-  double hh = 1.0;
-  for (int k = 0; k < 12; k++) {
+  EXPECT(fmi2DoStep(c, t, 2.0, 1), 3);                          /* StepFailed: illegal */
+  double hh = 4.0;
+  st passed = 2;
+  for (int k = 0; k < 12 && passed > 1; k++) {
     EXPECT(fmi2SetFMUstate(c, saved), 0);
-    set(c, 0, 1.0);
+    set(c, 0, 0.02);
     hh /= 2;
-    st s = fmi2DoStep(c, t, hh, 1);
+    passed = fmi2DoStep(c, t, hh, 1);
     calls++;
-    if (s <= 1) break;
   }
-  t += hh;
+  if (passed > 1) {
+    fprintf(stderr, "the retry with a halved step never passed\n");
+    failures++;
+  }
+  steps++;
   EXPECT(fmi2SetFMUstate(c, copy), 0);                          /* the deserialized copy */
   t = 0.03;
   set(c, 0, -1e-3);
@@ -201,7 +206,7 @@ int main(int argc, char **argv) {
     hydraulics(argv[3]);
   }
   fmi2FreeInstance(NULL);
-  dlclose(lib);
+  /* no dlclose: a host keeps the library; its process-wide tables stay reachable */
   printf("harness: %d calls, %d steps, %d unexpected statuses\n", calls, steps, failures);
   return failures ? 1 : 0;
 }

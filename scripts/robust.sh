@@ -9,9 +9,10 @@
 #             in target/fuzz-corpus/<target>; the small committed seeds are fuzz/seeds/<target>.
 #   valgrind  memcheck of an fmpy run of both FMUs (python_tests/valgrind_fmpy_run.py), with
 #             CPython suppressions; fails on any error whose stack holds our library.
-#   asan      the cdylib built with AddressSanitizer (nightly) and driven by a C harness
-#             (scripts/asan_harness.c) through a sliding stroke, discards and state calls;
-#             fails on any report. Skipped, saying so, without nightly.
+#   asan      the cdylib built with AddressSanitizer (nightly; the cargo-fuzz build's when
+#             cargo-fuzz is present, else a build of its own in target/asan) and driven by a C
+#             harness (scripts/asan_harness.c) through a sliding stroke, discards and state
+#             calls; fails on any report. Skipped, saying so, without nightly.
 #
 # System dependencies through scripts/sysdeps.sh (ensure NAME FINDER PACKAGE...).
 set -euo pipefail
@@ -68,11 +69,23 @@ run_asan() {
     return 0
   fi
   ensure "C compiler with AddressSanitizer" find_cc_asan gcc || die "system package gcc"
-  say "AddressSanitizer build of the cdylib ($found)"
-  RUSTFLAGS="-Zsanitizer=address" cargo +nightly build --release --lib \
-    --target x86_64-unknown-linux-gnu --target-dir target/asan >"$LOGDIR/asan-build.log" 2>&1 ||
-    die "ASan build (log: $LOGDIR/asan-build.log)"
-  local so=target/asan/x86_64-unknown-linux-gnu/release/libsealdrag.so
+  local so
+  if find_cargo_fuzz >/dev/null; then
+    # cargo fuzz builds the library with -Zsanitizer=address already (as a dependency of the
+    # fuzz targets, cdylib included): reuse it rather than a second nightly build of everything.
+    say "AddressSanitizer: the cdylib of the cargo-fuzz build ($found)"
+    (cd fuzz && cargo +nightly fuzz build -O) >"$LOGDIR/asan-build.log" 2>&1 ||
+      die "cargo fuzz build (log: $LOGDIR/asan-build.log)"
+    so=fuzz/target/x86_64-unknown-linux-gnu/release/deps/libsealdrag.so
+  else
+    say "AddressSanitizer build of the cdylib ($found)"
+    RUSTFLAGS="-Zsanitizer=address" cargo +nightly build --release --lib \
+      --target x86_64-unknown-linux-gnu --target-dir target/asan >"$LOGDIR/asan-build.log" 2>&1 ||
+      die "ASan build (log: $LOGDIR/asan-build.log)"
+    so=target/asan/x86_64-unknown-linux-gnu/release/libsealdrag.so
+  fi
+  [ -f "$so" ] || die "no ASan-instrumented $so"
+  mkdir -p target/asan
   gcc -fsanitize=address -g -O1 -o target/asan/harness scripts/asan_harness.c -ldl ||
     die "compile scripts/asan_harness.c"
   local g_seal g_hyd
