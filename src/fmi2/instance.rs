@@ -766,7 +766,8 @@ impl Instance {
         model
             .load_state(body.model)
             .map_err(|e| format!("field 'model': {e}"))?;
-        let initialized = body.layer.state & (INSTANTIATED | INIT_MODE) == 0;
+        let st = body.layer.state;
+        let initialized = (st != ERROR).then_some(st & (INSTANTIATED | INIT_MODE) == 0);
         self.validate_model_values(model.as_ref())?;
         model
             .validate_state(initialized)

@@ -215,10 +215,11 @@ pub trait Model: Send {
     /// layer cannot see. The layer has already checked every input and parameter against its
     /// variable's range (the rules of fmi2SetReal) and every output for finiteness; the model
     /// checks the rest: parameter consistency, grid sizes, and its physics' own state (within
-    /// the model's domain, consistent with the parameters). `initialized`: the restored layer
-    /// state is after exitInitializationMode (the physics must exist then, and not before).
-    /// An error names the field and the allowed values.
-    fn validate_state(&self, initialized: bool) -> Result<(), String>;
+    /// the model's domain, consistent with the parameters). `initialized`: whether the restored
+    /// layer state is after a successful exitInitializationMode (the physics must exist then,
+    /// and not before); None when the layer cannot tell (the Error state, reached also by a
+    /// failed exitInitializationMode). An error names the field and the allowed values.
+    fn validate_state(&self, initialized: Option<bool>) -> Result<(), String>;
 }
 
 /// What the layer needs to know about a model: its identity, its variables, and a factory.

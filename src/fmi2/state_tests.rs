@@ -389,3 +389,19 @@ fn communication_point_tolerance_is_absolute_at_any_start_time() {
         );
     }
 }
+
+/// Found by the fmi_sequence fuzz target (seed fuzz/seeds/fmi_sequence/error_state_roundtrip):
+/// a state saved in the Error state after exitInitializationMode refused inconsistent
+/// parameters has no physics and inconsistent parameters; it is still ours and must load.
+#[test]
+fn a_state_saved_after_a_failed_initialisation_round_trips() {
+    let mut h = Host::seal();
+    let d = h.desc.by_name("piston_diameter_m").unwrap().vr;
+    assert_eq!(h.set_real(d, 1.0), fmi2OK); // in range, inconsistent with the cylinder
+    assert_eq!(h.setup(0.0, None), fmi2OK);
+    assert_eq!(h.enter_init(), fmi2OK);
+    assert_eq!(h.exit_init(), fmi2Error);
+    let b = saved_blob(&mut h);
+    let (s, _) = h.deserialize(&b);
+    assert_eq!(s, fmi2OK, "{}", h.last_message());
+}

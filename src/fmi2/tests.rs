@@ -733,7 +733,7 @@ impl Model for Flaky {
         self.x = s.as_f64().ok_or("bad")?;
         Ok(())
     }
-    fn validate_state(&self, _initialized: bool) -> Result<(), String> {
+    fn validate_state(&self, _initialized: Option<bool>) -> Result<(), String> {
         Ok(())
     }
 }

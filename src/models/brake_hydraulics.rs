@@ -226,12 +226,12 @@ impl Model for BrakeHydraulicsModel {
 
     fn load_state(&mut self, state: Value) -> Result<(), String> {
         let m: BrakeHydraulicsModel = serde_json::from_value(state).map_err(|e| e.to_string())?;
-        m.validate_state(m.model.is_some())?;
+        m.validate_state(Some(m.model.is_some()))?;
         *self = m;
         Ok(())
     }
 
-    fn validate_state(&self, initialized: bool) -> Result<(), String> {
+    fn validate_state(&self, initialized: Option<bool>) -> Result<(), String> {
         // Each parameter by the setter's own rule (range, integrality), on a scratch copy.
         let mut scratch = self.params.clone();
         for info in HydraulicParams::infos() {
@@ -240,9 +240,10 @@ impl Model for BrakeHydraulicsModel {
                 .set(info.name, x)
                 .map_err(|e| format!("field 'params.{}': {e}", info.name))?;
         }
-        // Their consistency is checked at exitInitializationMode (as for the setters): a state
-        // saved before it may hold any set of individually valid values.
-        if initialized {
+        // Their consistency is checked at exitInitializationMode (as for the setters), which
+        // builds the hydraulics only from a consistent set: without the hydraulics (before it, or after it
+        // failed) a state may hold any set of individually valid values.
+        if self.model.is_some() {
             self.params
                 .validate()
                 .map_err(|e| format!("field 'params': {e}"))?;
@@ -255,19 +256,19 @@ impl Model for BrakeHydraulicsModel {
             return Err(format!("field 'input.{name}' = {x} must be finite"));
         }
         let m = match (&self.model, initialized) {
-            (None, false) => return Ok(()),
-            (Some(m), true) => m,
-            (Some(_), false) => {
+            (Some(_), Some(false)) => {
                 return Err(
                     "field 'model': the hydraulics exist in a state before exitInitializationMode"
                         .into(),
                 );
             }
-            (None, true) => {
+            (None, Some(true)) => {
                 return Err(
                     "field 'model' is missing in a state after exitInitializationMode".into(),
                 );
             }
+            (None, _) => return Ok(()),
+            (Some(m), _) => m,
         };
         if m.params() != &self.params {
             return Err(

@@ -309,12 +309,12 @@ impl Model for SealDragModel {
 
     fn load_state(&mut self, state: Value) -> Result<(), String> {
         let m: SealDragModel = serde_json::from_value(state).map_err(|e| e.to_string())?;
-        m.validate_state(m.seal.is_some())?;
+        m.validate_state(Some(m.seal.is_some()))?;
         *self = m;
         Ok(())
     }
 
-    fn validate_state(&self, initialized: bool) -> Result<(), String> {
+    fn validate_state(&self, initialized: Option<bool>) -> Result<(), String> {
         // Each parameter by the setter's own rule (range, integrality), on a scratch copy.
         let mut scratch = self.params.clone();
         for info in SealParams::infos() {
@@ -323,9 +323,10 @@ impl Model for SealDragModel {
                 .set(info.name, x)
                 .map_err(|e| format!("field 'params.{}': {e}", info.name))?;
         }
-        // Their consistency is checked at exitInitializationMode (as for the setters): a state
-        // saved before it may hold any set of individually valid values.
-        if initialized {
+        // Their consistency is checked at exitInitializationMode (as for the setters), which
+        // builds the physics only from a consistent set: without the physics (before it, or after it
+        // failed) a state may hold any set of individually valid values.
+        if self.seal.is_some() {
             self.params
                 .validate()
                 .map_err(|e| format!("field 'params': {e}"))?;
@@ -339,14 +340,14 @@ impl Model for SealDragModel {
             return Err(format!("field '{name}' = {x} must be finite"));
         }
         match (&self.seal, initialized) {
-            (None, false) => Ok(()),
-            (Some(_), false) => Err(
+            (Some(_), Some(false)) => Err(
                 "field 'seal': the physics exists in a state before exitInitializationMode".into(),
             ),
-            (None, true) => {
+            (None, Some(true)) => {
                 Err("field 'seal' is missing in a state after exitInitializationMode".into())
             }
-            (Some(seal), true) => self.validate_physics(seal),
+            (None, _) => Ok(()),
+            (Some(seal), _) => self.validate_physics(seal),
         }
     }
 }
