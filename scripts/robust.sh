@@ -5,7 +5,8 @@
 #   bash scripts/robust.sh [fuzz] [valgrind] [asan]     (default: all three)
 #
 #   fuzz      each cargo-fuzz target (fuzz/) for FUZZ_SECONDS (default 30) when nightly Rust
-#             and cargo-fuzz are present; says so and skips when they are not. The corpus grows
+#             and cargo-fuzz are present (one process, one core); says so and skips when they
+#             are not. The corpus grows
 #             in target/fuzz-corpus/<target>; the small committed seeds are fuzz/seeds/<target>.
 #   valgrind  memcheck of an fmpy run of both FMUs (python_tests/valgrind_fmpy_run.py), with
 #             CPython suppressions; fails on any error whose stack holds our library.
@@ -41,7 +42,7 @@ run_fuzz() {
   for t in fmi_sequence state_blob set_inputs; do
     mkdir -p "target/fuzz-corpus/$t"
     (cd fuzz && cargo +nightly fuzz run -O "$t" "$ROOT/target/fuzz-corpus/$t" "seeds/$t" -- \
-      -jobs=1 -workers=1 -max_total_time="$FUZZ_SECONDS" -timeout=20 -rss_limit_mb=2048 \
+      -max_total_time="$FUZZ_SECONDS" -timeout=20 -rss_limit_mb=2048 \
       -print_final_stats=1) >"$LOGDIR/fuzz-$t.log" 2>&1 ||
       die "fuzz target $t found a failure (log: $LOGDIR/fuzz-$t.log; input in fuzz/artifacts/$t/)"
     say "$t: $(grep -E '^stat::number_of_executed_units' "$LOGDIR/fuzz-$t.log" | awk '{print $2}') runs, corpus $(find "target/fuzz-corpus/$t" -type f | wc -l) inputs, 0 failures"
