@@ -53,8 +53,12 @@ pub const MAX_HALVINGS: u32 = 12;
 pub const DEFER_FORCE_MARGIN: f64 = 1.0;
 pub const DEFER_PRESSURE_PA: f64 = 2e4;
 pub const DEFER_TEMPERATURE_K: f64 = 0.1;
-/// Default of [`SealDrag::film_defer_max_s`] [s].
-pub const DEFAULT_FILM_DEFER_MAX_S: f64 = 2e-3;
+/// Default of [`SealDrag::film_defer_max_s`] [s]: off. Measured at the 20 % squeeze default,
+/// deferring by 2 ms changed the force by up to 7 % of its largest value (5.1 of 74 N) on a
+/// brake-like stroke: the film's implicit step then is 20× longer in phases where the film
+/// relaxes fast, not only the slip found later. It needs an error control on the film's rate
+/// before it can be the default (tests/seal_transient.rs).
+pub const DEFAULT_FILM_DEFER_MAX_S: f64 = 0.0;
 
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 enum Phase {
@@ -575,25 +579,24 @@ impl SealDrag {
             &self.sol_stick
         };
         // (film ratio min, mean, asperity share, iterations) of this step's film.
-        let film_out;
-        if solved {
+        let film_out = if solved {
             self.film.set_from(&self.params, input, sol, &self.ws);
-            film_out = (
+            (
                 sol.film_ratio_min,
                 sol.film_ratio_mean,
                 sol.asperity_load_share,
                 sol.iterations,
-            );
+            )
         } else {
             self.film.lag_s += dt;
             let l = &self.last;
-            film_out = (
+            (
                 l.film_ratio_min,
                 l.film_ratio_mean,
                 l.asperity_load_share,
                 0,
-            );
-        }
+            )
+        };
         let fb = self.film.breakaway_n;
         if slipped {
             // Wear (eqs. 25–27) over the slip distance |v_slip|·Δt.
