@@ -24,6 +24,7 @@ def retry_loop(fmu, t0, t_end, h0, inputs, log, h_min):
         for vr, x in inputs(t).items():
             fmu.setReal([vr], [x])
         state = fmu.getFMUstate()
+        n0 = len(log.records)
         st = fh.do_step_status(fmu, t, h)
         if st == fh.FMI_DISCARD:
             msg = " | ".join(r.message for r in log.since(n0))
@@ -97,14 +98,11 @@ def test_huge_steps_are_refused_not_integrated(seal, log):
         fmu.freeInstance()
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "the seal solver has no converging route at +10 mm/s, 0.592-0.594 MPa, 60 degC "
-    "(tests/seal_history.rs, ignored reproducer): halving h does not get past it; "
-    "needs the seal-contact solver work (lead); remove this mark when that lands"))
 def test_retry_through_the_former_solver_hole(seal, log):
     """The extension ramp of tests/seal_history.rs through the FMU in fmpy: 10 mm/s at 60 degC
     while the pressure rises 5 MPa/s from 0.5 MPa, h = 0.1 ms; a master that restores and
-    halves h (down to h/64) on every discard must reach the end (40 ms)."""
+    halves h (down to h/64) on every discard must reach the end (40 ms). The steady solver had
+    no converging route at 0.592-0.594 MPa here; the implicit film steps of issue 11 have."""
     fmu = seal.start(log, start=None)
     p, v, temp = seal.vr("seal_pressure"), seal.vr("piston_velocity"), seal.vr("seal_temperature")
     try:

@@ -181,16 +181,22 @@ fn retraction_ramps_at_23_and_80_degc_never_fail_a_step() {
 /// 593000 --temperature 60`), while 0.591 MPa (−17.67 N) and 0.595 MPa (−21.07 N, another
 /// branch) converge. The FMU returns fmi2Discard at step 183, with or without skipping.
 #[test]
-#[ignore = "known failure: the 10 mm/s, 0.592-0.594 MPa, 60 degC hole of the solver (review2 report)"]
+/// The former hole of the steady solver (review2: +10 mm/s, 0.592–0.594 MPa, 60 °C at the
+/// 4 % installation of the time): a 5 MPa/s extension ramp through it, stepped as the FMU
+/// does, never fails a step now that every step is an implicit film step (issue 11), at that
+/// installation and at the 20 % default.
+#[test]
 fn extension_ramp_at_10_mm_s_and_60_degc_never_fails_a_step() {
-    let mut s = SealDrag::new(SealParams::default()).unwrap();
-    for k in 0..400usize {
-        let inp = SealInput {
-            velocity_mps: 1e-2,
-            pressure_pa: 0.5e6 + 500.0 * k as f64,
-            temperature_c: 60.0,
-        };
-        s.step(&inp, 1e-4)
-            .unwrap_or_else(|e| panic!("step {k} at {inp:?}: {e}"));
+    for p in [table3_installation(), SealParams::default()] {
+        let mut s = SealDrag::new(p).unwrap();
+        for k in 0..400usize {
+            let inp = SealInput {
+                velocity_mps: 1e-2,
+                pressure_pa: 0.5e6 + 500.0 * k as f64,
+                temperature_c: 60.0,
+            };
+            s.step(&inp, 1e-4)
+                .unwrap_or_else(|e| panic!("step {k} at {inp:?}: {e}"));
+        }
     }
 }
