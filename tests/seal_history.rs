@@ -179,8 +179,8 @@ fn retraction_ramps_at_23_and_80_degc_never_fail_a_step() {
 /// −17.55, −17.60, −17.67 N over the last three steps) and no route converges there: the
 /// cold solve fails too for 0.592–0.594 MPa (`sealdrag solve --velocity 0.01 --pressure
 /// 593000 --temperature 60`), while 0.591 MPa (−17.67 N) and 0.595 MPa (−21.07 N, another
-/// branch) converge. The FMU returns fmi2Discard at step 183, with or without skipping.
-#[test]
+/// branch) converge. The FMU returned fmi2Discard at step 183, with or without skipping.
+///
 /// The former hole of the steady solver (review2: +10 mm/s, 0.592–0.594 MPa, 60 °C at the
 /// 4 % installation of the time): a 5 MPa/s extension ramp through it, stepped as the FMU
 /// does, never fails a step now that every step is an implicit film step (issue 11), at that
