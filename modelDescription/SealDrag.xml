@@ -35,6 +35,9 @@
     <Unit name="1/Pa">
       <BaseUnit kg="-1" m="1" s="2"/>
     </Unit>
+    <Unit name="deg">
+      <BaseUnit rad="1" factor="0.017453292519943295"/>
+    </Unit>
     <Unit name="degC">
       <BaseUnit K="1" offset="273.15"/>
     </Unit>
@@ -252,6 +255,12 @@
     </ScalarVariable>
     <!-- 58 --><ScalarVariable name="film_gap_floor_ratio" valueReference="142" causality="parameter" variability="fixed" initial="exact" description="floor of the Reynolds flow gap / sigma (numerical guard)">
       <Real unit="1" start="0.01" min="1e-6" max="1"/>
+    </ScalarVariable>
+    <!-- 59 --><ScalarVariable name="groove_chamfer_width_m" valueReference="143" causality="parameter" variability="fixed" initial="exact" description="axial width w of the groove roll-back chamfer at the bore; 0 = square groove (assumed 0.4 mm, SAE 2002-01-0927)">
+      <Real unit="m" start="0.0004" min="0" max="0.005"/>
+    </ScalarVariable>
+    <!-- 60 --><ScalarVariable name="groove_chamfer_angle_deg" valueReference="144" causality="parameter" variability="fixed" initial="exact" description="angle of the groove roll-back chamfer to the bore axis (assumed 20 deg, SAE 2002-01-0927)">
+      <Real unit="deg" start="20" min="1" max="89"/>
     </ScalarVariable>
     <!-- END SealParams::infos() -->
   </ModelVariables>

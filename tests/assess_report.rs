@@ -182,6 +182,9 @@ fn retraction_budget_reads_release_start_peak_and_end() {
         md.contains("| constructed | 0.4000 | 0.2410 | 0.1590 | 0.0800 | -12.50 | 9.50 | 11.00 |")
     );
     assert!(md.contains("Ended with both pads on the disc: constructed."));
+    // the seal force at the end (+9.5 N) pushes towards the disc: the rollback ran out by a
+    // slip back, which the report says rather than a fixed story
+    assert!(md.contains("- constructed: the seal slid back with the piston and ends deflected the other way, pushing towards the disc with 9.50 N."), "{md}");
 }
 
 /// The verdict map's `--json` shape (issue 12): `{"conditions": [...], "map": [{"params":

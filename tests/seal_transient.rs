@@ -73,29 +73,34 @@ fn steady_limit_exists_on_the_envelope_grid() {
 }
 
 /// The force a seal exerts can change sign only after the piston has moved, relative to the
-/// seal, by (|F_before| + |F_after|)/k_t in the direction of the new deflection (an
-/// elasto-plastic element: force −k_t·d, d moves only with the piston while stuck, and a
-/// slip only relaxes |d|). Checked over every pair of consecutive sign changes.
+/// seal's neutral position, by (|F_before| + |F_after|)/k_t in the direction of the new
+/// shear (an elasto-plastic element: force −k_t·(d − s), d moves only with the piston while
+/// stuck, a slip only relaxes |d − s|). The neutral position s(p) moves with the pressure
+/// (the groove's roll-back chamfer, src/seal/groove.rs); it is read back from the outputs as
+/// s = d + F/k_t. Checked over every pair of consecutive sign changes.
 fn assert_no_flip_without_motion(kt: f64, hist: &[(f64, StepOutput)]) -> usize {
     let mut flips = 0;
-    let mut last: Option<(f64, f64)> = None; // (force, piston position) of the last nonzero force
+    // (force, piston position relative to the neutral position) of the last nonzero force
+    let mut last: Option<(f64, f64)> = None;
     for (k, (_, o)) in hist.iter().enumerate() {
         let f = o.friction_force_n;
         if f == 0.0 {
             continue;
         }
-        if let Some((f0, x0)) = last
+        let rel = o.piston_position_m - (o.seal_deflection_m + f / kt);
+        if let Some((f0, rel0)) = last
             && f0.signum() != f.signum()
         {
             flips += 1;
-            let moved = o.piston_position_m - x0;
+            let moved = rel - rel0;
             let need = (f0.abs() + f.abs()) / kt;
             assert!(
                 moved * -f.signum() >= need * (1.0 - 1e-6),
-                "step {k}: force {f0} -> {f} N after {moved} m of piston travel, {need} m needed"
+                "step {k}: force {f0} -> {f} N after {moved} m of travel relative to the \
+                 neutral position, {need} m needed"
             );
         }
-        last = Some((f, o.piston_position_m));
+        last = Some((f, rel));
     }
     flips
 }

@@ -514,7 +514,8 @@ pub fn retraction_markdown(
         "| condition | peak displacement [mm] | end displacement [mm] | came back [mm] | rollback stored by the restoring force [mm] | seal force at release [N] | seal force at end [N] | pad contact force at end [N] |"
     );
     let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|---:|");
-    let mut at_contact = Vec::new();
+    // (name, seal force at the end [N]) of the runs that end with both pads on the disc.
+    let mut at_contact: Vec<(&str, f64)> = Vec::new();
     for r in runs {
         let Some(b) = retraction_budget(r) else {
             let _ = writeln!(s, "| {} | no pedal travel in the history ||||||| ", r.name);
@@ -538,21 +539,38 @@ pub fn retraction_markdown(
             b.pad_contact_force_end_n
         );
         if b.end_displacement_m >= 0.99 * both_pads_touch_m && b.pad_contact_force_end_n > 0.0 {
-            at_contact.push(r.name.as_str());
+            at_contact.push((r.name.as_str(), b.seal_force_end_n));
         }
     }
     if !at_contact.is_empty() {
+        let names: Vec<&str> = at_contact.iter().map(|c| c.0).collect();
         let _ = writeln!(
             s,
             "\nEnded with both pads on the disc: {}. What came back is the caliper's elastic \
-             rebound, which pushes the piston back to the pad-contact point; the seal's stored \
-             rollback is used up inside that rebound (the seal slides back with the piston and \
-             ends deflected the other way: a seal force at the end > 0 pushes towards the disc), \
-             so nothing pulls the piston past the point where the pads touch. The displacement criterion then says drag \
-             although the torque (no residual pressure) stays small. The paper's restoring \
-             forces (58–63 N, against our breakaway at the pressure where the piston starts to \
-             move) would store several times more rollback.",
-            at_contact.join(", ")
+             rebound and the seal's rollback; the rebound ends where the pads touch, and the \
+             seal's stored rollback did not carry the piston past that point:",
+            names.join(", ")
+        );
+        for (name, f_end) in at_contact {
+            // The sign of the seal force at the end says which way the rollback ran out.
+            let why = if f_end > 0.0 {
+                format!(
+                    "the seal slid back with the piston and ends deflected the other way, \
+                     pushing towards the disc with {f_end:.2} N"
+                )
+            } else {
+                format!(
+                    "the seal still pulls back with {:.2} N, less than the pad-in-groove and \
+                     guide-pin resistances that hold the pads",
+                    -f_end
+                )
+            };
+            let _ = writeln!(s, "- {name}: {why}.");
+        }
+        let _ = writeln!(
+            s,
+            "\nThe displacement criterion then says drag although the torque (no residual \
+             pressure) stays small."
         );
     }
     s.push('\n');

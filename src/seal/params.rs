@@ -146,6 +146,15 @@ seal_params! {
     film_relaxation: 1.0, "1", 0.01, 1.0, "relaxation of the film update (eq. 36), <= 1", false;
     /// Floor of the Reynolds flow gap as a fraction of σ (numerical guard, see docs).
     film_gap_floor_ratio: 0.01, "1", 1e-6, 1.0, "floor of the Reynolds flow gap / sigma (numerical guard)", false;
+    // --- groove roll-back chamfer (issue 12; Anwana, Cai & Chang, SAE 2002-01-0927) ---
+    // Appended, not placed beside the stick/slip block, so that the value references of the
+    // parameters above (vr 100 + index) stay what hosts have stored.
+    /// Axial width w of the groove's roll-back chamfer at the bore [m]; 0 = square groove.
+    /// Default 0.4 mm: assumed, of the order of the caliper grooves in the SAE papers above
+    /// (the source paper gives no groove geometry).
+    groove_chamfer_width_m: 0.0004, "m", 0.0, 0.005, "axial width w of the groove roll-back chamfer at the bore; 0 = square groove (assumed 0.4 mm, SAE 2002-01-0927)", false;
+    /// Angle θ of the chamfer to the bore axis [deg] (assumed 20°, as above).
+    groove_chamfer_angle_deg: 20.0, "deg", 1.0, 89.0, "angle of the groove roll-back chamfer to the bore axis (assumed 20 deg, SAE 2002-01-0927)", false;
 }
 
 impl SealParams {

@@ -6,17 +6,23 @@
 //! of the last time level (fluid content ρ·g and separation per cell, the solver's Newton
 //! start, the breakaway f_c·∫p_c of that state).
 //!
-//! Each step (velocity v, pressure, temperature, Δt) is an **elasto-plastic return mapping**:
-//! * elastic predictor: the seal tip moves with the piston, d_trial = d + v·Δt;
-//! * if |k_t·d_trial| ≤ F_b (the breakaway of the film at zero sliding speed, from a time
-//!   step of the film at V = 0) the seal sticks: d = d_trial, force on the piston −k_t·d;
-//! * else it slips **in the direction of its deflection**, never of the piston velocity: the
-//!   slip over the step is d_trial − sign(d_trial)·F_b/k_t on the first slipping step and
-//!   v·Δt while it goes on in the same direction (slip rate v − ḋ, ḋ ≈ 0), the slip speed
-//!   that over Δt; the film is advanced at that sliding speed, and the force is the kinetic
-//!   friction F_k of that step, opposing the slip: d = sign(d_trial)·F_k/k_t (F_k capped at
-//!   k_t·|d_trial|: a slip only relaxes the deflection). So the force changes sign only after the piston
-//!   has moved 2·F_b/k_t relative to the seal, whatever the pressure does.
+//! Each step (velocity v, pressure, temperature, Δt) is an **elasto-plastic return mapping**
+//! on the shear of the seal body e = d − s(p), where s(p) is the pressure-driven shift of
+//! the seal's neutral position into the groove's roll-back chamfer (`groove.rs`; 0 for a
+//! square groove):
+//! * elastic predictor: the seal tip moves with the piston, d_trial = d + v·Δt, and the
+//!   neutral position moves with the pressure, e_trial = d_trial − s(p);
+//! * if |k_t·e_trial| ≤ F_b (the breakaway of the film at zero sliding speed, from a time
+//!   step of the film at V = 0) the seal sticks: d = d_trial, force on the piston −k_t·e;
+//! * else it slips **in the direction of its shear**, never of the piston velocity: the
+//!   slip over the step is e_trial − sign(e_trial)·F_b/k_t on the first slipping step and
+//!   the motion of the piston relative to the neutral position, v·Δt − Δs, while it goes on
+//!   in the same direction, the slip speed that over Δt; the film is advanced at that
+//!   sliding speed, and the force is the kinetic friction F_k of that step, opposing the
+//!   slip: e = sign(e_trial)·F_k/k_t (F_k capped at k_t·|e_trial|: a slip only relaxes the
+//!   shear). So the force changes sign only after the piston has moved 2·F_b/k_t relative
+//!   to the seal's neutral position, whatever the pressure does; what the chamfer stored
+//!   during the apply (s at the peak pressure) comes back as rollback on release.
 //! * The predictor first tests d_trial against the breakaway of the *previous* film state
 //!   (the film cannot change much in one step: that is what the time terms say); a step
 //!   that predicts slip solves the film once, at the slip speed.
@@ -36,8 +42,8 @@ use serde::{Deserialize, Serialize};
 use super::solver::{self, ContactSolution, Film, Start, Workspace};
 use super::transient::{self, FilmLevel};
 
-use super::static_pressure;
 use super::{ParamError, SealInput, SealParams, SolveError, StepOutput, wear};
+use super::{groove, static_pressure};
 
 /// Velocities below this magnitude count as zero (no motion) [m/s].
 pub const VELOCITY_EPS_MPS: f64 = 1e-9;
@@ -70,7 +76,11 @@ enum Phase {
 
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 struct SlipState {
+    /// Axial deflection d of the contact band [m], > 0 towards the disc.
     deflection_m: f64,
+    /// Neutral shift s(p) of the last step [m] (`groove.rs`): the seal's shear is d − s.
+    #[serde(default)]
+    shift_m: f64,
     position_m: f64,
     /// Slip direction of the last step (+1/−1, the sign of the deflection); 0 = stuck.
     slip_dir: i8,
@@ -356,7 +366,8 @@ impl SealDrag {
     }
 
     /// Check a restored state against the parameters: grid sizes, finite values, the
-    /// deflection within the seal's radial section. A restored state is host input.
+    /// deflection within the seal's radial section, the neutral shift within the chamfer.
+    /// A restored state is host input.
     pub fn check_state(&self) -> Result<(), String> {
         self.params.validate().map_err(|e| e.0)?;
         let (n, ny) = (self.params.nx() * self.params.ny(), self.params.ny());
@@ -370,6 +381,13 @@ impl SealDrag {
             return Err(format!(
                 "seal deflection {} m outside [-{section}, {section}] m (the radial section)",
                 s.deflection_m
+            ));
+        }
+        let cap = self.params.groove_chamfer_width_m;
+        if !(s.shift_m.is_finite() && (0.0..=cap).contains(&s.shift_m)) {
+            return Err(format!(
+                "seal neutral shift {} m outside [0, {cap}] m (the chamfer width)",
+                s.shift_m
             ));
         }
         let finite = [
@@ -477,25 +495,29 @@ impl SealDrag {
         };
         let mut s = *state;
         let d_trial = s.deflection_m + input.velocity_mps * dt;
+        let shift = groove::neutral_shift_at_m(params, input.pressure_pa, input.temperature_c);
+        // The body's shear: the yield test and the force are on it, not on d.
+        let e_trial = d_trial - shift;
         let mut fb = from.breakaway_n;
-        let mut slip = (kt * d_trial).abs() > fb;
+        let mut slip = (kt * e_trial).abs() > fb;
         // The film's step: this one and any deferred before it.
         let dt_film = dt + from.lag_s;
         let defer = !film.is_empty()
             && level.velocity_mps == 0.0
-            && (kt * d_trial).abs() <= DEFER_FORCE_MARGIN * fb
+            && (kt * e_trial).abs() <= DEFER_FORCE_MARGIN * fb
             && dt_film <= *film_defer_max_s
             && (input.pressure_pa - level.pressure_pa).abs() <= DEFER_PRESSURE_PA
             && (input.temperature_c - level.temperature_c).abs() <= DEFER_TEMPERATURE_K;
         if defer {
             s.deflection_m = d_trial;
+            s.shift_m = shift;
             s.slip_dir = 0;
             return Ok(Mapped {
                 s,
                 slipped: false,
                 solved: false,
                 v_slip: 0.0,
-                friction: -kt * d_trial,
+                friction: -kt * e_trial,
             });
         }
         if !slip {
@@ -510,31 +532,33 @@ impl SealDrag {
                 sol_stick,
             )?;
             fb = sol_stick.breakaway_friction_n;
-            slip = (kt * d_trial).abs() > fb;
+            slip = (kt * e_trial).abs() > fb;
         }
         if !slip {
             s.deflection_m = d_trial;
+            s.shift_m = shift;
             s.slip_dir = 0;
             return Ok(Mapped {
                 s,
                 slipped: false,
                 solved: true,
                 v_slip: 0.0,
-                friction: -kt * d_trial,
+                friction: -kt * e_trial,
             });
         }
-        let dir = d_trial.signum();
-        // The deflection the slip returns to: the last one when the seal was already slipping
-        // this way and the piston still moves that way (the slip rate is then v − ḋ with
-        // ḋ ≈ 0, i.e. the piston speed), else the breakaway deflection (a first slip, or a
-        // breakaway that fell under a held deflection: only the excess of the trial slips).
-        let continuing = s.slip_dir as f64 == dir && input.velocity_mps * dir > 0.0;
+        let dir = e_trial.signum();
+        // The shear the slip returns to: the last one when the seal was already slipping
+        // this way and the piston still moves that way relative to the neutral position (the
+        // slip rate is then v − ṡ − ė with ė ≈ 0), else the breakaway shear (a first slip, or
+        // a breakaway that fell under a held shear: only the excess of the trial slips).
+        let relative_motion = input.velocity_mps * dt - (shift - s.shift_m);
+        let continuing = s.slip_dir as f64 == dir && relative_motion * dir > 0.0;
         let limit = if continuing {
-            s.deflection_m.abs()
+            (s.deflection_m - s.shift_m).abs()
         } else {
             fb / kt
         };
-        let v_slip = (d_trial - dir * limit) / dt;
+        let v_slip = (e_trial - dir * limit) / dt;
         *substeps += march(
             params,
             &at(v_slip),
@@ -545,14 +569,15 @@ impl SealDrag {
             film_tmp,
             sol_slip,
         )?;
-        let fk = sol_slip.friction_n.abs().min(kt * d_trial.abs());
+        let fk = sol_slip.friction_n.abs().min(kt * e_trial.abs());
         if !fk.is_finite() {
             return Err(SolveError::NotConverged {
                 iterations: sol_slip.iterations,
                 residual: f64::INFINITY,
             });
         }
-        s.deflection_m = dir * fk / kt;
+        s.deflection_m = shift + dir * fk / kt;
+        s.shift_m = shift;
         s.slip_dir = dir as i8;
         Ok(Mapped {
             s,
