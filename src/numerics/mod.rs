@@ -4,5 +4,6 @@
 
 pub mod banded;
 pub mod diffusion;
+pub mod newton;
 pub mod quadrature;
 pub mod sor;
