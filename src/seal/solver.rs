@@ -28,6 +28,7 @@
 //! [`solve_point`] with their continuation fallbacks (`sealdrag solve --direct`, tests).
 
 use crate::numerics::diffusion::LinearSolveError;
+use crate::numerics::newton;
 use crate::numerics::sor::{self, SorParams};
 
 use super::contact::{self, Asperity};
@@ -115,12 +116,9 @@ pub struct Workspace {
     pf_new: Vec<f64>,
     pc: Vec<f64>,
     c: Vec<f64>,
-    r: Vec<f64>,
     w: Vec<f64>,
     tmp: Vec<f64>,
     eta: Vec<f64>,
-    layer_kx: Vec<f64>,
-    layer_ky: Vec<f64>,
     dgap: Vec<f64>,
     dpv: Vec<f64>,
     drho: Vec<f64>,
@@ -512,6 +510,65 @@ fn solve_once_at(
     r
 }
 
+/// What one solve is about, fixed before it iterates: the solve's grid (one column in the
+/// axisymmetric reduction), the inputs in the paper's convention and the material constants.
+#[derive(Debug, Clone, Copy)]
+struct Setup {
+    /// The solve's grid: `nx` columns (1 when reduced) of the full `nx_full`, `ny` rows,
+    /// `n = nx·ny` cells of `dx × dy` (in the reduced solve dx = π·D, the full circumference,
+    /// so cell areas and the integrals are those of the full band).
+    nx: usize,
+    ny: usize,
+    nx_full: usize,
+    n: usize,
+    dx: f64,
+    dy: f64,
+    /// Cylinder pressure (fluid side) [Pa] and the paper's V [m/s].
+    p_cyl: f64,
+    v: f64,
+    /// Static contact (eqs. 19, 33, 34): contact width W_c, seal modulus E(T), whether E was
+    /// clamped to its fit range.
+    wc: f64,
+    e_seal: f64,
+    t_clamped: bool,
+    /// Composite roughness σ, the GW asperity model (eqs. 7–11), η0(T), the seal layer
+    /// stiffness G·b (eq. 20), the flow-gap floor and the cavitation pressure.
+    sigma: f64,
+    asp: Asperity,
+    eta0: f64,
+    k_layer: f64,
+    floor: f64,
+    p_cav: f64,
+    /// Pressure scale of the convergence test (relative pressure change).
+    pscale: f64,
+    /// The film equations are solved (Film::Coupled), not prescribed.
+    coupled: bool,
+    /// 1/Δt of the implicit time step (0 = the steady equations).
+    inv_dt: f64,
+}
+
+impl Setup {
+    /// Cell (i, j) of the full grid for cell (i, j) of the solve's grid.
+    fn full(&self, i: usize, j: usize) -> usize {
+        j * self.nx_full + i
+    }
+    /// Mean-plane separation of cell k over σ (eq. 28 with eq. 6's δ, module docs).
+    fn film_ratio(&self, ws: &Workspace, k: usize) -> f64 {
+        (ws.h_ref[k] + ws.u[k] + ws.w[k] + ws.offset[k]) / self.sigma
+    }
+}
+
+/// The converged iteration, as the solution reports it.
+#[derive(Debug, Clone, Copy)]
+struct Outcome {
+    iterations: u32,
+    residual: f64,
+    reynolds_sweeps: u64,
+    deflection_sweeps: u64,
+}
+
+/// One solve of the contact on the workspace's state: check, set up, iterate (coupled Newton
+/// or, for a prescribed film, the Reynolds equation alone), write the solution.
 #[allow(clippy::too_many_arguments)]
 fn solve_once_with(
     params: &SealParams,
@@ -527,8 +584,25 @@ fn solve_once_with(
         .validate()
         .map_err(|e| SolveError::InvalidInput(e.0))?;
     let input = checked_input(params, input)?;
-    let (nx, ny) = (params.nx(), params.ny());
-    let n = nx * ny;
+    check_fields(params.nx() * params.ny(), wear, film_mode, time)?;
+    let mut su = setup(params, &input, wear, film_mode, ws, kernel);
+    init_fields(params, &su, wear, film_mode, start, ws);
+    su.inv_dt = load_time_level(&su, time, ws);
+    let out = if su.coupled {
+        solve_coupled(params, &su, ws, kernel)?
+    } else {
+        solve_prescribed_film(params, &su, ws)?
+    };
+    write_solution(params, &su, &out, ws)
+}
+
+/// The per-cell inputs must match the grid, and a time step must be a real one.
+fn check_fields(
+    n: usize,
+    wear: Option<&[f64]>,
+    film_mode: Film,
+    time: Option<TimeStep>,
+) -> Result<(), SolveError> {
     if wear.is_some_and(|w| w.len() != n) {
         return Err(SolveError::InvalidInput(
             "wear field does not match the grid".into(),
@@ -554,8 +628,21 @@ fn solve_once_with(
             "film field does not match the grid".into(),
         ));
     }
+    Ok(())
+}
+
+/// The static contact, the roughness, the solve's grid and the piston kernel for this input
+/// (each rebuilt in the workspace only when what it depends on changed).
+fn setup(
+    params: &SealParams,
+    input: &SealInput,
+    wear: Option<&[f64]>,
+    film_mode: Film,
+    ws: &mut Workspace,
+    kernel: &mut PistonKernel,
+) -> Setup {
+    let (nx_full, ny) = (params.nx(), params.ny());
     let p_cyl = input.pressure_pa;
-    let v = paper_velocity(input.velocity_mps);
     // Static contact (eq. 19, 33, 34) into the workspace's buffers.
     let stat = ws.stat.get_or_insert_with(StaticContact::default);
     static_pressure::static_contact_into(
@@ -573,45 +660,20 @@ fn solve_once_with(
         stat.temperature_clamped,
     );
     let p_sc_max = stat.profile_pa.iter().cloned().fold(0.0, f64::max);
-    let nx_full = nx;
     let dx_full = std::f64::consts::PI * params.piston_diameter_m / nx_full as f64;
     let dy = wc / ny as f64;
-    // Roughness realisation (eq. 6): depends on the parameters and the grid only.
-    let rough_key = (
-        params.roughness_seed,
-        params.roughness_realisation_scale,
-        params.seal_roughness_m,
-        params.piston_roughness_m,
-        n,
-    );
-    if ws.rough_key != Some(rough_key) {
-        ws.rough = film::roughness_realisation(params, n);
-        ws.rough_key = Some(rough_key);
-    }
-    // Axisymmetric reduction (Fast, coupled): if the film offset (roughness + wear) is the
-    // same in every column, every input of the discrete 2-D problem is x-invariant, so is its
-    // solution, and it is the solution of the one-column problem with the x terms dropped and
-    // the piston kernel summed over the periodic row (PistonKernel::reduced: the full grid's
-    // x-uniform kernel, to rounding). Detected exactly (bitwise equal columns); else 2-D.
-    let rough = &ws.rough;
-    let x_invariant = (0..ny).all(|j| {
-        let row = j * nx_full;
-        let (r0, w0) = (rough[row], wear.map_or(0.0, |w| w[row]));
-        (1..nx_full).all(|i| rough[row + i] == r0 && wear.is_none_or(|w| w[row + i] == w0))
-    });
+    ensure_roughness(params, nx_full * ny, ws);
     let reduce = nx_full > 1
-        && x_invariant
         && matches!(film_mode, Film::Coupled)
-        && params.solver_kind() == SolverKind::Fast;
+        && params.solver_kind() == SolverKind::Fast
+        && x_invariant(&ws.rough, wear, nx_full, ny);
     ws.reduced = reduce;
-    // The solve's grid: one column of the full circumference (dx = π·D, so cell areas and
-    // the integrals are those of the full band), or the full grid.
     let (nx, dx) = if reduce {
         (1, dx_full * nx_full as f64)
     } else {
         (nx_full, dx_full)
     };
-    let n = nx * ny;
+    ensure_kernel(params, (nx, nx_full, ny, dx_full, dy), ws, kernel);
     let sigma = params.composite_roughness_m();
     let e_comp = Asperity::composite_modulus_pa(
         params.piston_youngs_modulus_pa,
@@ -625,40 +687,90 @@ fn solve_once_with(
         sigma,
         params.asperity_radius_m,
     );
-    let eta0 = fluid::viscosity0_pas(params, input.temperature_c);
     let g_seal = static_pressure::seal_shear_modulus_pa(params, e_seal);
-    // Eq. 20's layer thickness b + ū_rod − u − S − h: the µm terms are dropped against b.
-    let k_layer = g_seal * (params.radial_section_m() + u_rod);
-    // Piston influence kernel (eqs. 12–14) for this cell size, rebuilt in place only when
-    // the contact width (so dy) or the grid changed.
-    let key: KernelKey = (
+    Setup {
         nx,
-        nx_full,
         ny,
-        dx_full,
+        nx_full,
+        n: nx * ny,
+        dx,
         dy,
-        params.piston_youngs_modulus_pa,
-        params.piston_poisson_ratio,
+        p_cyl,
+        v: paper_velocity(input.velocity_mps),
+        wc,
+        e_seal,
+        t_clamped,
+        sigma,
+        asp,
+        eta0: fluid::viscosity0_pas(params, input.temperature_c),
+        // Eq. 20's layer thickness b + ū_rod − u − S − h: the µm terms are dropped against b.
+        k_layer: g_seal * (params.radial_section_m() + u_rod),
+        floor: params.film_gap_floor_ratio * sigma,
+        p_cav: params.cavitation_pressure_pa,
+        pscale: p_cyl.abs().max(p_sc_max).max(1.0),
+        coupled: matches!(film_mode, Film::Coupled),
+        inv_dt: 0.0,
+    }
+}
+
+/// The roughness realisation (eq. 6): depends on the parameters and the grid only.
+fn ensure_roughness(params: &SealParams, n: usize, ws: &mut Workspace) {
+    let rough_key = (
+        params.roughness_seed,
+        params.roughness_realisation_scale,
+        params.seal_roughness_m,
+        params.piston_roughness_m,
+        n,
     );
+    if ws.rough_key != Some(rough_key) {
+        ws.rough = film::roughness_realisation(params, n);
+        ws.rough_key = Some(rough_key);
+    }
+}
+
+/// Axisymmetric reduction: if the film offset (roughness + wear) is the same in every column,
+/// every input of the discrete 2-D problem is x-invariant, so is its solution, and it is the
+/// solution of the one-column problem with the x terms dropped and the piston kernel summed
+/// over the periodic row (PistonKernel::reduced: the full grid's x-uniform kernel, to
+/// rounding). Detected exactly (bitwise equal columns); else the solve is 2-D.
+fn x_invariant(rough: &[f64], wear: Option<&[f64]>, nx_full: usize, ny: usize) -> bool {
+    (0..ny).all(|j| {
+        let row = j * nx_full;
+        let (r0, w0) = (rough[row], wear.map_or(0.0, |w| w[row]));
+        (1..nx_full).all(|i| rough[row + i] == r0 && wear.is_none_or(|w| w[row + i] == w0))
+    })
+}
+
+/// The piston influence kernel (eqs. 12–14) for this cell size, rebuilt in place only when
+/// the contact width (so dy) or the grid changed.
+fn ensure_kernel(
+    params: &SealParams,
+    (nx, nx_full, ny, dx_full, dy): (usize, usize, usize, f64, f64),
+    ws: &mut Workspace,
+    kernel: &mut PistonKernel,
+) {
+    let (e, nu) = (params.piston_youngs_modulus_pa, params.piston_poisson_ratio);
+    let key: KernelKey = (nx, nx_full, ny, dx_full, dy, e, nu);
     if ws.kernel_key != Some(key) {
-        kernel.rebuild(
-            nx,
-            nx_full,
-            ny,
-            dx_full,
-            dy,
-            params.piston_youngs_modulus_pa,
-            params.piston_poisson_ratio,
-        );
+        kernel.rebuild(nx, nx_full, ny, dx_full, dy, e, nu);
         ws.kernel_key = Some(key);
     }
-    let kernel = &*kernel;
-    let floor = params.film_gap_floor_ratio * sigma;
-    let p_cav = params.cavitation_pressure_pa;
-    let pscale = p_cyl.abs().max(p_sc_max).max(1.0);
+}
 
+/// The fields at the start of the iteration: static pressure and installed separation per
+/// cell, the film offset, and (unless warm) u = 0 with a linear fluid pressure (eq. 23's
+/// state); the reference solver starts its film from eq. 24.
+fn init_fields(
+    params: &SealParams,
+    su: &Setup,
+    wear: Option<&[f64]>,
+    film_mode: Film,
+    start: Start,
+    ws: &mut Workspace,
+) {
+    let (nx, ny, n, sigma) = (su.nx, su.ny, su.n, su.sigma);
     let warm = start == Start::Warm
-        && matches!(film_mode, Film::Coupled)
+        && su.coupled
         && ws.u.len() == n
         && ws.pf.len() == n
         && ws.w.len() == n
@@ -683,10 +795,8 @@ fn solve_once_with(
         &mut ws.pf_new,
         &mut ws.pc,
         &mut ws.c,
-        &mut ws.r,
         &mut ws.tmp,
         &mut ws.eta,
-        &mut ws.layer_kx,
         &mut ws.dgap,
         &mut ws.dpv,
         &mut ws.drho,
@@ -698,25 +808,22 @@ fn solve_once_with(
     ] {
         resize(v, n);
     }
-    resize(&mut ws.layer_ky, nx * (ny + 1));
-    ws.layer_kx.fill(k_layer);
-    ws.layer_ky.fill(k_layer);
     let profile = match ws.stat.as_ref() {
         Some(st) => &st.profile_pa,
-        None => &ws.stat_edge, // unreachable: filled above
+        None => &ws.stat_edge, // unreachable: filled by `setup`
     };
     for (j, &q) in profile.iter().enumerate().take(ny) {
-        // p_sc varies only across the width: one GW inversion per row.
-        let h_ref = sigma * asp.invert(q);
+        // p_sc varies only across the width: one GW inversion per row (h_ref, module docs).
+        let h_ref = sigma * su.asp.invert(q);
         for i in 0..nx {
             let k = j * nx + i;
-            // Cell (i, j) of the full grid; column 0 stands for all in the reduced solve.
-            let kf = j * nx_full + i;
+            // Column 0 stands for all in the reduced solve.
+            let kf = su.full(i, j);
             ws.q[k] = q;
             ws.h_ref[k] = h_ref;
             ws.offset[k] = ws.rough[kf] + wear.map_or(0.0, |w| w[kf]);
             if !warm {
-                ws.pf[k] = p_cyl * (j as f64 + 0.5) / ny as f64;
+                ws.pf[k] = su.p_cyl * (j as f64 + 0.5) / ny as f64;
             }
         }
     }
@@ -724,7 +831,7 @@ fn solve_once_with(
         Film::Coupled => {
             if params.solver_kind() == SolverKind::ReferenceSor && !warm {
                 for k in 0..n {
-                    let i = film::eq24_index(ws.q[k], e_seal, params.seal_poisson_ratio, sigma);
+                    let i = film::eq24_index(ws.q[k], su.e_seal, params.seal_poisson_ratio, sigma);
                     if let Ok(hs) = film::initial_film_ratio(i) {
                         ws.u[k] = (hs * sigma - ws.h_ref[k]).clamp(-10.0 * sigma, 10.0 * sigma);
                     }
@@ -732,27 +839,28 @@ fn solve_once_with(
             }
         }
         Film::Uniform(h) => {
-            for k in 0..n {
-                ws.h_ref[k] = h;
-                ws.offset[k] = 0.0;
-            }
+            ws.h_ref.fill(h);
+            ws.offset.fill(0.0);
         }
         Film::Field(h) => {
             ws.h_ref.copy_from_slice(h);
             ws.offset.fill(0.0);
         }
     }
-    // The previous time level on the solve's grid (column 0 stands for all in the reduced
-    // solve: its inputs are x-invariant, so is the state it continues), and the Newton start
-    // at the old separation.
-    let inv_dt = match time {
-        Some(ts) if matches!(film_mode, Film::Coupled) => {
-            resize(&mut ws.mass_old, n);
-            resize(&mut ws.gs, n);
-            resize(&mut ws.dgs, n);
-            for j in 0..ny {
-                for i in 0..nx {
-                    let (k, kf) = (j * nx + i, j * nx_full + i);
+}
+
+/// The previous time level on the solve's grid (column 0 stands for all in the reduced
+/// solve: its inputs are x-invariant, so is the state it continues), and the Newton start at
+/// the old separation (the film cannot jump in a short step). Returns 1/Δt (0 = steady).
+fn load_time_level(su: &Setup, time: Option<TimeStep>, ws: &mut Workspace) -> f64 {
+    match time {
+        Some(ts) if su.coupled => {
+            for v in [&mut ws.mass_old, &mut ws.gs, &mut ws.dgs] {
+                resize(v, su.n);
+            }
+            for j in 0..su.ny {
+                for i in 0..su.nx {
+                    let (k, kf) = (j * su.nx + i, su.full(i, j));
                     ws.mass_old[k] = ts.mass_old_kg_m2[kf];
                     ws.u[k] = ts.separation_old_m[kf] - ws.h_ref[k] - ws.w[k] - ws.offset[k];
                 }
@@ -763,79 +871,114 @@ fn solve_once_with(
             ws.mass_old.clear();
             0.0
         }
-    };
-    let coupled = matches!(film_mode, Film::Coupled);
-    let lin_tol = params.linear_tolerance;
-    let rey_sp = SorParams {
-        omega: params.reynolds_sor_factor,
-        tolerance: lin_tol,
-        abs_floor: pscale,
-        max_sweeps: params.linear_max_sweeps as usize,
-        lower_bound: p_cav,
-    };
-    let max_it = if coupled {
-        params.max_iterations as u32
-    } else {
-        50
-    };
-    let tol = params.tolerance;
-    let (mut rey_sweeps, mut def_sweeps) = (0u64, 0u64);
-    let mut converged = false;
-    let mut iterations = 0;
-    let mut residual = f64::INFINITY;
-    let lin_err = |e: LinearSolveError, it: u32| match e {
-        LinearSolveError::NotConverged { residual, .. } => SolveError::NotConverged {
-            iterations: it,
-            residual,
-        },
-        other => SolveError::InvalidInput(format!("linear solve failed: {other:?}")),
-    };
+    }
+}
 
-    // Both coupled solvers: semi-smooth Newton on the whole coupled system (Reynolds with the
-    // cavitation complementarity, eq. 20, GW), globalised by a backtracking (Armijo) line
-    // search on the merit ½‖(φ, B)‖² (docs/physics.md). The reference solver in addition
-    // re-solves the Reynolds equation by the paper's projected point SOR (β_h) at every
-    // evaluated film, so its pressure is the SOR solution of the current film.
-    let fast = coupled;
-    let reference_sor = params.solver_kind() == SolverKind::ReferenceSor;
-    let sor_sweeps = std::cell::Cell::new(0u64);
-    let evaluate = |ws: &mut Workspace| -> Option<linenewton::Residuals> {
-        for k in 0..n {
-            let t = (ws.h_ref[k] + ws.u[k] + ws.w[k] + ws.offset[k]) / sigma;
+/// The coupled film problem — Reynolds with the cavitation complementarity (eqs. 3–5, 29,
+/// with the time term for a time step), the seal layer eq. 20 and GW (eqs. 7–11) — as a
+/// [`newton::System`]: the iterate is (u, p_f), the direction the block-line semi-smooth
+/// Newton step of [`linenewton`], the lagged part the piston deformation w (eqs. 12–14,
+/// ~1e-3 of the seal compliance). The PTC regularisation relaxes the seal layer as ζ·u̇ = B
+/// (stable: ∂B/∂u < 0), so from the ghost of a fold (docs/physics.md) it walks towards a
+/// stable solution instead of stalling.
+struct CoupledFilm<'a> {
+    params: &'a SealParams,
+    su: &'a Setup,
+    ws: &'a mut Workspace,
+    kernel: &'a PistonKernel,
+    /// The reference solver re-solves the Reynolds pressure by the paper's projected point
+    /// SOR (β_h) at every evaluated film, with these settings; its sweeps are counted.
+    reference_sor: bool,
+    sor: SorParams,
+    sor_sweeps: u64,
+    /// Residuals of the last evaluation (tracing).
+    last: linenewton::Residuals,
+    tracing: bool,
+}
+
+/// The paper's point-SOR settings for the Reynolds equation (β_h, linear tolerance).
+fn reynolds_sor(params: &SealParams, su: &Setup) -> SorParams {
+    SorParams {
+        omega: params.reynolds_sor_factor,
+        tolerance: params.linear_tolerance,
+        abs_floor: su.pscale,
+        max_sweeps: params.linear_max_sweeps as usize,
+        lower_bound: su.p_cav,
+    }
+}
+
+impl CoupledFilm<'_> {
+    /// The film-dependent fields of every cell at the current iterate (GW pressure and
+    /// stiffness, the flow gap, dρ/dp; the stored gap for the time term).
+    fn cell_fields(&mut self) {
+        let (su, ws) = (self.su, &mut *self.ws);
+        for k in 0..su.n {
+            let t = su.film_ratio(ws, k);
             ws.t[k] = t;
-            ws.pc[k] = asp.pressure(t);
-            ws.c[k] = asp.stiffness(t);
-            (ws.gap[k], ws.dgap[k]) = flow_gap(sigma, t, floor);
-            ws.drho[k] = fluid::density_derivative(params, ws.pf[k]);
-            if inv_dt > 0.0 {
-                ws.gs[k] = contact::expected_gap_m(sigma, t);
+            ws.pc[k] = su.asp.pressure(t);
+            ws.c[k] = su.asp.stiffness(t);
+            (ws.gap[k], ws.dgap[k]) = flow_gap(su.sigma, t, su.floor);
+            ws.drho[k] = fluid::density_derivative(self.params, ws.pf[k]);
+            if su.inv_dt > 0.0 {
+                ws.gs[k] = contact::expected_gap_m(su.sigma, t);
                 ws.dgs[k] = contact::open_fraction(t);
             }
         }
-        ws.reyn
-            .assemble(params, nx, ny, dy, eta0, v, &ws.gap, &ws.pf);
-        if reference_sor {
-            let prob = ws.reyn.problem(nx, ny, dx, dy, p_cyl);
-            let info = sor::solve(&prob, None, &mut ws.pf, &rey_sp).ok()?;
-            sor_sweeps.set(sor_sweeps.get() + info.iterations as u64);
-            // ρ(p), η(p) at the SOR pressure: the Newton step then sees the true residual
-            // (not the one of the coefficients lagged at the pre-SOR pressure).
-            for k in 0..n {
-                ws.drho[k] = fluid::density_derivative(params, ws.pf[k]);
-            }
-            ws.reyn
-                .assemble(params, nx, ny, dy, eta0, v, &ws.gap, &ws.pf);
+    }
+
+    /// The reference solver's pressure: the projected point-SOR solution of the Reynolds
+    /// equation at the current film, with ρ(p), η(p) then re-evaluated at it (so the Newton
+    /// step sees the true residual, not that of coefficients lagged at the pre-SOR pressure).
+    fn reference_pressure(&mut self) -> Option<()> {
+        let (su, ws) = (self.su, &mut *self.ws);
+        let prob = ws.reyn.problem(su.nx, su.ny, su.dx, su.dy, su.p_cyl);
+        let info = sor::solve(&prob, None, &mut ws.pf, &self.sor).ok()?;
+        self.sor_sweeps += info.iterations as u64;
+        for k in 0..su.n {
+            ws.drho[k] = fluid::density_derivative(self.params, ws.pf[k]);
         }
-        linenewton::newton_step(
+        ws.reyn.assemble(
+            self.params,
+            su.nx,
+            su.ny,
+            su.dy,
+            su.eta0,
+            su.v,
+            &ws.gap,
+            &ws.pf,
+        );
+        Some(())
+    }
+}
+
+impl newton::System for CoupledFilm<'_> {
+    fn evaluate(&mut self) -> Option<f64> {
+        self.cell_fields();
+        let (su, params) = (self.su, self.params);
+        self.ws.reyn.assemble(
+            params,
+            su.nx,
+            su.ny,
+            su.dy,
+            su.eta0,
+            su.v,
+            &self.ws.gap,
+            &self.ws.pf,
+        );
+        if self.reference_sor {
+            self.reference_pressure()?;
+        }
+        let ws = &mut *self.ws;
+        let r = linenewton::newton_step(
             &LineNewton {
-                nx,
-                ny,
-                dx,
-                dy,
+                nx: su.nx,
+                ny: su.ny,
+                dx: su.dx,
+                dy: su.dy,
                 p_low: 0.0,
-                p_high: p_cyl,
-                v_paper: v,
-                k_layer,
+                p_high: su.p_cyl,
+                v_paper: su.v,
+                k_layer: su.k_layer,
                 reyn: &ws.reyn,
                 gap: &ws.gap,
                 dgap: &ws.dgap,
@@ -846,8 +989,8 @@ fn solve_once_with(
                 c: &ws.c,
                 drho: &ws.drho,
                 alpha: params.pressure_viscosity_coefficient_per_pa,
-                p_cav,
-                inv_dt,
+                p_cav: su.p_cav,
+                inv_dt: su.inv_dt,
                 mass_old: &ws.mass_old,
                 store: &ws.gs,
                 dstore: &ws.dgs,
@@ -856,239 +999,247 @@ fn solve_once_with(
             &mut ws.dpv,
             &mut ws.du,
         )
-        .filter(|r| r.merit.is_finite())
-    };
-    if fast {
-        let nc = |it: u32, r: f64| SolveError::NotConverged {
-            iterations: it,
-            residual: r,
-        };
-        let tracing = std::env::var_os("SEALDRAG_TRACE").is_some();
-        ws.lines.diagnose = std::env::var("SEALDRAG_TRACE").is_ok_and(|v| v == "2");
-        // Pseudo-transient continuation (PTC, Kelley & Keyes 1998) when the line search finds
-        // no descent: ρ > 0 regularises the balance rows (linenewton::LineBuffers), the step
-        // is taken without the Armijo test and ρ follows the residual (switched evolution
-        // relaxation), back to plain Newton when ρ < PTC_OFF. The pseudo-dynamics ζ·u̇ = B is
-        // the seal layer relaxing under its force balance (stable: ∂B/∂u < 0), so from a
-        // non-zero local minimum of the merit (the ghost of a fold, docs/physics.md) it walks
-        // towards a stable solution instead of stalling.
-        const PTC_START: f64 = 1.0;
-        const PTC_OFF: f64 = 1e-3;
-        const PTC_MAX: f64 = 1e4;
-        const PTC_BUDGET: u32 = 120;
-        ws.lines.regularisation = 0.0;
-        let mut res0 = evaluate(ws).ok_or(nc(0, f64::INFINITY))?;
-        let mut merit_mark = res0.merit;
-        let mut ptc_iterations = 0u32;
-        let mut ptc_entry_merit = f64::INFINITY;
-        let mut ptc_mark = f64::INFINITY;
-        for it in 1..=max_it {
-            iterations = it;
-            let ptc = ws.lines.regularisation;
-            // Stagnation of plain Newton: a healthy globalised run gains orders of magnitude
-            // in the merit within a few tens of steps; give up early (the caller continues).
-            if it % 25 == 0 {
-                if ptc == 0.0 && ptc_iterations == 0 && res0.merit > 0.1 * merit_mark {
-                    return Err(nc(it, residual));
-                }
-                merit_mark = res0.merit;
-            }
-            let max_du = ws.du.iter().fold(0.0f64, |m, d| m.max(d.abs()));
-            let max_dp = ws.dpv.iter().fold(0.0f64, |m, d| m.max(d.abs()));
-            if !(max_du.is_finite() && max_dp.is_finite()) {
-                return Err(nc(it, f64::INFINITY));
-            }
-            // Convergence: the undamped, unregularised Newton step (so neither damping nor
-            // the pseudo-time term can fake it).
-            residual = max_du / sigma;
-            if ptc == 0.0 && residual < tol && max_dp / pscale < tol {
-                converged = true;
-                break;
-            }
-            ws.u_save.copy_from_slice(&ws.u);
-            ws.p_save.copy_from_slice(&ws.pf);
-            ws.du_save.copy_from_slice(&ws.du);
-            ws.dp_save.copy_from_slice(&ws.dpv);
-            // Trust cap (GW is exponential in the film: one σ of film at most per step).
-            let mut s = (sigma / max_du.max(1e-300))
-                .min(0.5 * pscale / max_dp.max(1e-300))
-                .min(1.0)
-                * params.film_relaxation;
-            if ptc > 0.0 {
-                ptc_iterations += 1;
-                // A pseudo-time walk that only climbs (the relaxation runs away, e.g. the seal
-                // lifting off) finds nothing: give up early, the caller continues.
-                if ptc_iterations > PTC_BUDGET || res0.merit > 100.0 * ptc_entry_merit {
-                    return Err(nc(it, residual));
-                }
-                // ... or one that wanders: it must halve the merit every 25 steps.
-                if ptc_iterations % 25 == 0 {
-                    if res0.merit > 0.5 * ptc_mark {
-                        return Err(nc(it, residual));
-                    }
-                    ptc_mark = res0.merit;
-                }
-                for k in 0..n {
-                    ws.u[k] = ws.u_save[k] + s * ws.du_save[k];
-                    ws.pf[k] = (ws.p_save[k] + s * ws.dp_save[k]).max(p_cav);
-                }
-                let m1 = evaluate(ws).ok_or(nc(it, f64::INFINITY))?.merit;
-                // SER: Δτ ∝ 1/‖F‖, so ρ ∝ ‖F‖ (merit = ½‖F‖²), limited to ×/÷ 4 per step.
-                let f = (m1 / res0.merit.max(1e-300)).sqrt().clamp(0.25, 4.0);
-                let next = (ptc * f).min(PTC_MAX);
-                ws.lines.regularisation = if next < PTC_OFF { 0.0 } else { next };
-            } else {
-                // Fast path (default solver only; the reference re-solves the Reynolds
-                // equation inside `evaluate`, so its piston load must follow that): the first trial with the (lagged) piston deformation already
-                // updated from it, so its one evaluation is also the next iterate's Newton
-                // step. Accepted on the same Armijo test (merit at the updated deformation);
-                // otherwise the deformation goes back and the plain line search runs from the
-                // same trial, as without the fast path. (Near a solution the deformation
-                // update is tiny and the full step passes: one evaluation per Newton step
-                // instead of two on a warm start.)
-                if !reference_sor {
-                    for k in 0..n {
-                        ws.u[k] = ws.u_save[k] + s * ws.du_save[k];
-                        ws.pf[k] = (ws.p_save[k] + s * ws.dp_save[k]).max(p_cav);
-                        // p_c at the trial exactly as `evaluate` computes it (the piston load).
-                        let t = (ws.h_ref[k] + ws.u[k] + ws.w[k] + ws.offset[k]) / sigma;
-                        ws.tmp[k] = ws.pf[k] + asp.pressure(t) - ws.q[k];
-                    }
-                    ws.w_save.copy_from_slice(&ws.w);
-                    kernel.apply(&ws.tmp, &mut ws.w);
-                    if let Some(r) = evaluate(ws)
-                        && r.merit <= (1.0 - 1e-4 * s) * res0.merit
-                    {
-                        res0 = r;
-                        def_sweeps += 1;
-                        if tracing {
-                            eprintln!(
-                                "it {it}: step {s:.3e} (fast path) film change {residual:.3e} sigma, dp {:.3e}, merit {:.3e}",
-                                max_dp / pscale,
-                                res0.merit
-                            );
-                        }
-                        continue;
-                    }
-                    ws.w.copy_from_slice(&ws.w_save);
-                }
-                let mut accepted = false;
-                for _ in 0..30 {
-                    for k in 0..n {
-                        ws.u[k] = ws.u_save[k] + s * ws.du_save[k];
-                        ws.pf[k] = (ws.p_save[k] + s * ws.dp_save[k]).max(p_cav);
-                    }
-                    if let Some(r) = evaluate(ws)
-                        && r.merit <= (1.0 - 1e-4 * s) * res0.merit
-                    {
-                        accepted = true;
-                        break;
-                    }
-                    s *= 0.5;
-                }
-                if !accepted {
-                    // No descent along the Newton direction: back to the accepted iterate and
-                    // on in pseudo-time from there.
-                    ws.u.copy_from_slice(&ws.u_save);
-                    ws.pf.copy_from_slice(&ws.p_save);
-                    ws.lines.regularisation = PTC_START;
-                    ptc_entry_merit = ptc_entry_merit.min(res0.merit);
-                    ptc_mark = ptc_mark.min(res0.merit);
-                    s = 0.0;
-                }
-            }
-            def_sweeps += 1;
-            // Piston deformation relative to the installed state (eqs. 12–14, 28), lagged
-            // one iteration (it is ~1e-3 of the seal compliance).
-            for k in 0..n {
-                ws.tmp[k] = ws.pf[k] + ws.pc[k] - ws.q[k];
-            }
-            kernel.apply(&ws.tmp, &mut ws.w);
-            res0 = evaluate(ws).ok_or(nc(it, f64::INFINITY))?;
-            if tracing {
-                eprintln!(
-                    "it {it}: step {s:.3e} film change {residual:.3e} sigma, dp {:.3e}, merit {:.3e}, F {:.2e} B {:.2e} ptc {:.2e} det {:.3e}",
-                    max_dp / pscale,
-                    res0.merit,
-                    res0.reynolds_max,
-                    res0.balance_max,
-                    ws.lines.regularisation,
-                    res0.min_singular
-                );
-            }
-        }
-        ws.lines.regularisation = 0.0;
+        .filter(|r| r.merit.is_finite())?;
+        self.last = r;
+        Some(r.merit)
     }
 
-    rey_sweeps += sor_sweeps.get();
-    // A prescribed film (Film::Uniform/Field, the tests of the limits): only the Reynolds
-    // equation is solved, by the paper's projected point SOR (β_h), Picard-iterated on the
-    // pressure dependence of ρ and η.
-    for it in 1..=max_it {
-        if coupled {
-            break;
+    fn step_size(&self) -> Option<newton::StepSize> {
+        let (su, ws) = (self.su, &*self.ws);
+        let max_du = ws.du.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+        let max_dp = ws.dpv.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+        if !(max_du.is_finite() && max_dp.is_finite()) {
+            return None;
         }
-        iterations = it;
-        for k in 0..n {
-            let t = (ws.h_ref[k] + ws.u[k] + ws.w[k] + ws.offset[k]) / sigma;
+        Some(newton::StepSize {
+            // The film in σ (ε_h, the paper's measure) and the pressure relative to its scale.
+            norm: max_du / su.sigma,
+            secondary_norm: max_dp / su.pscale,
+            // GW is exponential in the film: one σ of film at most per step.
+            trust: (su.sigma / max_du.max(1e-300))
+                .min(0.5 * su.pscale / max_dp.max(1e-300))
+                .min(1.0),
+        })
+    }
+
+    fn save(&mut self) {
+        let ws = &mut *self.ws;
+        ws.u_save.copy_from_slice(&ws.u);
+        ws.p_save.copy_from_slice(&ws.pf);
+        ws.du_save.copy_from_slice(&ws.du);
+        ws.dp_save.copy_from_slice(&ws.dpv);
+    }
+
+    fn set_trial(&mut self, s: f64) {
+        let (p_cav, ws) = (self.su.p_cav, &mut *self.ws);
+        for k in 0..self.su.n {
+            ws.u[k] = ws.u_save[k] + s * ws.du_save[k];
+            ws.pf[k] = (ws.p_save[k] + s * ws.dp_save[k]).max(p_cav);
+        }
+    }
+
+    fn restore(&mut self) {
+        let ws = &mut *self.ws;
+        ws.u.copy_from_slice(&ws.u_save);
+        ws.pf.copy_from_slice(&ws.p_save);
+    }
+
+    fn set_regularisation(&mut self, rho: f64) {
+        self.ws.lines.regularisation = rho;
+    }
+
+    /// The piston deformation relative to the installed state (eqs. 12–14, 28) under the
+    /// contact load p_f + p_c − p_sc of the last evaluation.
+    fn update_lagged(&mut self) {
+        let ws = &mut *self.ws;
+        for k in 0..self.su.n {
+            ws.tmp[k] = ws.pf[k] + ws.pc[k] - ws.q[k];
+        }
+        self.kernel.apply(&ws.tmp, &mut ws.w);
+    }
+
+    /// The fast solver's trial with the piston deformation already updated from it. Not for
+    /// the reference solver: it re-solves the pressure inside `evaluate`, so its piston load
+    /// must follow that.
+    fn lagged_trial(&mut self, s: f64) -> bool {
+        if self.reference_sor {
+            return false;
+        }
+        let (su, ws) = (self.su, &mut *self.ws);
+        for k in 0..su.n {
+            ws.u[k] = ws.u_save[k] + s * ws.du_save[k];
+            ws.pf[k] = (ws.p_save[k] + s * ws.dp_save[k]).max(su.p_cav);
+            // p_c at the trial exactly as `evaluate` computes it (the piston load).
+            let t = su.film_ratio(ws, k);
+            ws.tmp[k] = ws.pf[k] + su.asp.pressure(t) - ws.q[k];
+        }
+        ws.w_save.copy_from_slice(&ws.w);
+        self.kernel.apply(&ws.tmp, &mut ws.w);
+        true
+    }
+
+    fn undo_lagged_trial(&mut self) {
+        let ws = &mut *self.ws;
+        ws.w.copy_from_slice(&ws.w_save);
+    }
+
+    fn observe(&mut self, it: &newton::Iteration) {
+        if !self.tracing {
+            return;
+        }
+        let r = &self.last;
+        if it.lagged_trial {
+            eprintln!(
+                "it {}: step {:.3e} (fast path) film change {:.3e} sigma, dp {:.3e}, merit {:.3e}",
+                it.iteration, it.step, it.norm, it.secondary_norm, it.merit
+            );
+        } else {
+            eprintln!(
+                "it {}: step {:.3e} film change {:.3e} sigma, dp {:.3e}, merit {:.3e}, F {:.2e} B {:.2e} ptc {:.2e} det {:.3e}",
+                it.iteration,
+                it.step,
+                it.norm,
+                it.secondary_norm,
+                it.merit,
+                r.reynolds_max,
+                r.balance_max,
+                it.regularisation,
+                r.min_singular
+            );
+        }
+    }
+}
+
+/// The coupled film problem by globalised Newton with PTC ([`newton::solve`], settings from
+/// the seal's parameters: ε_h, the iteration cap, the film relaxation of eq. 36).
+fn solve_coupled(
+    params: &SealParams,
+    su: &Setup,
+    ws: &mut Workspace,
+    kernel: &PistonKernel,
+) -> Result<Outcome, SolveError> {
+    ws.lines.diagnose = std::env::var("SEALDRAG_TRACE").is_ok_and(|v| v == "2");
+    let mut sys = CoupledFilm {
+        params,
+        su,
+        ws,
+        kernel,
+        reference_sor: params.solver_kind() == SolverKind::ReferenceSor,
+        sor: reynolds_sor(params, su),
+        sor_sweeps: 0,
+        last: linenewton::Residuals::default(),
+        tracing: std::env::var_os("SEALDRAG_TRACE").is_some(),
+    };
+    let np = newton::Params {
+        tolerance: params.tolerance,
+        max_iterations: params.max_iterations as u32,
+        damping: params.film_relaxation,
+        ..newton::Params::default()
+    };
+    let info = newton::solve(&mut sys, &np).map_err(|e| SolveError::NotConverged {
+        iterations: e.iterations,
+        residual: e.residual,
+    })?;
+    Ok(Outcome {
+        iterations: info.iterations,
+        residual: info.residual,
+        reynolds_sweeps: sys.sor_sweeps,
+        deflection_sweeps: info.lagged_updates as u64,
+    })
+}
+
+/// A prescribed film (Film::Uniform/Field, the tests of the limits): only the Reynolds
+/// equation is solved, by the paper's projected point SOR (β_h), Picard-iterated on the
+/// pressure dependence of ρ and η (eq. 5).
+fn solve_prescribed_film(
+    params: &SealParams,
+    su: &Setup,
+    ws: &mut Workspace,
+) -> Result<Outcome, SolveError> {
+    let sp = reynolds_sor(params, su);
+    let mut out = Outcome {
+        iterations: 0,
+        residual: f64::INFINITY,
+        reynolds_sweeps: 0,
+        deflection_sweeps: 0,
+    };
+    for it in 1..=50 {
+        out.iterations = it;
+        for k in 0..su.n {
+            let t = su.film_ratio(ws, k);
             ws.t[k] = t;
-            (ws.gap[k], ws.dgap[k]) = flow_gap(sigma, t, floor);
+            (ws.gap[k], ws.dgap[k]) = flow_gap(su.sigma, t, su.floor);
         }
         // Reynolds (eqs. 3–5, 29) coefficients at the current film and pressure.
         ws.reyn
-            .assemble(params, nx, ny, dy, eta0, v, &ws.gap, &ws.pf);
+            .assemble(params, su.nx, su.ny, su.dy, su.eta0, su.v, &ws.gap, &ws.pf);
         ws.pf_new.copy_from_slice(&ws.pf);
         let info = sor::solve(
-            &ws.reyn.problem(nx, ny, dx, dy, p_cyl),
+            &ws.reyn.problem(su.nx, su.ny, su.dx, su.dy, su.p_cyl),
             None,
             &mut ws.pf_new,
-            &rey_sp,
+            &sp,
         )
-        .map_err(|e| lin_err(e, it))?;
-        rey_sweeps += info.iterations as u64;
-        let mut dp: f64 = 0.0;
-        for k in 0..n {
-            dp = dp.max((ws.pf_new[k] - ws.pf[k]).abs());
-        }
+        .map_err(|e| match e {
+            LinearSolveError::NotConverged { residual, .. } => SolveError::NotConverged {
+                iterations: it,
+                residual,
+            },
+            other => SolveError::InvalidInput(format!("linear solve failed: {other:?}")),
+        })?;
+        out.reynolds_sweeps += info.iterations as u64;
+        let dp = ws
+            .pf_new
+            .iter()
+            .zip(&ws.pf)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         ws.pf.copy_from_slice(&ws.pf_new);
-        residual = dp / pscale;
-        if residual < tol {
-            converged = true;
-            break;
+        out.residual = dp / su.pscale;
+        if out.residual < params.tolerance {
+            return Ok(out);
         }
     }
-    if !converged {
-        return Err(SolveError::NotConverged {
-            iterations,
-            residual,
-        });
-    }
-    // Final fields from the converged film.
+    Err(SolveError::NotConverged {
+        iterations: out.iterations,
+        residual: out.residual,
+    })
+}
+
+/// The solution from the converged fields: friction (eqs. 31–32), loads, film ratios, and
+/// the fields (a one-column solve broadcast to the full grid), into the workspace's
+/// solution buffers (no allocation once sized).
+fn write_solution(
+    params: &SealParams,
+    su: &Setup,
+    out: &Outcome,
+    ws: &mut Workspace,
+) -> Result<ContactSolution, SolveError> {
+    let (nx, ny, n, sigma) = (su.nx, su.ny, su.n, su.sigma);
     for k in 0..n {
-        let h = ws.h_ref[k] + ws.u[k] + ws.w[k] + ws.offset[k];
-        ws.t[k] = h / sigma;
-        ws.pc[k] = asp.pressure(ws.t[k]);
-        ws.gap[k] = flow_gap(sigma, ws.t[k], floor).0;
-        ws.eta[k] = fluid::viscosity_pas(params, eta0, ws.pf[k]);
+        let t = su.film_ratio(ws, k);
+        ws.t[k] = t;
+        ws.pc[k] = su.asp.pressure(t);
+        ws.gap[k] = flow_gap(sigma, t, su.floor).0;
+        ws.eta[k] = fluid::viscosity_pas(params, su.eta0, ws.pf[k]);
     }
     let fr = friction::integrate(
         &FrictionFields {
             nx,
             ny,
-            dx,
-            dy,
+            dx: su.dx,
+            dy: su.dy,
             t: &ws.t,
             gap: &ws.gap,
             p_f: &ws.pf,
             p_low: 0.0,
-            p_high: p_cyl,
+            p_high: su.p_cyl,
             p_c: &ws.pc,
             eta: &ws.eta,
         },
-        v,
+        su.v,
         params.dry_friction_coefficient,
     );
-    let da = dx * dy;
+    let da = su.dx * su.dy;
     let sum = |x: &[f64]| x.iter().sum::<f64>() * da;
     let (fc_load, ff_load, fsc) = (sum(&ws.pc), sum(&ws.pf), sum(&ws.q));
     let (mut lam_min, mut lam_sum) = (f64::INFINITY, 0.0);
@@ -1099,13 +1250,12 @@ fn solve_once_with(
     }
     let viscous = api_force(fr.couette_n + fr.poiseuille_n);
     let asperity = api_force(fr.asperity_n);
-    let friction = if v == 0.0 {
+    // At rest the direction is undefined: the breakaway magnitude (eq. 32 at its limit).
+    let friction = if su.v == 0.0 {
         fr.breakaway_n + viscous
     } else {
         viscous + asperity
     };
-    // Into the workspace's solution buffers (no allocation once sized); a one-column solve
-    // is broadcast to the full grid.
     let sol = &mut ws.sol;
     sol.friction_n = friction;
     sol.friction_viscous_n = viscous;
@@ -1121,16 +1271,17 @@ fn solve_once_with(
     } else {
         0.0
     };
-    sol.contact_width_m = wc;
-    sol.iterations = iterations;
-    sol.residual = residual;
-    sol.converged = converged;
-    sol.reynolds_sweeps = rey_sweeps;
-    sol.deflection_sweeps = def_sweeps;
-    sol.temperature_clamped = t_clamped;
+    sol.contact_width_m = su.wc;
+    sol.iterations = out.iterations;
+    sol.residual = out.residual;
+    sol.converged = true;
+    sol.reynolds_sweeps = out.reynolds_sweeps;
+    sol.deflection_sweeps = out.deflection_sweeps;
+    sol.temperature_clamped = su.t_clamped;
     sol.continuation_steps = 0;
-    sol.nx = nx_full;
+    sol.nx = su.nx_full;
     sol.ny = ny;
+    let nx_full = su.nx_full;
     let fill = |dst: &mut Vec<f64>, src: &[f64], scale: f64| {
         dst.clear();
         if nx == nx_full {
