@@ -2,8 +2,10 @@
 //! delivered as FMI 2.0 Co-Simulation FMUs.
 //!
 //! Layout (see `../shared/DESIGN.md` §2):
-//! - [`seal`]: the seal-contact physics, plain Rust (paper §3–4, stick/slip of §5.2).
-//! - [`numerics`]: solvers that know nothing of seals (point SOR, banded LU, quadrature).
+//! - [`seal`]: the seal-contact physics, plain Rust (paper §3–4 with the time terms of
+//!   eqs. 4–5 by implicit Euler, stick/slip of §5.2 as a return mapping).
+//! - [`numerics`]: solvers that know nothing of seals (globalised Newton with pseudo-transient
+//!   continuation, point SOR, banded LU, quadrature).
 //! - [`hydraulics`]: the reference hydraulic brake model (paper §2.1, Table 1).
 //! - [`fmi2`]: the only FFI/`unsafe` code: the FMI 2.0 C ABI, generic over [`fmi2::Model`].
 //! - [`models`]: binds FMU variables (declared in `modelDescription/*.xml`) to the physics.

@@ -77,7 +77,7 @@ pub struct Params {
     /// Line search: at most this many trials, the step multiplied by `backtrack` after each.
     pub max_backtracks: u32,
     pub backtrack: f64,
-    /// Progress window [iterations]: plain Newton must reduce the merit by `stagnation_gain`
+    /// Progress window, in iterations: plain Newton must reduce the merit by `stagnation_gain`
     /// over each window, PTC by `ptc_gain`.
     pub window: u32,
     pub stagnation_gain: f64,

@@ -1,8 +1,8 @@
 //! Point successive over-relaxation (SOR) for [`DiffusionProblem`]
 //! (`∂x(kx ∂x p) + ∂y(ky ∂y p) − c·p = f`), optionally with a non-negative reaction term `c`.
 //!
-//! This is the paper's "point SOR" scheme (§4.1, relaxation factor β = 1.59). It is the
-//! reference linear solver; a multigrid solver may replace it behind the same problem type.
+//! This is the paper's "point SOR" scheme (§4.1, relaxation factor β = 1.59): the Reynolds
+//! pressure of the reference solver (`solver = 1`) and of a prescribed film.
 //!
 //! Discretisation (finite volume, cell-centred, see `diffusion`): for cell (i, j)
 //! `kx_e (p_E − p_P)/dx² − kx_w (p_P − p_W)/dx² + ky_n (p_N − p_P)/dy² − ky_s (p_P − p_S)/dy²

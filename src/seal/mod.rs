@@ -1,16 +1,30 @@
 //! Seal-contact physics: the piston / rectangular-seal contact in mixed lubrication
-//! (paper §3–4) and the stick/slip seal deflection that retracts the piston (paper §5.2).
+//! (paper §3–4), with the time terms of eqs. 4–5, and the stick/slip seal deflection that
+//! retracts the piston (paper §5.2).
 //!
 //! Plain Rust, no FFI. Sign convention (one place converts, see [`solver`]): at this API,
 //! piston velocity and displacement are positive towards the disc (extension); the paper's
 //! `V` (positive on retraction) is `-velocity`. Forces returned are the force the seal exerts
 //! on the piston, positive towards the disc.
 //!
+//! How the product uses it: [`SealDrag`] ([`stickslip`]) is the FMU's state. Each step is an
+//! elasto-plastic return mapping of the seal deflection (stick while |k_t·d_trial| ≤ F_b, else
+//! slip in the direction of the deflection) around one implicit film step
+//! ([`solver::solve_transient_into`] with a [`solver::TimeStep`]) from the film state of the
+//! last step ([`transient::FilmLevel`]: fluid content and separation per cell). The steady
+//! contact (`sealdrag solve`) is the limit of those steps at constant inputs
+//! ([`transient::march_to_steady`]), or with `--direct` the steady equations themselves
+//! ([`solve_point`]).
+//!
 //! Sub-models, one file each with the paper's equation numbers: [`static_pressure`]
-//! (eqs. 19, 21, 33–34), [`film`] (eqs. 6, 22–24), [`reynolds`] (eqs. 3–5, 29), [`contact`]
-//! (GW, eqs. 7–11), [`elastic`] (eqs. 12–17, 20), [`wear`] (eqs. 25–27), [`friction`]
-//! (eqs. 31–35), [`solver`] (the coupled loop, §4.1, eq. 28, 36) and [`stickslip`] (§5.2).
-//! The physics and every parameter choice are documented in `docs/physics.md`.
+//! (eqs. 19, 21, 33–34), [`film`] (eqs. 6, 22–24), [`fluid`] (eq. 5: η(T, p), ρ(p)),
+//! [`reynolds`] (eqs. 3–5, 29), [`contact`] (GW, eqs. 7–11), [`elastic`] (eqs. 12–17, 20),
+//! [`linenewton`] (the Newton step of the coupled system, eqs. 4–5, 20, 28), [`solver`] (one
+//! coupled solve, steady or one time step; §4.1, eqs. 28, 36), [`transient`] (film levels and
+//! the steady limit), [`wear`] (eqs. 25–27), [`friction`] (eqs. 31–35), [`stickslip`] (§5.2),
+//! [`groove`] (roll-back chamfer, flank load), [`params`] and [`cli`]. The iteration is generic:
+//! [`crate::numerics::newton`]. The physics and every parameter choice are documented in
+//! `docs/physics.md`.
 
 use serde::{Deserialize, Serialize};
 
@@ -58,9 +72,10 @@ pub struct ParamInfo {
 /// Which coupled solver to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum SolverKind {
-    /// The paper's point-SOR scheme (beta_h = 1.59, eps_h = 1e-4): the reference.
+    /// The paper's point-SOR scheme (beta_h = 1.59, eps_h = 1e-4) for the Reynolds pressure
+    /// at every evaluated film, inside the same Newton iteration: the reference.
     ReferenceSor,
-    /// The fast default solver (issue 4); until it exists, the reference.
+    /// The default: the Newton iteration alone, on one column when the seal is axisymmetric.
     #[default]
     Fast,
 }

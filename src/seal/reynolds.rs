@@ -1,13 +1,14 @@
 //! The 2-D Reynolds equation of the film (eqs. 3–5) on the contact band, boundary conditions
 //! of eq. 29 (p = 0 on the air side y = 0, p = p_cyl on the fluid side y = W_c), periodic in x.
 //!
-//! Solved in its dimensional, conservative, steady form (eqs. 3–5 are its non-dimensional
-//! expansion; the ∂/∂T squeeze terms are dropped, see docs/physics.md):
+//! Assembled in its dimensional, conservative, steady form (eqs. 3–5 are its non-dimensional
+//! expansion):
 //! `∂x(ρh³/(12η) ∂x p) + ∂y(ρh³/(12η) ∂y p) = (V/2)·∂(ρh)/∂y`,
 //! with V the paper's velocity of the piston surface along +y (positive on retraction),
-//! η = η0·exp(α p) and Dowson–Higginson ρ(p) evaluated at the previous pressure iterate
-//! (the coupled loop updates them). This builds a [`DiffusionProblem`] so the linear solve
-//! can be any solver of that type (point SOR now, multigrid later).
+//! η = η0·exp(α p) and Dowson–Higginson ρ(p) evaluated at the current pressure iterate
+//! (the coupled loop updates them). The time term ∂(ρh)/∂t of eqs. 4–5 is added by the
+//! Newton step ([`super::linenewton`]), not here. The coefficients also make a
+//! [`DiffusionProblem`] for the point-SOR solve of the reference solver.
 
 use crate::numerics::diffusion::DiffusionProblem;
 

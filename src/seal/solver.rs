@@ -1,5 +1,5 @@
-//! The coupled contact solve (paper §4.1, Fig. 13): static pressure → film → Reynolds →
-//! asperity contact → deformation → film update, iterated to a converged film.
+//! One solve of the coupled contact on the cell grid: the steady equations, or one implicit
+//! (backward Euler) time step of them from the previous film level.
 //!
 //! **Sign convention — the one place that converts.** At the API, velocity > 0 is extension
 //! (towards the disc) and forces > 0 push the piston towards the disc. The paper's V (piston
@@ -7,25 +7,37 @@
 //! retraction: `V = −velocity` ([`paper_velocity`]); a force along +y on the piston is a force
 //! away from the disc: `F_api = −F_y` ([`api_force`]).
 //!
-//! **Unknowns and balance.** u (seal surface deflection, > 0 opens the gap) and the fluid
-//! pressure p_f on the cell grid. The mean-plane separation is
+//! **Unknowns and equations.** u (seal surface deflection, > 0 opens the gap) and the fluid
+//! pressure p_f per cell. The mean-plane separation is
 //! `h = h_ref + u + (w_rod − w_rod^{p0}) + wear + δ` (eq. 28 with eq. 6's δ), where
 //! `h_ref = σ·F_{3/2}⁻¹(p_sc/k_gw)` is the installed state in which the asperities alone carry
-//! the static pressure (what eqs. 23–24 approximate). The equations: Reynolds (eqs. 3–5, 29,
-//! with the cavitation complementarity and, for a time step, the time term of eqs. 4–5), the
-//! layer equation eq. 20 `G·b·∇²u = p_sc − (p_f + p_c)`, and GW (eqs. 7–11).
+//! the static pressure (what eqs. 23–24 approximate). The equations: Reynolds (eqs. 3–5, 29)
+//! with the cavitation complementarity, the layer equation eq. 20 `G·b·∇²u = p_sc − (p_f + p_c)`
+//! and GW (eqs. 7–11). For a time step ([`TimeStep`]) the Reynolds row carries the time term
+//! of eqs. 4–5, `(ρg_s − (ρg_s)_old)/Δt`, from the fluid content of the previous level (the
+//! film state that [`super::transient`] keeps and [`super::stickslip`] carries between steps).
 //!
-//! **Method** (both solver kinds, docs/physics.md): semi-smooth Newton on the whole coupled
-//! system, one column at a time (`linenewton`; exact for the default axisymmetric seal, solved
-//! on one column), globalised by an Armijo line search on the merit ½‖(φ, B)‖², with
-//! pseudo-transient continuation when the line search finds no descent; the piston deformation
-//! (eqs. 12–14) lagged one iteration. `ReferenceSor` also re-solves the Reynolds pressure by
-//! the paper's projected point SOR (β_h = 1.59) at every evaluated film. Converged when the
-//! undamped Newton step is below `tolerance` (ε_h) in film (σ) and pressure (relative).
+//! **Steps of a solve** (`solve_once_with`): check the inputs → `setup` (static contact,
+//! eqs. 19, 33–34; roughness; the axisymmetric reduction to one column when every input is
+//! x-invariant; the piston kernel, eqs. 12–14) → `init_fields` (cold, warm or eq. 24 start)
+//! → `load_time_level` → iterate → `write_solution` (friction, eqs. 31–32; loads; the fields
+//! broadcast to the full grid).
 //!
-//! Entry points: [`solve_transient_into`] (one implicit time step from a film level, the
-//! product's path through `SealDrag`), and the steady equations [`solve_contact_from`] /
-//! [`solve_point`] with their continuation fallbacks (`sealdrag solve --direct`, tests).
+//! **Iteration** (docs/physics.md, "Coupled solve"): the coupled system is `CoupledFilm`, a
+//! [`crate::numerics::newton::System`]: its direction is the semi-smooth Newton step of
+//! [`super::linenewton`] (exact in y, x neighbours lagged; exact for the one-column solve),
+//! its lagged part the piston deformation; [`crate::numerics::newton::solve`] globalises it
+//! (Armijo line search on ½‖(φ, B)‖², pseudo-transient continuation where that finds no
+//! descent). Converged when the undamped Newton step is below `tolerance` (ε_h) in film (σ)
+//! and in pressure (relative). `ReferenceSor` in addition re-solves the Reynolds pressure by
+//! the paper's projected point SOR (β_h = 1.59) at every evaluated film. A prescribed film
+//! ([`Film::Uniform`]/[`Film::Field`], tests of the limits) solves Reynolds alone by SOR.
+//!
+//! **Entry points.** [`solve_transient_into`]: one implicit time step, no fallback (the
+//! caller shortens the step), the product's path through `SealDrag`. The steady equations:
+//! [`solve_contact_from`] / [`solve_point`], with continuation in velocity and then pressure
+//! when the direct solve fails (`sealdrag solve --direct`, tests); `sealdrag solve` without
+//! `--direct` marches the time steps to the steady limit instead ([`super::transient`]).
 
 use crate::numerics::diffusion::LinearSolveError;
 use crate::numerics::newton;
@@ -73,11 +85,13 @@ pub struct ContactSolution {
     pub asperity_load_share: f64,
     /// Real contact width W_c (eq. 33) [m].
     pub contact_width_m: f64,
-    /// Coupled (outer) iterations, final film change / σ, convergence flag.
+    /// Newton iterations (summed over continuation solves), the final undamped film step / σ,
+    /// and the convergence flag (always true: a solve that does not converge is an error).
     pub iterations: u32,
     pub residual: f64,
     pub converged: bool,
-    /// SOR sweeps spent in the Reynolds and in the deflection solves.
+    /// Point-SOR sweeps of the Reynolds equation (reference solver and prescribed film; 0 for
+    /// the fast solver), and updates of the piston deformation (eqs. 12–14).
     pub reynolds_sweeps: u64,
     pub deflection_sweeps: u64,
     /// Temperature outside the E(T) fit (23–135 °C): E evaluated at the nearest end.
@@ -1281,7 +1295,16 @@ fn write_solution(
     sol.continuation_steps = 0;
     sol.nx = su.nx_full;
     sol.ny = ny;
-    let nx_full = su.nx_full;
+    broadcast_fields(su, ws);
+    check_finite(&ws.sol)?;
+    Ok(std::mem::take(&mut ws.sol))
+}
+
+/// The solve's fields into the solution's (full-grid) buffers: a one-column solve is
+/// broadcast to every column.
+fn broadcast_fields(su: &Setup, ws: &mut Workspace) {
+    let (nx, ny, nx_full, sigma) = (su.nx, su.ny, su.nx_full, su.sigma);
+    let sol = &mut ws.sol;
     let fill = |dst: &mut Vec<f64>, src: &[f64], scale: f64| {
         dst.clear();
         if nx == nx_full {
@@ -1301,8 +1324,6 @@ fn write_solution(
     fill(&mut sol.film_m, &ws.gap, 1.0);
     fill(&mut sol.seal_deflection_m, &ws.u, 1.0);
     fill(&mut sol.piston_deflection_m, &ws.w, 1.0);
-    check_finite(sol)?;
-    Ok(std::mem::take(sol))
 }
 
 /// The coupled solve into `out`, whose buffers are reused (swapped with the workspace's):
