@@ -1,12 +1,12 @@
 //! Point successive over-relaxation (SOR) for [`DiffusionProblem`]
-//! (`∂x(kx ∂x p) + ∂y(ky ∂y p) − c·p = f`), optionally with a non-negative reaction term `c`.
+//! (`∂x(kx ∂x p) + ∂y(ky ∂y p) = f`), optionally projected onto `p ≥ lower_bound`.
 //!
 //! This is the paper's "point SOR" scheme (§4.1, relaxation factor β = 1.59): the Reynolds
 //! pressure of the reference solver (`solver = 1`) and of a prescribed film.
 //!
 //! Discretisation (finite volume, cell-centred, see `diffusion`): for cell (i, j)
 //! `kx_e (p_E − p_P)/dx² − kx_w (p_P − p_W)/dx² + ky_n (p_N − p_P)/dy² − ky_s (p_P − p_S)/dy²
-//!  − c_P p_P = f_P`, where a Dirichlet face at distance dy/2 uses the ghost value
+//!  = f_P`, where a Dirichlet face at distance dy/2 uses the ghost value
 //! `2 p_b − p_P`, i.e. the face coefficient counts twice.
 
 use super::diffusion::{DiffusionProblem, LinearSolveError, LinearSolveInfo};
@@ -40,21 +40,12 @@ impl Default for SorParams {
     }
 }
 
-fn check_shape(
-    pr: &DiffusionProblem,
-    p: &[f64],
-    c: Option<&[f64]>,
-) -> Result<(), LinearSolveError> {
+fn check_shape(pr: &DiffusionProblem, p: &[f64]) -> Result<(), LinearSolveError> {
     let n = pr.nx * pr.ny;
     if pr.nx == 0 || pr.ny == 0 {
         return Err(LinearSolveError::Shape("empty grid".into()));
     }
-    if pr.kx.len() != n
-        || pr.ky.len() != pr.nx * (pr.ny + 1)
-        || pr.rhs.len() != n
-        || p.len() != n
-        || c.is_some_and(|c| c.len() != n)
-    {
+    if pr.kx.len() != n || pr.ky.len() != pr.nx * (pr.ny + 1) || pr.rhs.len() != n || p.len() != n {
         return Err(LinearSolveError::Shape(format!(
             "grid {}x{}: kx {}, ky {}, rhs {}, p {}",
             pr.nx,
@@ -71,16 +62,15 @@ fn check_shape(
     Ok(())
 }
 
-/// Solve the problem by point SOR, starting from the values in `p` (warm start).
-/// `reaction` (if given) is the non-negative `c` of `− c·p`. The returned residual is the
-/// last sweep's largest update divided by the scale (see [`SorParams::tolerance`]).
+/// Solve the problem by point SOR, starting from the values in `p` (warm start). The
+/// returned residual is the last sweep's largest update divided by the scale (see
+/// [`SorParams::tolerance`]).
 pub fn solve(
     pr: &DiffusionProblem,
-    reaction: Option<&[f64]>,
     p: &mut [f64],
     sp: &SorParams,
 ) -> Result<LinearSolveInfo, LinearSolveError> {
-    check_shape(pr, p, reaction)?;
+    check_shape(pr, p)?;
     let (nx, ny) = (pr.nx, pr.ny);
     let idx2 = 1.0 / (pr.dx * pr.dx);
     let idy2 = 1.0 / (pr.dy * pr.dy);
@@ -112,9 +102,6 @@ pub fn solve(
                 } else {
                     diag += kn;
                     off += kn * p[k + nx];
-                }
-                if let Some(c) = reaction {
-                    diag += c[k];
                 }
                 if diag.is_nan() || diag <= 0.0 {
                     return Err(LinearSolveError::NonFinite);
@@ -149,13 +136,8 @@ mod tests {
 
     /// Apply the discrete operator: `out = A p` (with the Dirichlet boundary values), for
     /// residual checks and manufactured-solution tests.
-    fn apply(
-        pr: &DiffusionProblem,
-        reaction: Option<&[f64]>,
-        p: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), LinearSolveError> {
-        check_shape(pr, p, reaction)?;
+    fn apply(pr: &DiffusionProblem, p: &[f64], out: &mut [f64]) -> Result<(), LinearSolveError> {
+        check_shape(pr, p)?;
         if out.len() != p.len() {
             return Err(LinearSolveError::Shape("out length".into()));
         }
@@ -179,13 +161,9 @@ mod tests {
                 } else {
                     p[k + nx]
                 };
-                let mut v = pr.kx[k] * (pe - p[k]) * idx2 - pr.kx[j * nx + iw] * (p[k] - pw) * idx2
+                out[k] = pr.kx[k] * (pe - p[k]) * idx2 - pr.kx[j * nx + iw] * (p[k] - pw) * idx2
                     + pr.ky[k + nx] * (pn - p[k]) * idy2
                     - pr.ky[k] * (p[k] - ps) * idy2;
-                if let Some(c) = reaction {
-                    v -= c[k] * p[k];
-                }
-                out[k] = v;
             }
         }
         Ok(())
@@ -230,7 +208,7 @@ mod tests {
                 tolerance: 1e-13,
                 ..Default::default()
             };
-            solve(&pr, None, &mut p, &sp).unwrap();
+            solve(&pr, &mut p, &sp).unwrap();
             let mut e: f64 = 0.0;
             for j in 0..ny {
                 for i in 0..nx {
@@ -259,18 +237,22 @@ mod tests {
         };
         let mut p = vec![0.0; 4];
         assert!(matches!(
-            solve(&pr, None, &mut p, &SorParams::default()),
+            solve(&pr, &mut p, &SorParams::default()),
             Err(LinearSolveError::Shape(_))
         ));
     }
 
-    /// With a reaction term the residual of the converged solution is at round-off.
+    /// With varying coefficients and two boundary values the residual of the converged
+    /// solution is at round-off.
     #[test]
-    fn reaction_residual_small() {
+    fn converged_residual_small() {
         let (nx, ny) = (8, 6);
-        let kx = vec![2.0; nx * ny];
-        let ky = vec![3.0; nx * (ny + 1)];
-        let c = vec![5.0; nx * ny];
+        let kx: Vec<f64> = (0..nx * ny)
+            .map(|k| 2.0 + (k as f64 * 0.11).cos())
+            .collect();
+        let ky: Vec<f64> = (0..nx * (ny + 1))
+            .map(|k| 3.0 + (k as f64 * 0.23).sin())
+            .collect();
         let rhs: Vec<f64> = (0..nx * ny).map(|k| (k as f64 * 0.37).sin()).collect();
         let pr = DiffusionProblem {
             nx,
@@ -280,8 +262,8 @@ mod tests {
             kx: &kx,
             ky: &ky,
             rhs: &rhs,
-            p_low: 0.0,
-            p_high: 0.0,
+            p_low: 0.5,
+            p_high: -1.0,
         };
         let mut p = vec![0.0; nx * ny];
         let sp = SorParams {
@@ -289,9 +271,9 @@ mod tests {
             abs_floor: 1e-12,
             ..Default::default()
         };
-        solve(&pr, Some(&c), &mut p, &sp).unwrap();
+        solve(&pr, &mut p, &sp).unwrap();
         let mut out = vec![0.0; nx * ny];
-        apply(&pr, Some(&c), &p, &mut out).unwrap();
+        apply(&pr, &p, &mut out).unwrap();
         for k in 0..nx * ny {
             assert!(
                 (out[k] - rhs[k]).abs() < 1e-9,

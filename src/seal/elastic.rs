@@ -130,11 +130,6 @@ impl PistonKernel {
         self.ni = ni;
     }
 
-    /// Does this kernel belong to this grid?
-    pub fn fits(&self, nx: usize, ny: usize) -> bool {
-        self.nx == nx && self.ny == ny
-    }
-
     /// w[k] = Σ G(k, l)·p[l] (eq. 12) by direct summation, O(N²).
     pub fn apply(&self, p: &[f64], w: &mut [f64]) {
         let (nx, ny, ni) = (self.nx, self.ny, self.ni);

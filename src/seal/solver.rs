@@ -946,7 +946,7 @@ impl CoupledFilm<'_> {
     fn reference_pressure(&mut self) -> Option<()> {
         let (su, ws) = (self.su, &mut *self.ws);
         let prob = ws.reyn.problem(su.nx, su.ny, su.dx, su.dy, su.p_cyl);
-        let info = sor::solve(&prob, None, &mut ws.pf, &self.sor).ok()?;
+        let info = sor::solve(&prob, &mut ws.pf, &self.sor).ok()?;
         self.sor_sweeps += info.iterations as u64;
         for k in 0..su.n {
             ws.drho[k] = fluid::density_derivative(self.params, ws.pf[k]);
@@ -1190,7 +1190,6 @@ fn solve_prescribed_film(
         ws.pf_new.copy_from_slice(&ws.pf);
         let info = sor::solve(
             &ws.reyn.problem(su.nx, su.ny, su.dx, su.dy, su.p_cyl),
-            None,
             &mut ws.pf_new,
             &sp,
         )
