@@ -107,9 +107,16 @@ def test_steady_sliding_matches_point_solve(seal, v, p, temp_c):
     kinetic friction of the point solve at the same inputs (issue 2: 'friction = kinetic
     friction while sliding'), opposing the motion; film ratios and asperity load share are the
     point solve's. Tolerance 1 %: the FMU warm-starts from the previous step and both stop at
-    the solver tolerance, and wear over the 0.5 mm of sliding changes the film a little."""
+    the solver tolerance, and wear over the few mm of sliding changes the film a little."""
     ref = _solve(v, p, temp_c)
-    n = 50  # 0.05 s at 1 ms = 0.5 mm of travel; breakaway needs F_b / k_t (~0.1 mm, DESIGN §3)
+    # The film carries its time terms (issue 11): the point solve is the steady limit, which
+    # the sliding film reaches after the solve's settling time (within 1 % of the steady
+    # friction; at 23 degC seconds, the slow flow into the flattened core). Slide for 2 mm
+    # (breakaway needs F_b/k_t, ~0.4-0.7 mm at the 20 % squeeze) plus the settling time, but
+    # at most 45 mm: the stroke is one piston diameter, 50 mm (the march's settling time is
+    # read off growing steps, so it overstates: at 23 degC the FMU is within 1 % after ~3 s).
+    settle = ref["march"]["settling_time_s"]
+    n = int(np.ceil(min(2e-3 / v + settle, 45e-3 / v) / H))
     t = np.arange(n + 1) * H
     inputs = {"piston_velocity": v, "seal_pressure": p,
               "seal_temperature": seal.temperature_value(temp_c)}
@@ -124,7 +131,7 @@ def test_steady_sliding_matches_point_solve(seal, v, p, temp_c):
         stuck = fmu.getBoolean([seal.vr("stuck")])[0]
     finally:
         fmu.freeInstance()
-    assert not stuck, "still stuck after 0.5 mm of constant sliding"
+    assert not stuck, f"still stuck after {v * n * H * 1e3:.1f} mm of constant sliding"
     assert last[0] < 0, "friction must oppose an outward-moving piston"
     # friction_n is signed like the FMU output (force on the piston, > 0 towards the disc)
     assert fh.rel_close(last[0], ref["friction_n"], 1e-2), (last[0], ref["friction_n"])

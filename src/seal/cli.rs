@@ -97,12 +97,13 @@ pub fn run(args: SolveArgs) -> anyhow::Result<()> {
         );
         if let Some(m) = &march {
             println!(
-                "march: {} steps ({} rejected) over {:.3e} s, friction {:.4} N after the first step, relaxation time {:.4e} s",
+                "march: {} steps ({} rejected) over {:.3e} s, friction {:.4} N after the first step, relaxation time {:.4e} s (1/e), within 1 % after {:.4e} s",
                 m.accepted_steps,
                 m.rejected_steps,
                 m.marched_s,
                 m.friction_first_n,
-                m.relaxation_time_s
+                m.relaxation_time_s,
+                m.settling_time_s
             );
         }
         println!(

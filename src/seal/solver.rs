@@ -1124,6 +1124,10 @@ impl newton::System for CoupledFilm<'_> {
     }
 }
 
+/// Factor on ε_h for the Newton iteration of an implicit time step (see [`solve_coupled`]):
+/// with quadratic convergence it costs about one iteration more where the film moves.
+pub const TRANSIENT_TOLERANCE_FACTOR: f64 = 1e-3;
+
 /// The coupled film problem by globalised Newton with PTC ([`newton::solve`], settings from
 /// the seal's parameters: ε_h, the iteration cap, the film relaxation of eq. 36).
 fn solve_coupled(
@@ -1144,8 +1148,17 @@ fn solve_coupled(
         last: linenewton::Residuals::default(),
         tracing: std::env::var_os("SEALDRAG_TRACE").is_some(),
     };
+    // A time step's own change can be smaller than ε_h·σ: a step that stopped at ε_h would
+    // then take no iteration and the film would freeze short of its steady state (at 10 mm/s,
+    // 2 MPa, 23 °C an FMU sliding at 1 ms steps stopped at −74.15 N against the steady
+    // −72.20 N). Time steps converge to ε_h·TRANSIENT_TOLERANCE_FACTOR instead.
+    let tolerance = if su.inv_dt > 0.0 {
+        params.tolerance * TRANSIENT_TOLERANCE_FACTOR
+    } else {
+        params.tolerance
+    };
     let np = newton::Params {
-        tolerance: params.tolerance,
+        tolerance,
         max_iterations: params.max_iterations as u32,
         damping: params.film_relaxation,
         ..newton::Params::default()

@@ -58,6 +58,10 @@ pub struct MarchInfo {
     /// Time at which the friction has covered 1 − 1/e of its change from the first step to
     /// the steady value [s] (0 when it did not change).
     pub relaxation_time_s: f64,
+    /// Time after which the friction stays within 1 % of its steady value [s]: the slow tail
+    /// that the 1/e time does not show (the flow into the flattened core, bounded below by
+    /// the flow-gap floor).
+    pub settling_time_s: f64,
 }
 
 /// A film state: fluid content ρ·g_s and separation per cell (full grid), the Newton start,
@@ -217,6 +221,7 @@ pub fn march_to_steady(
             info.friction_first_n = history[0].1;
             info.friction_steady_n = f;
             info.relaxation_time_s = relaxation_time_s(&history);
+            info.settling_time_s = settling_time_s(&history, 0.01);
             return Ok((out, info));
         }
         dt = (dt * mp.growth).min(mp.dt_max_s);
@@ -250,9 +255,34 @@ pub fn relaxation_time_s(history: &[(f64, f64)]) -> f64 {
     history.last().map_or(0.0, |h| h.0)
 }
 
+/// The first sample time after which |F − F_∞| stays within `fraction`·|F_∞| (F_∞ the last
+/// sample); 0 if it always did.
+pub fn settling_time_s(history: &[(f64, f64)], fraction: f64) -> f64 {
+    let Some(&(_, f_inf)) = history.last() else {
+        return 0.0;
+    };
+    let band = fraction * f_inf.abs();
+    match history.iter().rposition(|&(_, f)| (f - f_inf).abs() > band) {
+        Some(k) => history.get(k + 1).map_or(history[k].0, |h| h.0),
+        None => 0.0,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// F = 10 + 5·e^(−t): within 1 % of 10 (0.1) once 5·e^(−t) ≤ 0.1, t ≥ ln 50 = 3.912; on
+    /// integer samples the first one after the last outside the band is t = 4.
+    #[test]
+    fn settling_time_of_an_exponential_by_hand() {
+        let mut h: Vec<(f64, f64)> = (0..30)
+            .map(|k| (k as f64, 10.0 + 5.0 * (-(k as f64)).exp()))
+            .collect();
+        h.push((1e6, 10.0));
+        assert_eq!(settling_time_s(&h, 0.01), 4.0);
+        assert_eq!(settling_time_s(&[(0.0, 1.0), (1.0, 1.0)], 0.01), 0.0);
+    }
 
     /// A first-order decay F = F∞ + (F0 − F∞)·e^(−t/τ), sampled finely: the 1/e time is τ.
     #[test]
