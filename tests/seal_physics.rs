@@ -2,6 +2,7 @@
 //! determinism). Sub-model unit tests (GW integrals, eq. 23, Love's kernel, SOR manufactured
 //! solution, eq. 19, eq. 26) live beside their code in src/seal/*.rs and src/numerics/*.rs.
 
+use sealdrag::seal::groove;
 use sealdrag::seal::solver::{self, Film, Workspace};
 use sealdrag::seal::{SealDrag, SealInput, SealParams, SolveError, SolverKind, solve_point};
 
@@ -338,13 +339,14 @@ fn bitwise_determinism() {
 }
 
 /// Stick/slip (§5.2): pressure ramp with the piston extending then released. While stuck the
-/// force is the elastic −k_t·d (checked exactly); once |k_t d| would exceed the breakaway
-/// friction the seal slides with the kinetic friction and d = −F/k_t; on reversal it re-sticks
-/// and the piston comes back; retraction, restoring force and sliding resistance as defined.
+/// force is the elastic −k_t·(d − s), s(p) the neutral shift into the groove's chamfer
+/// (checked exactly); once |k_t (d − s)| would exceed the breakaway friction the seal slides
+/// with the kinetic friction and d − s = −F/k_t; on reversal it re-sticks and the piston comes
+/// back; retraction, restoring force and sliding resistance as defined.
 #[test]
 fn stick_slip_scenario() {
     let p = table3_installation();
-    let mut seal = SealDrag::new(p).unwrap();
+    let mut seal = SealDrag::new(p.clone()).unwrap();
     let kt = seal.shear_stiffness_n_per_m(23.0);
     // k_t = G·π·D·W/section, G = 6.858/(2·1.49) MPa = 2.3013 MPa → 2.53e5 N/m (hand value)
     assert!((kt / 2.530e5 - 1.0).abs() < 0.01, "{kt}");
@@ -355,13 +357,14 @@ fn stick_slip_scenario() {
     for k in 0..400 {
         let pr = 1e6 + 1e4 * k as f64;
         let o = seal.step(&input(v, pr, 23.0), dt).unwrap();
+        let shear = o.seal_deflection_m - groove::neutral_shift_at_m(&p, pr, 23.0);
         if o.stuck {
-            assert!((o.friction_force_n + kt * o.seal_deflection_m).abs() < 1e-9);
+            assert!((o.friction_force_n + kt * shear).abs() < 1e-9);
             assert!((o.seal_deflection_m - prev_d - v * dt).abs() < 1e-15);
         } else {
             slipped_at.get_or_insert(k);
             assert!(o.friction_force_n < 0.0);
-            assert!((o.seal_deflection_m + o.friction_force_n / kt).abs() < 1e-12);
+            assert!((shear + o.friction_force_n / kt).abs() < 1e-12);
         }
         prev_d = o.seal_deflection_m;
     }
@@ -456,7 +459,8 @@ fn speed_trend_follows_compressible_advection() {
 /// not the piston velocity: just after a reversal the seal may still slip back).
 #[test]
 fn sliding_history_with_reversals_converges() {
-    let mut seal = SealDrag::new(table3_installation()).unwrap();
+    let p = table3_installation();
+    let mut seal = SealDrag::new(p.clone()).unwrap();
     let n = 300;
     let (mut slid, mut stuck) = (0, 0);
     for k in 0..n {
@@ -471,15 +475,13 @@ fn sliding_history_with_reversals_converges() {
         } else {
             slid += 1;
             // Opposes the slip; a slip at zero speed (the seal relaxing to a falling
-            // breakaway during a stop) pulls against the deflection.
+            // breakaway during a stop) pulls against the shear d − s(p).
             assert!(
                 o.friction_force_n * o.slip_speed_mps <= 0.0,
                 "step {k}: {o:?}"
             );
-            assert!(
-                o.friction_force_n * o.seal_deflection_m < 0.0,
-                "step {k}: {o:?}"
-            );
+            let shear = o.seal_deflection_m - groove::neutral_shift_at_m(&p, pr, 23.0);
+            assert!(o.friction_force_n * shear < 0.0, "step {k}: {o:?}");
         }
     }
     eprintln!("sliding history: {slid} sliding, {stuck} stuck steps");
