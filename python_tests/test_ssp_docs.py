@@ -46,8 +46,8 @@ def test_readme_fmpy_example_does_what_its_comment_says():
     assert 0 < sliding < steps, out
     # "grips it again on retraction (the friction changes sign)".
     assert stuck_end == "True" and fmin < 0 < fmax, out
-    # 30 ms back at 10 mm/s: the seal rolls the piston back by the travel while stuck.
-    assert 0 < retraction <= 0.3 + 1e-9, out
+    # 60 ms back at 10 mm/s: retraction is the travel back from the furthest point, 0.6 mm.
+    assert abs(retraction - 0.6) < 0.005, out
 
 
 def documentation(fmu) -> tuple[str, str]:

@@ -103,12 +103,13 @@ def script_for(fmu: Path, uri: str) -> tuple[str, list[str]]:
     name = md.coSimulation.modelIdentifier
     h = 1e-4
     if name == "SealDrag":
-        # 60 degC, 2 MPa; 30 ms of extension at 10 mm/s (the seal grips, breaks away, slides),
-        # then 30 ms of retraction at 10 mm/s (it grips again and rolls the piston back).
+        # 60 degC, 2 MPa; 100 ms of extension at 10 mm/s (the seal grips, breaks away after
+        # F_b/k_t ~ 0.4 mm at the 20 % squeeze, slides), then 60 ms of retraction at 10 mm/s
+        # (it grips again and rolls the piston back): the README's fmpy example.
         lines.append(f"real {vr['seal_temperature']} 333.15")
         lines.append("init 0")
-        for k in range(600):
-            v = 0.01 if k < 300 else -0.01
+        for k in range(1600):
+            v = 0.01 if k < 1000 else -0.01
             lines += [f"real {vr['piston_velocity']} {v!r}", f"real {vr['seal_pressure']} 2e6",
                       f"step {k * h!r} {h!r}", "print " + " ".join(str(vr[o]) for o in outs),
                       f"printb {vr['stuck']}"]
