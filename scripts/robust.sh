@@ -90,8 +90,13 @@ run_asan() {
   gcc -fsanitize=address -g -O1 -o target/asan/harness scripts/asan_harness.c -ldl ||
     die "compile scripts/asan_harness.c"
   local g_seal g_hyd
-  g_seal=$(grep -o 'guid="[^"]*"' modelDescription/SealDrag.xml | head -1 | cut -d'"' -f2)
-  g_hyd=$(grep -o 'guid="[^"]*"' modelDescription/BrakeHydraulics.xml | head -1 | cut -d'"' -f2)
+  # The GUIDs are content GUIDs that build.rs writes into the packaged modelDescription
+  # (the committed templates hold a placeholder): read them from the FMUs.
+  local fmu_guid='import re, sys, zipfile; print(re.search(r"guid=\"([^\"]*)\"", zipfile.ZipFile(sys.argv[1]).read("modelDescription.xml").decode())[1])'
+  [ -f target/fmu/SealDrag.fmu ] && [ -f target/fmu/BrakeHydraulics.fmu ] ||
+    die "no target/fmu/*.fmu for the GUIDs (run sealdrag package)"
+  g_seal=$(python3 -c "$fmu_guid" target/fmu/SealDrag.fmu) || die "GUID of SealDrag.fmu"
+  g_hyd=$(python3 -c "$fmu_guid" target/fmu/BrakeHydraulics.fmu) || die "GUID of BrakeHydraulics.fmu"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1 ./target/asan/harness "$so" "$g_seal" "$g_hyd" \
     >"$LOGDIR/asan-harness.log" 2>&1 || die "ASan harness (log: $LOGDIR/asan-harness.log)"
   if grep -q "ERROR: AddressSanitizer\|ERROR: LeakSanitizer" "$LOGDIR/asan-harness.log"; then
