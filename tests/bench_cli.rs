@@ -3,7 +3,7 @@
 
 use std::process::Command;
 
-mod fmi_support;
+use crate::fmi_support;
 
 #[test]
 fn bench_from_another_directory_prints_only_what_ran() {

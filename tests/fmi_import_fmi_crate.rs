@@ -4,7 +4,7 @@
 //! inputs: any difference means the binding changed an input or an output. A step the
 //! physics cannot solve must come back from the FMU as fmi2Discard at the same step.
 
-mod fmi_support;
+use crate::fmi_support;
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};

@@ -2,7 +2,7 @@
 //! stepped through it matches the physics bitwise; both FMUs load side by side (same binary,
 //! two dlopen handles); errors carry the FMU's message.
 
-mod fmi_support;
+use crate::fmi_support;
 
 use sealdrag::fmi2::import::Fmu2Slave;
 use sealdrag::fmi2::types::{fmi2Discard, fmi2Error};

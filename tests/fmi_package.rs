@@ -1,7 +1,7 @@
 //! Packaging: deterministic bytes, the required layout, contents generated from the same
 //! variable table; and the cdylib exports only the fmi2 API.
 
-mod fmi_support;
+use crate::fmi_support;
 
 use std::io::Read;
 

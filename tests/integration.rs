@@ -1,0 +1,40 @@
+//! The integration tests as one test binary (Cargo.toml: `autotests = false`): one link of
+//! the library and its dependencies instead of one per file, which was most of the test
+//! command's build time on a 2-core machine. Each file stays a module of its own name, so
+//! `cargo test --release --test integration seal_transient::` runs one file's tests.
+//! `numerics_alloc.rs` stays a binary of its own: its counting global allocator must not
+//! see the other tests' allocations.
+
+mod fmi_support;
+
+mod assess_inputs;
+mod assess_layout;
+mod assess_profile;
+mod assess_report;
+mod assess_verdict;
+mod bench_cli;
+mod cli_params;
+mod cli_units;
+mod conditions_keskin;
+mod conditions_pipeline;
+mod conditions_segmentation;
+mod cosim_adapter;
+mod cosim_convergence;
+mod cosim_fmu;
+mod cosim_policy;
+mod fmi_import_fmi_crate;
+mod fmi_import_own;
+mod fmi_package;
+mod fmi_params;
+mod hydraulics_model;
+mod hydraulics_residual;
+mod numerics_axisymmetric;
+mod numerics_banded;
+mod numerics_step;
+mod seal_cli;
+mod seal_groove;
+mod seal_history;
+mod seal_physics;
+mod seal_reference_agreement;
+mod seal_state;
+mod seal_transient;
