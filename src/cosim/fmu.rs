@@ -133,8 +133,10 @@ impl<F: RealSlave> HydraulicsUnit for FmuHydraulics<F> {
                 t_s,
                 message: e.to_string(),
             })?;
-        let mut y = vec![0.0; self.outputs.len()];
-        self.slave.get_reals(&self.outputs, &mut y)?;
+        // On the stack: no heap allocation per step (8 required + at most 6 optional).
+        let mut buf = [0.0; HYD_OUTPUTS.len() + HYD_OPTIONAL.len()];
+        let y = &mut buf[..self.outputs.len()];
+        self.slave.get_reals(&self.outputs, y)?;
         let mut o = HydraulicOutput {
             piston_velocity_mps: y[0],
             piston_displacement_m: y[1],
