@@ -6,8 +6,17 @@
 //!    their ratio, and the largest relative friction difference.
 //! 2. A warm communication step (small input change from the previous step) vs a cold solve.
 //! 3. Default-solver time per cold solve on 40×20, 80×40, 160×80 and the growth factor.
-//! 4. SealDrag over 22 s of condition-2-like velocity/pressure input at 0.1 ms steps: wall time
-//!    and real-time factor (simulated seconds per wall second).
+//! 4. The packaged SealDrag.fmu through its C ABI over 22 s at 0.1 ms steps: wall time and
+//!    real-time factor (simulated seconds per wall second), on a sliding-heavy history (strokes
+//!    at 10 mm/s: `fmu_real_time_factor`, issue 11) and on the condition-2-like input, which
+//!    never leaves the stuck phase (`fmu_real_time_factor_stuck`, the figure issue 4 had);
+//!    4s: the sliding history in-process, without the FMI layer.
+//! 5. Condition 2 of the drag assessment (as `sealdrag assess` runs it, settle included)
+//!    through both packaged FMUs in the project's master (`crate::cosim`) at h = 0.1 ms:
+//!    `closed_loop_real_time_factor`.
+//!
+//! Each headline figure is printed with its target and pass/fail (`targets` in the JSON);
+//! the bench reports them, it asserts none.
 //!
 //! Times are wall-clock medians (the machine is shared; the load average is printed with
 //! the figures so a reader can judge them).
@@ -33,7 +42,8 @@ pub struct BenchArgs {
     /// The packaged FMU driven through its C ABI in item 4 [default: SealDrag.fmu where
     /// `sealdrag package` writes it, beside this executable's target/<profile>/, packaged first
     /// if missing or older than the executable, so any working directory will do; if that
-    /// fails, SealDrag is driven in-process and the output says so].
+    /// fails, SealDrag is driven in-process and the output says so]. Item 5 loads
+    /// BrakeHydraulics.fmu from the same directory.
     #[arg(long)]
     pub fmu: Option<std::path::PathBuf>,
     /// Run only these items (comma separated, e.g. `1,4`; for profiling); default all.
@@ -378,8 +388,14 @@ struct LoopFigures {
 }
 
 /// Item 4 through the FMU's C ABI: our own importer (`fmi2::import`) loads the packaged
-/// `.fmu` (unzips, dlopens the binary) and a Rust loop steps it.
-fn fmu_run(fmu: &std::path::Path, duration_s: f64) -> anyhow::Result<LoopFigures> {
+/// `.fmu` (unzips, dlopens the binary) and a Rust loop steps it over `input` (at 60 °C, the
+/// temperature of both histories, set once before initialisation).
+fn fmu_run(
+    fmu: &std::path::Path,
+    duration_s: f64,
+    input: fn(f64) -> SealInput,
+    via: &'static str,
+) -> anyhow::Result<LoopFigures> {
     use crate::fmi2::import::Fmu2Slave;
     let mut s = Fmu2Slave::load(fmu, "bench").map_err(|e| anyhow::anyhow!("{e:?}"))?;
     let vv = s
@@ -391,8 +407,11 @@ fn fmu_run(fmu: &std::path::Path, duration_s: f64) -> anyhow::Result<LoopFigures
     let vt = s
         .vr("seal_temperature")
         .map_err(|e| anyhow::anyhow!("{e:?}"))?;
-    s.set_real(vt, 60.0 + crate::models::seal_drag::KELVIN_OFFSET)
-        .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    s.set_real(
+        vt,
+        input(0.0).temperature_c + crate::models::seal_drag::KELVIN_OFFSET,
+    )
+    .map_err(|e| anyhow::anyhow!("{e:?}"))?;
     let vi = s
         .vr("solver_iterations")
         .map_err(|e| anyhow::anyhow!("{e:?}"))?;
@@ -402,7 +421,7 @@ fn fmu_run(fmu: &std::path::Path, duration_s: f64) -> anyhow::Result<LoopFigures
     let mut solved_steps = 0;
     let t0 = Instant::now();
     for k in 0..steps {
-        let inp = condition2_like(k as f64 * dt);
+        let inp = input(k as f64 * dt);
         s.set_reals(&[vv, vp], &[inp.velocity_mps, inp.pressure_pa])
             .map_err(|e| anyhow::anyhow!("{e:?}"))?;
         let st = s.do_step(dt).map_err(|e| anyhow::anyhow!("{e:?}"))?;
@@ -420,7 +439,83 @@ fn fmu_run(fmu: &std::path::Path, duration_s: f64) -> anyhow::Result<LoopFigures
         solved_steps,
         wall_s: wall,
         real_time_factor: duration_s / wall,
-        via: "packaged SealDrag.fmu through its C ABI (fmi2::import)",
+        via,
+    })
+}
+
+const VIA_FMU: &str = "packaged SealDrag.fmu through its C ABI (fmi2::import)";
+
+/// Item 5: the closed loop of the assessment.
+struct ClosedLoopFigures {
+    /// Simulated time of the run (profile, then settle until steady or `max_settle_s`) [s].
+    simulated_s: f64,
+    steps: u64,
+    wall_s: f64,
+    real_time_factor: f64,
+    peak_pressure_pa: f64,
+    steady: bool,
+}
+
+/// The setup `sealdrag assess` runs with its default arguments (FMU backend, 0.1 ms, 23 °C,
+/// settle up to 5 s, the built-in parameters), FMUs from `fmu_dir`.
+fn assessment_setup(fmu_dir: &std::path::Path) -> crate::assess::Setup {
+    use crate::assess::{Backend, PaperTorque, ProfileRule, RunOptions, Setup, VerdictLimits};
+    let hydraulics = crate::hydraulics::HydraulicParams::default();
+    let run = RunOptions {
+        limits: VerdictLimits {
+            single_side_clearance_m: hydraulics.pad_clearance,
+            ..VerdictLimits::default()
+        },
+        paper_torque: PaperTorque::of(&hydraulics),
+        ..RunOptions::default()
+    };
+    Setup {
+        seal: SealParams::default(),
+        hydraulics,
+        cosim: crate::cosim::CosimParams::default(),
+        vehicle: crate::assess::VehicleParams::default(),
+        rule: ProfileRule::default(),
+        run,
+        backend: Backend::Fmu,
+        fmu_dir: fmu_dir.to_path_buf(),
+        jobs: 1,
+    }
+}
+
+/// Item 5: condition 2 (two apply/release cycles over 22 s, then the settle) through both
+/// packaged FMUs in the project's master, h = 0.1 ms. Loading and initialising the FMUs is
+/// not timed; the run is `run_condition` exactly as `sealdrag assess` calls it.
+fn closed_loop_run(fmu_dir: &std::path::Path) -> anyhow::Result<ClosedLoopFigures> {
+    let setup = assessment_setup(fmu_dir);
+    anyhow::ensure!(
+        setup.cosim.step_s == 1e-4,
+        "the master's default step is not 0.1 ms"
+    );
+    let spec = crate::assess::builtin_conditions()
+        .into_iter()
+        .find(|c| c.condition.name == "condition 2")
+        .context("no built-in condition 2")?;
+    let drive = crate::assess::drive_of(&setup, &spec)?;
+    let opts = crate::assess::RunOptions {
+        target_pressure_pa: drive.target_pressure_pa,
+        ..setup.run.clone()
+    };
+    let mut sim = crate::cosim::fmu::load(
+        &setup.fmu_dir,
+        &setup.seal,
+        &drive.hydraulics,
+        setup.cosim.clone(),
+    )?;
+    let t0 = Instant::now();
+    let run = crate::assess::run_condition(&mut sim, &drive.profile, &opts, |_| {})?;
+    let wall = t0.elapsed().as_secs_f64();
+    Ok(ClosedLoopFigures {
+        simulated_s: run.t_end_s,
+        steps: run.steps,
+        wall_s: wall,
+        real_time_factor: run.t_end_s / wall,
+        peak_pressure_pa: run.indices.peak_pressure_pa,
+        steady: run.steady,
     })
 }
 
@@ -495,6 +590,31 @@ fn sliding_run(duration_s: f64) -> anyhow::Result<LoopFigures> {
         real_time_factor: duration_s / wall,
         via: "in-process SealDrag, sliding strokes at 10 mm/s",
     })
+}
+
+/// A figure's target (issue 4, issue 11).
+#[derive(Debug, Clone, Copy)]
+enum Target {
+    AtLeast(f64),
+    AtMost(f64),
+}
+
+impl Target {
+    fn met(self, v: f64) -> bool {
+        match self {
+            Target::AtLeast(t) => v >= t,
+            Target::AtMost(t) => v <= t,
+        }
+    }
+}
+
+impl std::fmt::Display for Target {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Target::AtLeast(t) => write!(f, ">= {t}"),
+            Target::AtMost(t) => write!(f, "<= {t}"),
+        }
+    }
 }
 
 fn load_average() -> String {
@@ -665,8 +785,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     if let Some(i) = args.reference_point {
         return reference_point_child(i, args.roughness);
     }
-    if let Some(i) = args.items.iter().find(|i| !(1..=4).contains(*i)) {
-        anyhow::bail!("--items: there is no item {i} (items are 1, 2, 3, 4)");
+    if let Some(i) = args.items.iter().find(|i| !(1..=5).contains(*i)) {
+        anyhow::bail!("--items: there is no item {i} (items are 1, 2, 3, 4, 5)");
     }
     let want = |i: u32| args.items.is_empty() || args.items.contains(&i);
     let budget = args.reference_budget_s;
@@ -709,29 +829,128 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         real_time_factor: f64::NAN,
         via: "not run",
     };
-    let lp = if want(4) {
-        let r = match packaged_fmu(args.fmu.as_deref())? {
-            Some(fmu) => fmu_run(&fmu, args.duration_s).context("item 4 (FMU loop)"),
-            None => closed_input_run(args.duration_s).context("item 4 (time loop)"),
-        };
-        report("item 4", r, nan_loop)
+    let fmu = if want(4) || want(5) {
+        packaged_fmu(args.fmu.as_deref())?
     } else {
-        nan_loop()
+        None
+    };
+    // Item 4: the sliding-heavy history (the headline figure) and the stuck-path one, through
+    // the packaged FMU's C ABI; in-process if there is no FMU (the output says so).
+    let (lp, lp_stuck) = if want(4) {
+        let (r, r_stuck) = match &fmu {
+            Some(f) => (
+                fmu_run(f, args.duration_s, sliding_strokes, VIA_FMU).context("item 4 (FMU loop)"),
+                fmu_run(f, args.duration_s, condition2_like, VIA_FMU)
+                    .context("item 4 (FMU loop, stuck path)"),
+            ),
+            None => (
+                sliding_run(args.duration_s).context("item 4 (time loop)"),
+                closed_input_run(args.duration_s).context("item 4 (time loop, stuck path)"),
+            ),
+        };
+        (
+            report("item 4", r, nan_loop),
+            report("item 4", r_stuck, nan_loop),
+        )
+    } else {
+        (nan_loop(), nan_loop())
     };
     let lps = if want(4) {
         report("item 4s", sliding_run(args.duration_s), nan_loop)
     } else {
         nan_loop()
     };
+    let nan_closed = || ClosedLoopFigures {
+        simulated_s: f64::NAN,
+        steps: 0,
+        wall_s: f64::NAN,
+        real_time_factor: f64::NAN,
+        peak_pressure_pa: f64::NAN,
+        steady: false,
+    };
+    let closed = if want(5) {
+        let r = match &fmu {
+            Some(f) => closed_loop_run(f.parent().unwrap_or(std::path::Path::new("."))),
+            None => Err(anyhow::anyhow!(
+                "no packaged FMUs: the closed loop runs only through them"
+            )),
+        };
+        report("item 5", r.context("item 5 (closed loop)"), nan_closed)
+    } else {
+        nan_closed()
+    };
     let growth = grids[2].2 / grids[0].2;
     let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    // (key, value, target, pass) of every figure with a target; pass is None for an item
+    // that did not run (or failed: NaN).
+    let targets: Vec<(&str, f64, Target, Option<bool>)> = [
+        (
+            "sor_over_default_ratio",
+            pts.ratio,
+            Target::AtLeast(100.0),
+            want(1),
+        ),
+        (
+            "max_friction_rel_diff",
+            pts.max_friction_rel_diff,
+            Target::AtMost(0.005),
+            want(1),
+        ),
+        (
+            "warm_over_cold_ratio",
+            warm.ratio,
+            Target::AtMost(1.0 / 20.0),
+            want(2),
+        ),
+        (
+            "growth_160x80_over_40x20",
+            growth,
+            Target::AtMost(25.0),
+            want(3),
+        ),
+        (
+            "fmu_real_time_factor",
+            lp.real_time_factor,
+            Target::AtLeast(20.0),
+            want(4),
+        ),
+        (
+            "closed_loop_real_time_factor",
+            closed.real_time_factor,
+            Target::AtLeast(10.0),
+            want(5),
+        ),
+    ]
+    .into_iter()
+    .filter(|t| t.3)
+    .map(|(k, v, t, _)| (k, v, t, (!v.is_nan()).then(|| t.met(v))))
+    .collect();
+    let targets_json: serde_json::Map<String, serde_json::Value> = targets
+        .iter()
+        .map(|(k, v, t, pass)| {
+            (
+                (*k).to_string(),
+                serde_json::json!({"value": v, "target": t.to_string(), "pass": pass}),
+            )
+        })
+        .collect();
     let summary = serde_json::json!({
         "sor_over_default_ratio": pts.ratio,
         "max_friction_rel_diff": pts.max_friction_rel_diff,
         "warm_over_cold_ratio": warm.ratio,
         "growth_160x80_over_40x20": growth,
         "fmu_real_time_factor": lp.real_time_factor,
+        "closed_loop_real_time_factor": closed.real_time_factor,
     });
+    let loop_json = |l: &LoopFigures| {
+        serde_json::json!({
+            "real_time_factor": l.real_time_factor,
+            "steps": l.steps,
+            "solved_steps": l.solved_steps,
+            "wall_s": l.wall_s,
+            "via": l.via,
+        })
+    };
     if args.json {
         let j = serde_json::json!({
             "sor_over_default_ratio": pts.ratio,
@@ -739,6 +958,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             "warm_over_cold_ratio": warm.ratio,
             "growth_160x80_over_40x20": growth,
             "fmu_real_time_factor": lp.real_time_factor,
+            "fmu_real_time_factor_stuck": lp_stuck.real_time_factor,
+            "closed_loop_real_time_factor": closed.real_time_factor,
             "reference_median_s": pts.reference_median_s,
             "default_median_s": pts.default_median_s,
             "points_not_converged": pts.failed.len(),
@@ -759,16 +980,24 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             "loop_solved_steps": lp.solved_steps,
             "loop_wall_s": lp.wall_s,
             "loop_via": lp.via,
-            "sliding_history": {
-                "real_time_factor": lps.real_time_factor,
-                "steps": lps.steps,
-                "solved_steps": lps.solved_steps,
-                "wall_s": lps.wall_s,
-                "via": lps.via,
+            "loop_history": "sliding strokes at 10 mm/s, 60 degC",
+            "stuck_history": loop_json(&lp_stuck),
+            "sliding_history": loop_json(&lps),
+            "closed_loop": {
+                "condition": "condition 2",
+                "step_s": 1e-4,
+                "simulated_s": closed.simulated_s,
+                "steps": closed.steps,
+                "wall_s": closed.wall_s,
+                "peak_pressure_pa": closed.peak_pressure_pa,
+                "steady": closed.steady,
+                "via": "both packaged FMUs (fmi2::import) in crate::cosim, as `sealdrag assess`",
             },
-            "items_run": (1..=4).filter(|&i| want(i)).collect::<Vec<u32>>(),
+            "targets": targets_json,
+            "items_run": (1..=5).filter(|&i| want(i)).collect::<Vec<u32>>(),
             "cores": cores,
             "load_average": load_before,
+            "load_average_after": load_average(),
         });
         println!("{j}");
         return Ok(());
@@ -784,10 +1013,17 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     if want(4) {
         print_loop(
             &format!(
-                "4. condition-2-like input, {} s at 0.1 ms ({} steps),",
+                "4. sliding-heavy history (strokes at 10 mm/s), {} s at 0.1 ms ({} steps),",
                 args.duration_s, lp.steps
             ),
             &lp,
+        );
+        print_loop(
+            &format!(
+                "4. condition-2-like input (stuck path), {} s at 0.1 ms ({} steps),",
+                args.duration_s, lp_stuck.steps
+            ),
+            &lp_stuck,
         );
         print_loop(
             &format!(
@@ -797,6 +1033,34 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             &lps,
         );
     }
+    if want(5) {
+        println!(
+            "5. condition 2 of the assessment, both packaged FMUs in the project's master, 0.1 ms:"
+        );
+        println!(
+            "   {:.2} s simulated ({} steps, settled: {}) in {:.3} s wall ({:.2} us per step), \
+             real-time factor {:.2}; peak pressure {:.3} MPa",
+            closed.simulated_s,
+            closed.steps,
+            closed.steady,
+            closed.wall_s,
+            closed.wall_s / closed.steps.max(1) as f64 * 1e6,
+            closed.real_time_factor,
+            closed.peak_pressure_pa / 1e6
+        );
+    }
+    if !targets.is_empty() {
+        println!("targets:");
+        for (k, v, t, pass) in &targets {
+            let verdict = match pass {
+                Some(true) => "pass",
+                Some(false) => "MISS",
+                None => "not measured",
+            };
+            println!("   {k:<30} {v:>12.4} target {:<8} {verdict}", t.to_string());
+        }
+    }
+    println!("load average after: {}", load_average());
     println!("summary (the --json keys): {summary}");
     Ok(())
 }
