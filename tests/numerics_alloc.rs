@@ -6,6 +6,8 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
+mod fmi_support;
+
 thread_local! {
     static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
 }
@@ -148,4 +150,35 @@ fn fmu_model_do_step_does_not_allocate() {
     assert!(diag.messages.is_empty());
     eprintln!("{continued} sub-stepped steps");
     assert_eq!(n, 0, "{n} allocations in {STROKE_STEPS} doStep calls");
+}
+
+/// The project's master with both packaged FMUs (issue 11 item 5): once the loop runs, a
+/// communication step allocates nothing on the master's side (the adapters, the importer,
+/// `CoSimulation::step`). The FMUs' own allocations happen in their binaries' allocators and
+/// are not counted here; the seal's are covered by the two tests above.
+#[test]
+fn fmu_master_loop_steps_do_not_allocate() {
+    use sealdrag::cosim::{CosimParams, fmu};
+    let dir = fmi_support::profile_dir().join("fmu-alloc-test");
+    sealdrag::package::package_all(&fmi_support::cdylib(), &dir).expect("packaging");
+    let mut sim = fmu::load(
+        &dir,
+        &Default::default(),
+        &Default::default(),
+        CosimParams::default(),
+    )
+    .unwrap();
+    // A 15 mm pedal ramp up over 0.1 s and back (apply, stick, slide, release); the first
+    // half warms up, the second is counted.
+    let pedal = |k: usize| 15e-3 * (1.0 - (k as f64 * 1e-4 - 0.1).abs() / 0.1).max(0.0);
+    for k in 1..=1000 {
+        sim.step(pedal(k)).unwrap();
+    }
+    let before = allocations();
+    for k in 1001..=2000 {
+        sim.step(pedal(k)).unwrap();
+    }
+    let n = allocations() - before;
+    assert!(sim.last().hydraulics.caliper_pressure_pa.is_finite());
+    assert_eq!(n, 0, "{n} allocations in 1000 steps of the FMU loop");
 }
