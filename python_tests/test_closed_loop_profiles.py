@@ -29,6 +29,7 @@ SPEC = json.loads(PROFILES_FILE.read_text())
 H = SPEC["step_s"]
 LEAD_IN = SPEC["lead_in_s"]
 PROFILES = {p["name"]: p for p in SPEC["profiles"]}
+LONG = {p["name"]: p for p in SPEC["long_profiles"]}
 
 HYD_RECORD = ["caliper_pressure", "brake_clearance", "piston_velocity", "piston_displacement"]
 
@@ -189,3 +190,15 @@ def test_closed_loop_completes(seal, hyd, name, master):
     # the loop really closed: the pedal built pressure (not in the free-play corner)
     if p["builds_pressure"]:
         assert run.peak_pressure > 1e5, run.peak_pressure
+
+
+def test_issue_11_reported_run_in_fmpy_jacobi(seal, hyd):
+    """The run of issue 11's report, unreduced (6 mm/s to 30 mm, hold 3 s, release in 1 s,
+    23 degC, h = 0.1 ms) in the master that reported it: an fmpy FMU2Slave Jacobi loop, where
+    SealDrag returned fmi2Discard at t = 8.245 s (v = -2.33 mm/s, p = 2.19 MPa)."""
+    p = LONG["issue-11-reported-full"]
+    run = fmpy_loop(seal, hyd, p, jacobi=True)
+    print("\n" + run.row("fmpy-jacobi", p["name"]))
+    assert run.steps == run.n == n_steps(p)
+    assert knots(p)[2] > 8.245 + 1.0  # the run goes well past the reported discard
+    assert run.peak_pressure > 2e6

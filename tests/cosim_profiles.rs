@@ -6,9 +6,10 @@
 //! (`python_tests/test_closed_loop_profiles.py`: fmpy Gauss–Seidel and Jacobi, libcosim). Each
 //! loop must reach its end time with no step refused (a seal discard is a `CosimError::Seal`
 //! naming the seal's inputs). Three full-length profiles the Python loops leave out
-//! (`long_profiles`, `#[ignore]`d: about 3 min together, run them with `-- --ignored`): the slow-apply/long-travel corner (2 mm/s to 60 mm, 30 s),
-//! issue 11's reported run (6 mm/s to 30 mm, hold 3 s, release in 1 s) unreduced, and the
-//! 60 mm / ratio 2 apply released in 5 s from 14 MPa at 80 °C.
+//! (`long_profiles`): the slow-apply/long-travel corner (2 mm/s to 60 mm, 30 s of apply,
+//! `#[ignore]`d: run it with `-- --ignored`), issue 11's reported run (6 mm/s to 30 mm, hold
+//! 3 s, release in 1 s) unreduced, and the 60 mm / ratio 2 apply at 80 °C released in 5 s from
+//! 14 MPa (above ~12 MPa at 80 °C the seal's steps cost 5–8 ms each).
 //! Run with `--nocapture` for the table row of each (peak pressure, final retraction and
 //! clearance).
 
@@ -231,19 +232,17 @@ fn stiff_map_release() {
 }
 
 #[test]
-#[ignore = "full length (about 3 min together): cargo test --release --test cosim_profiles -- --ignored"]
+#[ignore = "30 s of slow apply, 365 500 steps: cargo test --release --test cosim_profiles -- --ignored"]
 fn slow_apply_long_travel_full() {
     run(TESTED[6]);
 }
 
 #[test]
-#[ignore = "full length (about 3 min together): cargo test --release --test cosim_profiles -- --ignored"]
 fn issue_11_reported_full() {
     run(TESTED[7]);
 }
 
 #[test]
-#[ignore = "full length (about 3 min together): cargo test --release --test cosim_profiles -- --ignored"]
 fn fast_long_slow_release_full() {
     run(TESTED[8]);
 }
