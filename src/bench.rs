@@ -1057,7 +1057,16 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
                 Some(false) => "MISS",
                 None => "not measured",
             };
-            println!("   {k:<30} {v:>12.4} target {:<8} {verdict}", t.to_string());
+            // Small figures (a friction difference of 1e-5) in scientific notation.
+            let value = if *v != 0.0 && v.abs() < 0.01 {
+                format!("{v:.3e}")
+            } else {
+                format!("{v:.4}")
+            };
+            println!(
+                "   {k:<30} {value:>12} target {:<8} {verdict}",
+                t.to_string()
+            );
         }
     }
     println!("load average after: {}", load_average());
