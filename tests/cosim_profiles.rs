@@ -19,7 +19,7 @@ use sealdrag::hydraulics::HydraulicParams;
 use sealdrag::seal::SealParams;
 use std::path::PathBuf;
 
-mod fmi_support;
+use crate::fmi_support;
 
 const SPEC: &str = include_str!("data/pedal_profiles.json");
 

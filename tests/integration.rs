@@ -22,6 +22,7 @@ mod cosim_adapter;
 mod cosim_convergence;
 mod cosim_fmu;
 mod cosim_policy;
+mod cosim_profiles;
 mod fmi_import_fmi_crate;
 mod fmi_import_own;
 mod fmi_package;
