@@ -67,6 +67,38 @@ pub fn gw_integral_deep(n: f64, t: f64) -> f64 {
     a.powf(n) * series
 }
 
+/// `F_n(t)` for t ≫ 0 (almost no asperity reaches the other surface): with Z − t = u,
+/// E[(Z − t)ⁿ₊] = φ(t)·∫ uⁿ e^{−tu} e^{−u²/2} du = φ(t)/t^{n+1}·Σ_k (−1)^k Γ(n+2k+1)/(2^k k! t^{2k}),
+/// an asymptotic series truncated after k = 3 (the next term is < 3e-5 relative for n ≤ 2.5,
+/// t ≥ 12). It replaces the quadrature above the table, where an evaluation integrated 700
+/// points per cell: a contact pressed 12σ deep (e.g. sparse asperities, ηβσ = 1e-4) spent
+/// seconds per step in it.
+pub fn gw_integral_tail(n: f64, t: f64) -> f64 {
+    let inv2 = 1.0 / (t * t);
+    // Γ(n+2k+1)/Γ(n+1) / (2^k k!) t^{-2k}, term by term.
+    let mut term = 1.0;
+    let mut sum = 1.0;
+    for k in 1..=3 {
+        let m = n + 2.0 * k as f64;
+        term *= -(m - 1.0) * m * inv2 / (2.0 * k as f64);
+        sum += term;
+    }
+    phi(t) * gamma_of_order(n + 1.0) / t.powf(n + 1.0) * sum
+}
+
+/// Γ(n + 1) for the four orders the table serves (n ∈ {0, 1/2, 1, 3/2}): exact values, no
+/// general gamma function needed; NaN for any other.
+fn gamma_of_order(x: f64) -> f64 {
+    let sqrt_pi = std::f64::consts::PI.sqrt();
+    match x {
+        1.0 => 1.0,
+        1.5 => 0.5 * sqrt_pi,
+        2.0 => 1.0,
+        2.5 => 0.75 * sqrt_pi,
+        _ => f64::NAN,
+    }
+}
+
 /// Range of the interpolation table in t.
 pub const TABLE_T_MIN: f64 = -40.0;
 /// See [`TABLE_T_MIN`].
@@ -123,6 +155,9 @@ impl GwTable {
 
     /// F_{3/2}(t).
     pub fn f32(&self, t: f64) -> f64 {
+        if t >= TABLE_T_MAX {
+            return gw_integral_tail(1.5, t);
+        }
         if !Self::inside(t) {
             return gw_integral_quadrature(1.5, t);
         }
@@ -130,6 +165,9 @@ impl GwTable {
     }
     /// F_{1/2}(t) (so dF_{3/2}/dt = −1.5·F_{1/2}).
     pub fn f12(&self, t: f64) -> f64 {
+        if t >= TABLE_T_MAX {
+            return gw_integral_tail(0.5, t);
+        }
         if !Self::inside(t) {
             return gw_integral_quadrature(0.5, t);
         }
@@ -137,6 +175,9 @@ impl GwTable {
     }
     /// F_1(t) = E[(Z − t)⁺].
     pub fn f1(&self, t: f64) -> f64 {
+        if t >= TABLE_T_MAX {
+            return gw_integral_tail(1.0, t);
+        }
         if !Self::inside(t) {
             return gw_integral_quadrature(1.0, t);
         }
@@ -144,6 +185,9 @@ impl GwTable {
     }
     /// F_0(t) = P(Z > t).
     pub fn f0(&self, t: f64) -> f64 {
+        if t >= TABLE_T_MAX {
+            return gw_integral_tail(0.0, t);
+        }
         if !Self::inside(t) {
             return gw_integral_quadrature(0.0, t);
         }
@@ -290,6 +334,25 @@ mod tests {
         let t: f64 = -30.0;
         let approx = (-t).powf(1.5) * (1.0 + 3.0 / (8.0 * t * t));
         assert!((gw_integral_quadrature(1.5, t) / approx - 1.0).abs() < 1e-6);
+    }
+
+    /// Above the table the asymptotic tail agrees with the quadrature (the reference) to
+    /// 1e-4 relative, for every order the table serves, and joins the table at its end.
+    #[test]
+    fn tail_matches_quadrature_above_the_table() {
+        for n in [0.0, 0.5, 1.0, 1.5] {
+            for t in [12.0, 13.0, 15.0, 20.0, 30.0] {
+                let (a, q) = (gw_integral_tail(n, t), gw_integral_quadrature(n, t));
+                assert!(
+                    (a / q - 1.0).abs() < 1e-4,
+                    "F_{n}({t}): tail {a}, quadrature {q}"
+                );
+            }
+        }
+        let tab = GwTable::get();
+        let below = tab.f32(TABLE_T_MAX - 1e-9);
+        let above = tab.f32(TABLE_T_MAX);
+        assert!((above / below - 1.0).abs() < 1e-4, "{below} vs {above}");
     }
 
     /// The table agrees with the quadrature to 1e-4 relative everywhere it is used.
