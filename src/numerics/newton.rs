@@ -337,6 +337,16 @@ pub fn step<S: System + ?Sized>(
     if rho == 0.0 && size.norm < p.tolerance && size.secondary_norm < p.tolerance {
         return Ok(Status::Converged);
     }
+    // What the observer sees of this iteration, after its step `s` (one place for both exits).
+    let record = |s: f64, lagged_trial: bool, st: &State| Iteration {
+        iteration: it,
+        step: s,
+        norm: size.norm,
+        secondary_norm: size.secondary_norm,
+        merit: st.merit,
+        regularisation: st.rho,
+        lagged_trial,
+    };
     sys.save();
     let mut s = size.trust * p.damping;
     if rho > 0.0 {
@@ -345,15 +355,7 @@ pub fn step<S: System + ?Sized>(
         match line_search(sys, p, st, s) {
             Search::LaggedTrial => {
                 st.lagged_updates += 1;
-                sys.observe(&Iteration {
-                    iteration: it,
-                    step: s,
-                    norm: size.norm,
-                    secondary_norm: size.secondary_norm,
-                    merit: st.merit,
-                    regularisation: st.rho,
-                    lagged_trial: true,
-                });
+                sys.observe(&record(s, true, st));
                 return Ok(Status::Running);
             }
             Search::Accepted(sa) => s = sa,
@@ -371,15 +373,7 @@ pub fn step<S: System + ?Sized>(
     st.lagged_updates += 1;
     sys.update_lagged();
     st.merit = evaluate(sys, st).ok_or(fail(Failure::Evaluation, it, f64::INFINITY))?;
-    sys.observe(&Iteration {
-        iteration: it,
-        step: s,
-        norm: size.norm,
-        secondary_norm: size.secondary_norm,
-        merit: st.merit,
-        regularisation: st.rho,
-        lagged_trial: false,
-    });
+    sys.observe(&record(s, false, st));
     Ok(Status::Running)
 }
 
