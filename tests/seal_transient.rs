@@ -343,3 +343,28 @@ fn deferred_stuck_film_solves_change_the_forces_little() {
     assert!(worst <= 0.1 * fmax, "{worst} N of {fmax} N");
     assert!(skipped > 5_000, "{skipped}");
 }
+
+/// A film sliding at constant inputs in `SealDrag`'s own steps reaches the marched steady
+/// limit: each implicit step must move the film by its own change even when that change is
+/// below the Newton tolerance ε_h·σ. Measured before the fix (d6d2ccf): at 10 mm/s, 2 MPa,
+/// 23 °C with 1 ms steps the friction froze at −74.15 N against the steady −72.20 N (2.7 %);
+/// the march's 1 % settling time there is ~5 s, so after 8 s it must be within 1 %.
+#[test]
+fn sliding_steps_do_not_freeze_short_of_the_steady_state() {
+    let p = SealParams::default();
+    let inp = input(0.01, 2e6, 23.0);
+    let (steady, info) = march_to_steady(&p, &inp, None, None, &MarchParams::default()).unwrap();
+    assert!(info.settling_time_s < 8.0, "{info:?}");
+    let mut seal = SealDrag::new(p).unwrap();
+    let h = 1e-3;
+    let mut f = f64::NAN;
+    for _ in 0..8000 {
+        f = seal.step(&inp, h).unwrap().friction_force_n;
+    }
+    let rel = (f - steady.friction_n).abs() / steady.friction_n.abs();
+    assert!(
+        rel < 0.01,
+        "after 8 s {f} N vs steady {} N",
+        steady.friction_n
+    );
+}

@@ -70,6 +70,10 @@ pub struct Params {
     /// Converged when both scaled norms of the undamped step are below this.
     pub tolerance: f64,
     pub max_iterations: u32,
+    /// The start itself is accepted only if its step is below this (≤ `tolerance`). An
+    /// implicit time step whose whole change is below the tolerance must still take it:
+    /// accepting its start would return the old level, and a slow transient would freeze.
+    pub start_tolerance: f64,
     /// Factor on the trusted step length (under-relaxation, ≤ 1).
     pub damping: f64,
     /// Armijo constant c₁: accept when merit ≤ (1 − c₁·s)·merit₀.
@@ -99,6 +103,7 @@ impl Default for Params {
         Self {
             tolerance: 1e-4,
             max_iterations: 300,
+            start_tolerance: 1e-4,
             damping: 1.0,
             armijo: 1e-4,
             max_backtracks: 30,
@@ -334,7 +339,12 @@ pub fn step<S: System + ?Sized>(
         .step_size()
         .ok_or(fail(Failure::NonFiniteStep, it, f64::INFINITY))?;
     st.residual = size.norm;
-    if rho == 0.0 && size.norm < p.tolerance && size.secondary_norm < p.tolerance {
+    let tol = if it == 1 {
+        p.start_tolerance.min(p.tolerance)
+    } else {
+        p.tolerance
+    };
+    if rho == 0.0 && size.norm < tol && size.secondary_norm < tol {
         return Ok(Status::Converged);
     }
     // What the observer sees of this iteration, after its step `s` (one place for both exits).
@@ -531,6 +541,33 @@ mod tests {
         for w in norms.windows(2).filter(|w| w[0] < 1e-2 && w[1] > 1e-15) {
             assert!(w[1] < 10.0 * w[0] * w[0], "{norms:?}");
         }
+    }
+
+    /// A start whose first step is below the tolerance: with the start tolerance equal to
+    /// the tolerance the solve returns the start as it is; with a start tolerance below that
+    /// step it takes the step, so the iterate lands on the root to the square of the start's
+    /// error (Newton's quadratic convergence), the property that keeps a slow implicit
+    /// transient from freezing.
+    #[test]
+    fn start_tolerance_moves_a_start_within_tolerance() {
+        let x0 = [1.0 + 1e-6, 2.0 - 1e-6];
+        let p0 = Params {
+            tolerance: 1e-4,
+            ..Params::default()
+        };
+        let mut frozen = Dense::new(circle_exp, 2, x0, 1.0);
+        let info = solve(&mut frozen, &p0).expect("converges");
+        assert_eq!(frozen.x, x0, "{info:?}");
+        assert_eq!(info.iterations, 1, "{info:?}");
+        let p1 = Params {
+            start_tolerance: 1e-8,
+            ..p0
+        };
+        let mut moved = Dense::new(circle_exp, 2, x0, 1.0);
+        let info = solve(&mut moved, &p1).expect("converges");
+        assert_eq!(info.iterations, 2, "{info:?}");
+        assert!((moved.x[0] - 1.0).abs() < 1e-10, "x = {:?}", moved.x);
+        assert!((moved.x[1] - 2.0).abs() < 1e-10, "x = {:?}", moved.x);
     }
 
     /// F = x³ − 2x + 2 from x = 1: Newton's iterates approach the non-zero local minimum of

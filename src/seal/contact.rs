@@ -105,13 +105,15 @@ pub const TABLE_T_MIN: f64 = -40.0;
 pub const TABLE_T_MAX: f64 = 12.0;
 const TABLE_STEP: f64 = 0.02;
 
-/// Tabulated F_{3/2}, F_{1/2}, F_{−1/2}, F_1, F_0 on [−40, 12].
+/// Tabulated F_{3/2}, F_{1/2}, F_{−1/2}, F_1, F_0 on [−40, 12], and φ at the same nodes
+/// (the slope of F_0: an exp per F_0 lookup was a measurable part of a sliding step).
 pub struct GwTable {
     f32: Vec<f64>,
     f12: Vec<f64>,
     fm12: Vec<f64>,
     f1: Vec<f64>,
     f0: Vec<f64>,
+    phi: Vec<f64>,
 }
 
 impl GwTable {
@@ -130,6 +132,7 @@ impl GwTable {
                 fm12: f(-0.5),
                 f1: f(1.0),
                 f0: f(0.0),
+                phi: ts.iter().map(|&t| phi(t)).collect(),
             }
         })
     }
@@ -151,6 +154,20 @@ impl GwTable {
 
     fn inside(t: f64) -> bool {
         (TABLE_T_MIN..TABLE_T_MAX).contains(&t)
+    }
+
+    /// The table nodes t_k < t_{k+1} with F_{3/2}(t_k) ≥ q > F_{3/2}(t_{k+1}), and the linear
+    /// interpolation of q between them; None when q is not within the table's values.
+    fn bracket_f32(&self, q: f64) -> Option<(f64, f64, f64)> {
+        // F_{3/2} is decreasing in t: the first node below q.
+        let k1 = self.f32.partition_point(|&v| v >= q);
+        if k1 == 0 || k1 == self.f32.len() {
+            return None;
+        }
+        let node = |k: usize| TABLE_T_MIN + k as f64 * TABLE_STEP;
+        let (y0, y1) = (self.f32[k1 - 1], self.f32[k1]);
+        let s = ((y0 - q) / (y0 - y1)).clamp(0.0, 1.0);
+        Some((node(k1 - 1), node(k1), node(k1 - 1) + s * TABLE_STEP))
     }
 
     /// F_{3/2}(t).
@@ -191,8 +208,7 @@ impl GwTable {
         if !Self::inside(t) {
             return gw_integral_quadrature(0.0, t);
         }
-        let t0 = TABLE_T_MIN;
-        Self::hermite(&self.f0, |k| -phi(t0 + k as f64 * TABLE_STEP), t)
+        Self::hermite(&self.f0, |k| -self.phi[k], t)
     }
 }
 
@@ -232,20 +248,24 @@ impl Asperity {
     }
 
     /// The separation t (in σ) at which p_c = `p` (inverse of eq. 10), capped at [`T_MAX`].
-    /// Safeguarded Newton in the bracket [−(p/k)^{2/3}, T_MAX] (F_{3/2}(t) ≥ (−t)^{3/2}
-    /// for t < 0 by Jensen's inequality, so the lower end carries at least p).
+    /// Safeguarded Newton in a bracket: inside the table the two nodes around `p` (F_{3/2} is
+    /// decreasing, and the interpolant equals the node values there), starting between them,
+    /// so it converges in a few steps; below the table [−(p/k)^{2/3}, T_MAX]
+    /// (F_{3/2}(t) ≥ (−t)^{3/2} for t < 0 by Jensen's inequality, so the lower end carries
+    /// at least p).
     pub fn invert(&self, p: f64) -> f64 {
         let tab = GwTable::get();
         let q = p / self.k_gw_pa;
         if q.is_nan() || q <= tab.f32(T_MAX) {
             return T_MAX;
         }
-        let mut lo = -(q.powf(2.0 / 3.0)) - 1e-9;
-        let mut hi = T_MAX;
-        let mut t = if q > 1.0 {
-            -(q.powf(2.0 / 3.0)) + 0.5
-        } else {
-            0.0
+        let (mut lo, mut hi, mut t) = match tab.bracket_f32(q) {
+            Some((lo, hi, t)) => (lo, hi.min(T_MAX), t.min(T_MAX)),
+            None => {
+                let lo = -(q.powf(2.0 / 3.0)) - 1e-9;
+                let t = if q > 1.0 { lo + 0.5 + 1e-9 } else { 0.0 };
+                (lo, T_MAX, t)
+            }
         };
         for _ in 0..200 {
             let f = tab.f32(t) - q;
@@ -383,5 +403,22 @@ mod tests {
         }
         assert_eq!(a.invert(0.0), T_MAX);
         assert_eq!(a.invert(-5.0), T_MAX);
+        // Across the table (bracketed by its nodes), at its nodes, and below it (t < −40,
+        // the Jensen bracket): q = p/k_gw from F_{3/2}(7.9) to F_{3/2}(−60).
+        let tab = GwTable::get();
+        let (q_lo, q_hi) = (tab.f32(7.9), tab.f32(-60.0));
+        for i in 0..=400 {
+            let q = q_lo * (q_hi / q_lo).powf(i as f64 / 400.0);
+            let t = a.invert(q * a.k_gw_pa);
+            assert!((tab.f32(t) / q - 1.0).abs() < 1e-9, "q={q}, t={t}");
+        }
+        for k in [0usize, 1, 1000, 2399] {
+            let tk = TABLE_T_MIN + k as f64 * TABLE_STEP;
+            let t = a.invert(tab.f32[k] * a.k_gw_pa);
+            assert!(
+                (t - tk).abs() < 1e-9 * (1.0 + tk.abs()),
+                "node {k}: {t} vs {tk}"
+            );
+        }
     }
 }

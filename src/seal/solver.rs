@@ -425,8 +425,19 @@ fn from_rest(
     }
 }
 
+/// `SEALDRAG_TRACE` (unset: 0, "2": 2, anything else: 1), read once per process: a getenv
+/// per solve is a measurable part of a sliding step (issue 11's profile).
+fn trace_level() -> u8 {
+    static LEVEL: std::sync::OnceLock<u8> = std::sync::OnceLock::new();
+    *LEVEL.get_or_init(|| match std::env::var("SEALDRAG_TRACE") {
+        Err(_) => 0,
+        Ok(v) if v == "2" => 2,
+        Ok(_) => 1,
+    })
+}
+
 fn trace(msg: impl FnOnce() -> String) {
-    if std::env::var_os("SEALDRAG_TRACE").is_some() {
+    if trace_level() > 0 {
         eprintln!("{}", msg());
     }
 }
@@ -1124,9 +1135,8 @@ impl newton::System for CoupledFilm<'_> {
     }
 }
 
-/// Factor on ε_h for the Newton iteration of an implicit time step (see [`solve_coupled`]):
-/// with quadratic convergence it costs about one iteration more where the film moves.
-pub const TRANSIENT_TOLERANCE_FACTOR: f64 = 1e-3;
+/// Factor on ε_h below which an implicit time step accepts its start (see [`solve_coupled`]).
+pub const START_TOLERANCE_FACTOR: f64 = 1e-3;
 
 /// The coupled film problem by globalised Newton with PTC ([`newton::solve`], settings from
 /// the seal's parameters: ε_h, the iteration cap, the film relaxation of eq. 36).
@@ -1136,7 +1146,7 @@ fn solve_coupled(
     ws: &mut Workspace,
     kernel: &PistonKernel,
 ) -> Result<Outcome, SolveError> {
-    ws.lines.diagnose = std::env::var("SEALDRAG_TRACE").is_ok_and(|v| v == "2");
+    ws.lines.diagnose = trace_level() == 2;
     let mut sys = CoupledFilm {
         params,
         su,
@@ -1146,19 +1156,21 @@ fn solve_coupled(
         sor: reynolds_sor(params, su),
         sor_sweeps: 0,
         last: linenewton::Residuals::default(),
-        tracing: std::env::var_os("SEALDRAG_TRACE").is_some(),
+        tracing: trace_level() > 0,
     };
-    // A time step's own change can be smaller than ε_h·σ: a step that stopped at ε_h would
-    // then take no iteration and the film would freeze short of its steady state (at 10 mm/s,
-    // 2 MPa, 23 °C an FMU sliding at 1 ms steps stopped at −74.15 N against the steady
-    // −72.20 N). Time steps converge to ε_h·TRANSIENT_TOLERANCE_FACTOR instead.
-    let tolerance = if su.inv_dt > 0.0 {
-        params.tolerance * TRANSIENT_TOLERANCE_FACTOR
-    } else {
-        params.tolerance
-    };
+    // A time step's own change can be smaller than ε_h·σ: a step that stopped at ε_h before
+    // moving would return its start, and the film would freeze short of its steady state (at
+    // 10 mm/s, 2 MPa, 23 °C an FMU sliding at 1 ms steps stopped at −74.15 N against the
+    // steady −72.20 N). A time step accepts its start only within ε_h·START_TOLERANCE_FACTOR
+    // (a held film costs one evaluation); otherwise it takes at least one Newton step, after
+    // which what is left is of the order of its square (tests/seal_transient.rs).
     let np = newton::Params {
-        tolerance,
+        tolerance: params.tolerance,
+        start_tolerance: if su.inv_dt > 0.0 {
+            params.tolerance * START_TOLERANCE_FACTOR
+        } else {
+            params.tolerance
+        },
         max_iterations: params.max_iterations as u32,
         damping: params.film_relaxation,
         ..newton::Params::default()
@@ -1318,11 +1330,12 @@ fn broadcast_fields(su: &Setup, ws: &mut Workspace) {
     let (nx, ny, nx_full, sigma) = (su.nx, su.ny, su.nx_full, su.sigma);
     let sol = &mut ws.sol;
     let fill = |dst: &mut Vec<f64>, src: &[f64], scale: f64| {
-        dst.clear();
         if nx == nx_full {
+            dst.clear();
             dst.extend(src.iter().map(|v| v * scale));
         } else {
-            // One-column solve: each row's value over the full circumference.
+            // One-column solve: each row's value over the full circumference (every cell is
+            // written below, so a buffer of the right length is not zeroed first).
             dst.resize(nx_full * ny, 0.0);
             for (row, v) in dst.chunks_exact_mut(nx_full).zip(src) {
                 row.fill(v * scale);
@@ -1382,12 +1395,23 @@ pub fn solve_transient_into(
 pub fn fluid_content_into(params: &SealParams, sol: &ContactSolution, out: &mut Vec<f64>) {
     let sigma = params.composite_roughness_m();
     out.clear();
+    // A one-column solve is broadcast along each row, so neighbours repeat bitwise: the GW
+    // integral is evaluated once per distinct (p_f, h) in a run (ny instead of nx·ny times).
+    let mut last: Option<(f64, f64, f64)> = None;
     out.extend(
         sol.fluid_pressure_pa
             .iter()
             .zip(&sol.separation_m)
-            .map(|(&p, &h)| {
-                fluid::density_kg_m3(params, p) * contact::expected_gap_m(sigma, h / sigma)
+            .map(|(&p, &h)| match last {
+                Some((lp, lh, m)) if lp.to_bits() == p.to_bits() && lh.to_bits() == h.to_bits() => {
+                    m
+                }
+                _ => {
+                    let m =
+                        fluid::density_kg_m3(params, p) * contact::expected_gap_m(sigma, h / sigma);
+                    last = Some((p, h, m));
+                    m
+                }
             }),
     );
 }
