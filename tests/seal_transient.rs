@@ -72,6 +72,24 @@ fn steady_limit_exists_on_the_envelope_grid() {
     }
 }
 
+/// Issue 11 (3a) at −40 °C: the four points of the grid where the march from rest did not
+/// converge (extension at 5 mm/s, 7 MPa and at 10 mm/s, 5/7/10 MPa: the jump from rest to
+/// the full speed in one step is a change the Newton iteration did not cross). The march is
+/// repeated with the piston brought up to speed over its first steps, and reaches a steady
+/// limit there, with the friction opposing the motion.
+#[test]
+fn steady_limit_at_minus_40_c_is_reached_by_bringing_the_piston_up_to_speed() {
+    let p = SealParams::default();
+    for (v, pr) in [(5.0, 7.0), (10.0, 5.0), (10.0, 7.0), (10.0, 10.0)] {
+        let inp = input(v * 1e-3, pr * 1e6, -40.0);
+        let (sol, info) = march_to_steady(&p, &inp, None, None, &MarchParams::default())
+            .unwrap_or_else(|e| panic!("no steady limit at {inp:?}: {e:?}"));
+        assert_eq!(info.started_from, "rest, brought up to speed", "{inp:?}");
+        assert!(sol.friction_n < 0.0, "{inp:?}: {}", sol.friction_n);
+        assert_eq!(info.friction_steady_n, sol.friction_n);
+    }
+}
+
 /// The force a seal exerts can change sign only after the piston has moved, relative to the
 /// seal's neutral position, by (|F_before| + |F_after|)/k_t in the direction of the new
 /// shear (an elasto-plastic element: force −k_t·(d − s), d moves only with the piston while

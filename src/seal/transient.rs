@@ -167,7 +167,8 @@ pub fn try_step(
     }
 }
 
-/// March at constant `input` from `from` (None = from rest) until steady (module docs).
+/// March at constant `input` from `from` (None = from rest) until steady (module docs). If
+/// that does not converge, march again with the inputs ramped (see [`march`]).
 pub fn march_to_steady(
     params: &SealParams,
     input: &SealInput,
@@ -176,26 +177,63 @@ pub fn march_to_steady(
     mp: &MarchParams,
 ) -> Result<(ContactSolution, MarchInfo), SolveError> {
     let mut ws = Workspace::default();
-    let mut info = MarchInfo {
-        started_from: if from.is_some() {
-            "given state"
-        } else {
-            "rest"
-        },
-        ..Default::default()
-    };
-    let mut level = match from {
+    let level = match from {
         Some(l) => l.clone(),
         None => rest_level(params, input, wear, &mut ws)?,
     };
+    let started_from = if from.is_some() {
+        "given state"
+    } else {
+        "rest"
+    };
+    match march(params, input, wear, &level, mp, false, &mut ws) {
+        Err(SolveError::NotConverged { iterations, .. }) => {
+            let (sol, mut info) = march(params, input, wear, &level, mp, true, &mut ws)?;
+            info.iterations += iterations;
+            info.started_from = if from.is_some() {
+                "given state, inputs ramped"
+            } else {
+                "rest, brought up to speed"
+            };
+            Ok((sol, info))
+        }
+        Ok((sol, mut info)) => {
+            info.started_from = started_from;
+            Ok((sol, info))
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// The march itself. With `ramp`, each step goes a fraction of the way from the level's
+/// inputs to `input`, halved with every rejected step and doubled with every accepted one:
+/// from rest to a fast slide in one step can be a change the Newton iteration does not cross
+/// (−40 °C, 10 mm/s, 5 MPa), and the piston is then brought up to speed over a few steps, as
+/// a real one is. Steady only once at `input` itself.
+fn march(
+    params: &SealParams,
+    input: &SealInput,
+    wear: Option<&[f64]>,
+    from: &FilmLevel,
+    mp: &MarchParams,
+    ramp: bool,
+    ws: &mut Workspace,
+) -> Result<(ContactSolution, MarchInfo), SolveError> {
+    let mut info = MarchInfo::default();
+    let mut level = from.clone();
     let sigma = params.composite_roughness_m();
     let (mut dt, mut t) = (mp.dt_first_s, 0.0);
+    let mut frac = if ramp { MIN_RAMP_FRACTION } else { 1.0 };
     let mut out = ContactSolution::default();
     let mut history: Vec<(f64, f64)> = Vec::new();
     while info.accepted_steps + info.rejected_steps < mp.max_steps {
-        if !try_step(params, input, wear, &mut ws, &level, dt, &mut out)? {
+        let step_in = toward(&level, input, frac);
+        if !try_step(params, &step_in, wear, ws, &level, dt, &mut out)? {
             info.rejected_steps += 1;
             dt /= mp.cut;
+            if ramp {
+                frac = (0.5 * frac).max(MIN_RAMP_FRACTION);
+            }
             if dt < mp.dt_min_s {
                 break;
             }
@@ -212,8 +250,9 @@ pub fn march_to_steady(
             .iter()
             .zip(&level.separation_m)
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-        level.set_from(params, input, &out, &ws);
-        let steady = dt >= mp.dt_max_s
+        level.set_from(params, &step_in, &out, ws);
+        let steady = frac == 1.0
+            && dt >= mp.dt_max_s
             && f_prev.is_some_and(|fp| (f - fp).abs() <= mp.steady_tolerance * f.abs().max(1.0))
             && dh <= mp.steady_tolerance * sigma;
         if steady {
@@ -225,11 +264,29 @@ pub fn march_to_steady(
             return Ok((out, info));
         }
         dt = (dt * mp.growth).min(mp.dt_max_s);
+        frac = (2.0 * frac).min(1.0);
     }
     Err(SolveError::NotConverged {
         iterations: info.iterations,
         residual: f64::INFINITY,
     })
+}
+
+/// Smallest fraction of the remaining input change that one march step goes.
+const MIN_RAMP_FRACTION: f64 = 1.0 / 4096.0;
+
+/// The inputs `frac` of the way from those `level` was solved at to `target` (exactly
+/// `target` at 1).
+fn toward(level: &FilmLevel, target: &SealInput, frac: f64) -> SealInput {
+    if frac >= 1.0 {
+        return *target;
+    }
+    let lerp = |a: f64, b: f64| a + frac * (b - a);
+    SealInput {
+        velocity_mps: lerp(level.velocity_mps, target.velocity_mps),
+        pressure_pa: lerp(level.pressure_pa, target.pressure_pa),
+        temperature_c: lerp(level.temperature_c, target.temperature_c),
+    }
 }
 
 /// The time at which |F − F_∞| first falls to 1/e of |F_first − F_∞| (linear between the
