@@ -4,6 +4,50 @@ use sealdrag::assess::{VehicleParams, apply_sets, builtin_conditions, conditions
 use sealdrag::hydraulics::HydraulicParams;
 use sealdrag::seal::SealParams;
 
+/// A misspelt name in `--set` (or a sweep of the Python package, which uses the same
+/// routing) gets the close matches from all three parameter tables.
+#[test]
+fn unknown_names_get_close_matches_from_every_table() {
+    let (mut s, mut h) = (SealParams::default(), HydraulicParams::default());
+    let mut v = VehicleParams::default();
+    for (typo, want) in [
+        ("seal_sqeeze", "seal_squeeze"),
+        ("pad_contact_stifness", "pad_contact_stiffness"),
+        ("vehicle_mas_kg", "vehicle_mass_kg"),
+    ] {
+        let e = apply_sets(&[format!("{typo}=1")], &mut s, &mut h, &mut v).unwrap_err();
+        let m = e.to_string();
+        assert!(
+            m.contains(typo) && m.contains("did you mean") && m.contains(want),
+            "{m}"
+        );
+    }
+}
+
+/// The Python package's sweep point applies `temperature_c` as `assess --temperature` and
+/// every other name through the same routing as `--set`.
+#[test]
+fn a_sweep_point_sets_the_temperature_and_the_parameters() {
+    use sealdrag::assess::point::{PointOptions, param_names, setup_with};
+    let o = PointOptions::default();
+    let st = setup_with(
+        &o,
+        &[
+            ("temperature_c".into(), 60.0),
+            ("seal_squeeze".into(), 0.25),
+            ("pad_clearance".into(), 0.0002),
+        ],
+    )
+    .unwrap();
+    assert!((st.cosim.seal_temperature_k - 333.15).abs() < 1e-9);
+    assert_eq!(st.seal.get("seal_squeeze"), Some(0.25));
+    // the verdict's clearance follows pad_clearance, as with `assess --set`
+    assert_eq!(st.run.limits.single_side_clearance_m, 0.0002);
+    assert!(setup_with(&o, &[("seal_squeeze".into(), 0.9)]).is_err());
+    assert!(param_names().contains(&"temperature_c"));
+    assert!(param_names().contains(&"vehicle_mass_kg"));
+}
+
 #[test]
 fn set_routes_seal_names_and_rejects_unknown_ones_by_name() {
     let (mut s, mut h) = (SealParams::default(), HydraulicParams::default());

@@ -12,6 +12,7 @@
 
 pub mod indices;
 pub mod map;
+pub mod point;
 pub mod profile;
 pub mod report;
 pub mod runner;
@@ -233,10 +234,27 @@ pub fn set_param(
     } else if veh.get(name).is_some() {
         veh.set(name, value)
     } else {
-        Err(AssessError::Parameter(format!(
-            "unknown parameter '{name}' (not a SealParams, HydraulicParams or VehicleParams name)"
-        )))
+        Err(AssessError::Parameter(unknown_param(name)))
     }
+}
+
+/// The message for a name no model knows, with the close matches of all three tables.
+fn unknown_param(name: &str) -> String {
+    let all: Vec<crate::seal::ParamInfo> = [
+        SealParams::infos(),
+        HydraulicParams::infos(),
+        VehicleParams::infos(),
+    ]
+    .concat();
+    let near = crate::config::close_matches(name, &all);
+    let hint = if near.is_empty() {
+        "`sealdrag params` lists them".to_string()
+    } else {
+        format!("did you mean {}?", near.join(", "))
+    };
+    format!(
+        "unknown parameter '{name}' (not a SealParams, HydraulicParams or VehicleParams name); {hint}"
+    )
 }
 
 /// Apply `name=value` settings (see [`parse_setting`], [`set_param`]).
