@@ -1,0 +1,121 @@
+//! `sealdrag._core`: the few library calls the Python package needs. A sweep point runs in
+//! the Rust closed loop (`sealdrag::assess::point::run_point`); Python only distributes the
+//! points (dask) and collects the rows.
+
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use sealdrag::assess::point::{
+    PointOptions, param_names as all_names, run_point as run, setup_with,
+};
+use sealdrag::assess::{AssessError, Backend, JsonRow, builtin_conditions, conditions_from_json};
+
+/// A parameter or condition the caller got wrong is a ValueError; a loop that failed is a
+/// RuntimeError. Both carry the library's one-line message.
+fn py_err(e: AssessError) -> PyErr {
+    match e {
+        AssessError::Parameter(_) | AssessError::Condition(_) => {
+            PyValueError::new_err(e.to_string())
+        }
+        _ => PyRuntimeError::new_err(e.to_string()),
+    }
+}
+
+/// Every settable name: seal, hydraulics, vehicle parameters and `temperature_c`.
+#[pyfunction]
+fn param_names() -> Vec<String> {
+    all_names().into_iter().map(String::from).collect()
+}
+
+/// The built-in conditions (the paper's Table 5, condition 3 released fast) as the JSON text
+/// of a conditions file, `release_rate_mmps` included, so Python can show and pass them back.
+#[pyfunction]
+fn builtin_conditions_json() -> PyResult<String> {
+    let conditions: Vec<serde_json::Value> = builtin_conditions()
+        .into_iter()
+        .map(|s| {
+            let mut v = serde_json::to_value(&s.condition)?;
+            if let (Some(m), Some(r)) = (v.as_object_mut(), s.release_rate_mmps) {
+                m.insert("release_rate_mmps".into(), r.into());
+            }
+            Ok(v)
+        })
+        .collect::<Result<_, serde_json::Error>>()
+        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    let file = serde_json::json!({"source": "sealdrag built-in (paper Table 5)", "conditions": conditions});
+    Ok(file.to_string())
+}
+
+/// Check `settings` (name, value) the way a point applies them, before any cluster work: an
+/// unknown name raises ValueError with the close matches, an out-of-range value with the range.
+#[pyfunction]
+fn check_settings(settings: Vec<(String, f64)>) -> PyResult<()> {
+    setup_with(&PointOptions::default(), &settings)
+        .map(drop)
+        .map_err(py_err)
+}
+
+/// Check a conditions file's JSON text; returns the condition names in order.
+#[pyfunction]
+fn condition_names(conditions_json: &str) -> PyResult<Vec<String>> {
+    let specs = conditions_from_json(conditions_json).map_err(py_err)?;
+    Ok(specs.into_iter().map(|s| s.condition.name).collect())
+}
+
+/// Run condition `index` of `conditions_json` with `settings` (name, value) applied in order;
+/// returns the `sealdrag assess --json` row of it as JSON text, plus `steady` and `t_end_s`.
+/// The GIL is released while the loop runs.
+#[pyfunction]
+#[pyo3(signature = (settings, conditions_json, index, step_s=1e-4, max_settle_s=5.0, temperature_c=23.0, backend="in-process", fmu_dir=None))]
+#[allow(clippy::too_many_arguments)] // one Python keyword each
+fn run_point(
+    py: Python<'_>,
+    settings: Vec<(String, f64)>,
+    conditions_json: &str,
+    index: usize,
+    step_s: f64,
+    max_settle_s: f64,
+    temperature_c: f64,
+    backend: &str,
+    fmu_dir: Option<std::path::PathBuf>,
+) -> PyResult<String> {
+    let specs = conditions_from_json(conditions_json).map_err(py_err)?;
+    let spec = specs.get(index).ok_or_else(|| {
+        PyValueError::new_err(format!("condition index {index} of {}", specs.len()))
+    })?;
+    let mut o = PointOptions {
+        step_s,
+        max_settle_s,
+        temperature_c,
+        ..PointOptions::default()
+    };
+    o.backend = match backend {
+        "in-process" => Backend::InProcess,
+        "fmu" => Backend::Fmu,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "backend '{other}': expected 'in-process' or 'fmu'"
+            )));
+        }
+    };
+    if let Some(d) = fmu_dir {
+        o.fmu_dir = d;
+    }
+    let r = py.detach(|| run(&o, &settings, spec)).map_err(py_err)?;
+    let mut v = serde_json::to_value(JsonRow::of(&r))
+        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    if let Some(m) = v.as_object_mut() {
+        m.insert("steady".into(), r.steady.into());
+        m.insert("t_end_s".into(), r.t_end_s.into());
+    }
+    Ok(v.to_string())
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(param_names, m)?)?;
+    m.add_function(wrap_pyfunction!(builtin_conditions_json, m)?)?;
+    m.add_function(wrap_pyfunction!(condition_names, m)?)?;
+    m.add_function(wrap_pyfunction!(check_settings, m)?)?;
+    m.add_function(wrap_pyfunction!(run_point, m)?)?;
+    Ok(())
+}
