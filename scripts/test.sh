@@ -7,7 +7,8 @@
 # Stages: system packages (detected exactly, installed when missing: scripts/sysdeps.sh) -> win64
 # toolchain, wine, libtbb12 -> cargo fmt --check -> cargo clippy -> cargo build --release ->
 # sealdrag package --ssp (target/fmu/*.fmu with linux64 and win64, BrakeDrag.ssp) -> Python venv
-# with the pinned python_tests/requirements.txt -> cargo test --release -> pytest python_tests ->
+# with the pinned python_tests/requirements.txt -> the sealdrag Python package (pip install
+# ./python) -> cargo test --release -> pytest python_tests ->
 # robustness (scripts/robust.sh: cargo-fuzz 30 s per target, valgrind of an fmpy run, ASan C
 # harness).
 set -euo pipefail
@@ -60,8 +61,13 @@ fi
 # --- Rust: format, lints, build, package -----------------------------------------------------
 stage "cargo fmt --check"
 cargo fmt --check || fail "cargo fmt --check (run cargo fmt)"
+# python/ is its own workspace (the PyO3 bindings, issue 15): checked by its manifest, in the
+# root's target dir so it reuses the root's compiled dependencies.
+cargo fmt --check --manifest-path python/Cargo.toml || fail "cargo fmt --check python/ (run cargo fmt there)"
 stage "cargo clippy --all-targets -- -D warnings"
 cargo clippy --all-targets -- -D warnings || fail "cargo clippy"
+CARGO_TARGET_DIR="$ROOT/target" cargo clippy --manifest-path python/Cargo.toml --all-targets -- -D warnings ||
+  fail "cargo clippy python/"
 stage "cargo build --release"
 cargo build --release || fail "cargo build --release"
 
@@ -87,6 +93,16 @@ if [ ! -x .venv/bin/python ] || [ "$(cat "$STAMP" 2>/dev/null)" != "$WANT" ]; th
 fi
 .venv/bin/python -c 'import fmpy, pytest, fmu_manipulation_toolbox; from libcosimpy.CosimExecution import CosimExecution' ||
   fail "python test dependencies do not import"
+
+# --- the sealdrag Python package (issue 15): PyO3 bindings built by maturin ------------------
+# `pip install ./python` as a user runs it, with the pinned maturin of the requirements (no
+# build isolation: nothing fetched twice) and the root's target dir (its release build of the
+# library and dependencies is reused; only the bindings compile). Reinstalled every run, so
+# the tests see the current library. maturin's build backend runs `maturin` from PATH.
+stage "sealdrag Python package (pip install ./python)"
+PATH="$ROOT/.venv/bin:$PATH" CARGO_TARGET_DIR="$ROOT/target" .venv/bin/python -m pip install -q --disable-pip-version-check \
+  --no-build-isolation --no-deps --force-reinstall ./python || fail "pip install ./python"
+.venv/bin/python -c 'import sealdrag; sealdrag.param_names()' || fail "the sealdrag Python package does not import"
 
 # --- tests -----------------------------------------------------------------------------------
 stage "cargo test --release --no-fail-fast"
