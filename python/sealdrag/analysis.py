@@ -94,6 +94,7 @@ def plot(df: pd.DataFrame, out_dir, params: Sequence[str] | None = None, bins: i
     mean drag torque (right axis, dashed, with the 5 N.m verdict limit) against the
     parameter. Written as ``sweep_drag.<fmt>`` into ``out_dir``; returns the paths."""
     import matplotlib
+    import matplotlib.ticker
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -120,6 +121,9 @@ def plot(df: pd.DataFrame, out_dir, params: Sequence[str] | None = None, bins: i
         tx.set_ylim(bottom=0.0)
         ax.set_ylim(-0.05, 1.05)
         ax.set_xlabel(p)
+        # metre-sized tolerances (4e-4 m) would print as long, overlapping decimals
+        ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(5))
+        ax.ticklabel_format(axis="x", style="sci", scilimits=(-2, 4), useOffset=False)
         ax.set_ylabel("drag probability")
         tx.set_ylabel("mean drag torque [N·m]")
         ax.grid(alpha=0.3)
