@@ -254,7 +254,16 @@
     <!-- 55 --><ScalarVariable name="max_substep" valueReference="141" causality="parameter" variability="fixed" initial="exact" description="largest internal implicit-Euler sub-step">
       <Real unit="s" start="5e-5" min="1e-7" max="0.001"/>
     </ScalarVariable>
+    <!-- 56 --><ScalarVariable name="pressure_drive" valueReference="142" causality="parameter" variability="fixed" initial="exact" description="0 = pedal_travel drives the master cylinder, 1 = its pressure follows pressure_demand">
+      <Real unit="1" start="0" min="0" max="1"/>
+    </ScalarVariable>
     <!-- END HydraulicParams::infos() -->
+    <!-- 57 --><ScalarVariable name="pressure_demand" valueReference="13" causality="input" variability="continuous" description="Pushrod pressure demand, gauge: the master-cylinder pressure follows it when pressure_drive = 1 (pedal_travel is then unused)">
+      <Real unit="Pa" displayUnit="MPa" start="0" min="0" max="100000000"/>
+    </ScalarVariable>
+    <!-- 58 --><ScalarVariable name="master_piston_travel" valueReference="14" causality="output" variability="continuous" description="Master-cylinder piston travel (pedal travel / pedal_ratio; under pressure drive the travel the demanded pressure takes)">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -268,6 +277,7 @@
       <Unknown index="10"/>
       <Unknown index="11"/>
       <Unknown index="12"/>
+      <Unknown index="58"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="3"/>
@@ -280,6 +290,7 @@
       <Unknown index="10"/>
       <Unknown index="11"/>
       <Unknown index="12"/>
+      <Unknown index="58"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

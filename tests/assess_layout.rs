@@ -39,6 +39,7 @@ fn run(layout: f64, peak_pa: f64, end_fraction: f64) -> (Verdict, HydraulicOutpu
                 &HydraulicInput {
                     pedal_travel_m: pedal(t),
                     seal_force_n: 0.0,
+                    ..Default::default()
                 },
                 k as f64 * dt,
                 dt,

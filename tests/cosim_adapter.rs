@@ -73,6 +73,7 @@ impl RealSlave for MockHyd {
                 &HydraulicInput {
                     pedal_travel_m: self.u[0],
                     seal_force_n: self.u[1],
+                    ..Default::default()
                 },
                 t,
                 h,

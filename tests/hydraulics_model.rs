@@ -48,6 +48,7 @@ fn run_with(
         let input = HydraulicInput {
             pedal_travel_m: pedal(t + h),
             seal_force_n: seal(t),
+            ..Default::default()
         };
         let o = m.step(&input, t, h).unwrap();
         outs.push((t + h, o));
@@ -374,6 +375,7 @@ fn bitwise_deterministic_and_state_roundtrips() {
         let i = HydraulicInput {
             pedal_travel_m: pedal(t + 1e-4),
             seal_force_n: -55.0,
+            ..Default::default()
         };
         let oc = c.step(&i, t, 1e-4).unwrap();
         let od = d.step(&i, t, 1e-4).unwrap();
@@ -394,6 +396,7 @@ fn bad_inputs_and_parameters_are_errors_not_panics() {
     let ok = HydraulicInput {
         pedal_travel_m: 0.01,
         seal_force_n: 0.0,
+        ..Default::default()
     };
     assert!(m.step(&ok, 0.0, 0.0).is_err());
     assert!(m.step(&ok, 0.0, -1e-4).is_err());
@@ -406,6 +409,7 @@ fn bad_inputs_and_parameters_are_errors_not_panics() {
     let nan = HydraulicInput {
         pedal_travel_m: f64::NAN,
         seal_force_n: 0.0,
+        ..Default::default()
     };
     assert!(m.step(&nan, 0.0, 1e-4).is_err());
     assert_eq!(m.output(), before, "state unchanged after a refused step");
@@ -413,6 +417,7 @@ fn bad_inputs_and_parameters_are_errors_not_panics() {
     let wild = HydraulicInput {
         pedal_travel_m: 0.2,
         seal_force_n: 1e6,
+        ..Default::default()
     };
     let _ = m.step(&wild, 1e-4, 1e-3);
 
@@ -531,6 +536,7 @@ fn external_spring_through_the_input_matches_the_internal_spring() {
                 &HydraulicInput {
                     pedal_travel_m: pedal(t + h),
                     seal_force_n: seal,
+                    ..Default::default()
                 },
                 t,
                 h,
@@ -567,6 +573,7 @@ fn extreme_parameters_do_not_panic() {
                 let i = HydraulicInput {
                     pedal_travel_m: trapezoid(t, 0.1, 0.03, 0.1),
                     seal_force_n: -50.0,
+                    ..Default::default()
                 };
                 if let Err(e) = m.step(&i, t, 1e-3) {
                     failures.push(format!("{}={v}: {e}", info.name));

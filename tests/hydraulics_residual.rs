@@ -39,6 +39,7 @@ fn residual(port_closed: f64, fluid_dt_k: f64, valve_pa: f64) -> (f64, f64) {
                 &HydraulicInput {
                     pedal_travel_m: pedal(t),
                     seal_force_n: 0.0,
+                    ..Default::default()
                 },
                 k as f64 * dt,
                 dt,

@@ -28,6 +28,7 @@ mod fmi_import_own;
 mod fmi_package;
 mod fmi_params;
 mod hydraulics_model;
+mod hydraulics_pressure;
 mod hydraulics_residual;
 mod numerics_axisymmetric;
 mod numerics_banded;

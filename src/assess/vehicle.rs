@@ -188,6 +188,7 @@ pub fn pedal_travel_for_pressure_m(h: &HydraulicParams, p_target: f64) -> Result
                 &HydraulicInput {
                     pedal_travel_m: x,
                     seal_force_n: 0.0,
+                    ..Default::default()
                 },
                 (k - 1) as f64 * dt,
                 dt,

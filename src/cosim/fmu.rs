@@ -60,7 +60,7 @@ const SEAL_OUTPUTS: [&str; 8] = [
 /// clearance, which is NaN when neither it nor the outer gap is declared (so a missing
 /// variable cannot pass for a clearance of zero).
 type Setter = fn(&mut HydraulicOutput, f64);
-const HYD_OPTIONAL: [(&str, Setter); 6] = [
+const HYD_OPTIONAL: [(&str, Setter); 7] = [
     ("brake_clearance_double", |o, v| {
         o.brake_clearance_double_m = v
     }),
@@ -71,12 +71,15 @@ const HYD_OPTIONAL: [(&str, Setter); 6] = [
     }),
     ("master_pressure", |o, v| o.master_pressure_pa = v),
     ("caliper_displacement", |o, v| o.caliper_displacement_m = v),
+    ("master_piston_travel", |o, v| o.master_piston_travel_m = v),
 ];
 
 /// The hydraulics FMU as a [`HydraulicsUnit`].
 pub struct FmuHydraulics<F> {
     slave: F,
     inputs: [u32; 2],
+    /// `pressure_demand`, where the FMU declares it (pressure drive).
+    demand: Option<u32>,
     /// The eight required outputs, then the optional ones the FMU has.
     outputs: Vec<u32>,
     optional: Vec<Setter>,
@@ -104,9 +107,11 @@ impl<F: RealSlave> FmuHydraulics<F> {
                 has_outer |= n == "outer_clearance";
             }
         }
+        let demand = slave.real_vr("pressure_demand");
         Ok(Self {
             slave,
             inputs,
+            demand,
             outputs,
             optional,
             has_double,
@@ -127,13 +132,22 @@ impl<F: RealSlave> HydraulicsUnit for FmuHydraulics<F> {
     ) -> Result<HydraulicOutput, CosimError> {
         self.slave
             .set_reals(&self.inputs, &[input.pedal_travel_m, input.seal_force_n])?;
+        match self.demand {
+            Some(vr) => self.slave.set_reals(&[vr], &[input.pressure_demand_pa])?,
+            None if input.pressure_demand_pa != 0.0 => {
+                return Err(CosimError::Fmu(
+                    "BrakeHydraulics: this FMU declares no pressure_demand input".into(),
+                ));
+            }
+            None => {}
+        }
         self.slave
             .do_step(t_s, h_s)
             .map_err(|e| CosimError::Hydraulics {
                 t_s,
                 message: e.to_string(),
             })?;
-        // On the stack: no heap allocation per step (8 required + at most 6 optional).
+        // On the stack: no heap allocation per step (8 required + at most 7 optional).
         let mut buf = [0.0; HYD_OUTPUTS.len() + HYD_OPTIONAL.len()];
         let y = &mut buf[..self.outputs.len()];
         self.slave.get_reals(&self.outputs, y)?;

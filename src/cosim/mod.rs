@@ -190,6 +190,15 @@ impl CosimParams {
     }
 }
 
+/// What the master feeds the hydraulics in one step (the value at the end of the step).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Demand {
+    /// Pedal travel [m] (hydraulics with `pressure_drive` = 0).
+    PedalTravel(f64),
+    /// Pushrod pressure demand [Pa], gauge (hydraulics with `pressure_drive` = 1).
+    Pressure(f64),
+}
+
 /// The state of the loop at the end of one communication step.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct Sample {
@@ -251,14 +260,25 @@ impl<H: HydraulicsUnit, S: SealUnit> CoSimulation<H, S> {
     /// One communication step in the Gauss–Seidel order of the module doc. `pedal_travel_m`
     /// is the pedal travel at the end of the step, held over it.
     pub fn step(&mut self, pedal_travel_m: f64) -> Result<Sample, CosimError> {
+        self.step_demand(Demand::PedalTravel(pedal_travel_m))
+    }
+
+    /// [`Self::step`] with either drive of the hydraulics; the sample's `pedal_travel_m` is
+    /// the pedal input (0 under pressure drive).
+    pub fn step_demand(&mut self, demand: Demand) -> Result<Sample, CosimError> {
         let h = self.params.step_s;
         let t0 = self.time_s();
+        let (pedal_travel_m, pressure_demand_pa) = match demand {
+            Demand::PedalTravel(x) => (x, 0.0),
+            Demand::Pressure(p) => (0.0, p),
+        };
         let hyd = self.hydraulics.do_step(
             t0,
             h,
             &HydraulicInput {
                 pedal_travel_m,
                 seal_force_n: self.seal_force_n,
+                pressure_demand_pa,
             },
         )?;
         let seal_input = SealUnitInput {

@@ -20,7 +20,7 @@ pub mod params;
 pub use params::{HydraulicParams, IntegratorParams};
 
 use integrator::{NewtonParams, newton};
-use model::{Derived, State, SubStep, Unknowns};
+use model::{Derived, MasterDrive, State, SubStep, Unknowns};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct HydraulicError(pub String);
@@ -39,6 +39,10 @@ pub struct HydraulicInput {
     pub pedal_travel_m: f64,
     /// Force of the seal on the caliper piston [N], > 0 towards the disc.
     pub seal_force_n: f64,
+    /// Pushrod pressure demand [Pa], gauge: the master-cylinder pressure to follow when
+    /// `pressure_drive` = 1 (then the pedal travel is not used); unused otherwise.
+    #[serde(default)]
+    pub pressure_demand_pa: f64,
 }
 
 /// Outputs at the end of a communication step.
@@ -124,6 +128,9 @@ pub struct BrakeHydraulics {
     /// Pedal travel at the end of the last step [m]; the pedal is ramped linearly from it to
     /// the new input over the next step.
     pedal_m: f64,
+    /// Pressure demand at the end of the last step [Pa], ramped the same way (pressure drive).
+    #[serde(default)]
+    demand_pa: f64,
     last: HydraulicOutput,
 }
 
@@ -138,6 +145,7 @@ impl BrakeHydraulics {
             state,
             initial: state,
             pedal_m: 0.0,
+            demand_pa: 0.0,
             last: HydraulicOutput::default(),
         };
         me.last = me.compute_output(0.0);
@@ -155,9 +163,9 @@ impl BrakeHydraulics {
         &self.derived
     }
 
-    /// Integrate from `t_s` to `t_s + h_s` with the seal force held and the pedal ramped
-    /// linearly from the previous input to `input.pedal_travel_m`. On error the state is
-    /// unchanged.
+    /// Integrate from `t_s` to `t_s + h_s` with the seal force held and the pedal (under
+    /// pressure drive: the pressure demand) ramped linearly from the previous input to the
+    /// new one. On error the state is unchanged.
     pub fn step(
         &mut self,
         input: &HydraulicInput,
@@ -167,10 +175,13 @@ impl BrakeHydraulics {
         if !(h_s.is_finite() && h_s > 0.0) {
             return Err(HydraulicError(format!("step size h={h_s} must be > 0")));
         }
-        if !input.pedal_travel_m.is_finite() || !input.seal_force_n.is_finite() {
+        if !input.pedal_travel_m.is_finite()
+            || !input.seal_force_n.is_finite()
+            || !input.pressure_demand_pa.is_finite()
+        {
             return Err(HydraulicError(format!(
-                "non-finite input at t={t_s}: pedal={} seal_force={}",
-                input.pedal_travel_m, input.seal_force_n
+                "non-finite input at t={t_s}: pedal={} seal_force={} pressure_demand={}",
+                input.pedal_travel_m, input.seal_force_n, input.pressure_demand_pa
             )));
         }
         let hmax = self.params.integrator.max_substep_s;
@@ -182,29 +193,38 @@ impl BrakeHydraulics {
         }
         let n = n as usize;
         let mut state = self.state;
-        let (p0, p1) = (self.pedal_m, input.pedal_travel_m);
-        let ratio = self.params.pedal_ratio;
+        let by_pressure = self.params.pressure_drive >= 0.5;
+        // The driving value ramped over the step: pedal travel, or the pressure demand.
+        let (p0, p1) = if by_pressure {
+            (self.demand_pa, input.pressure_demand_pa)
+        } else {
+            (self.pedal_m, input.pedal_travel_m)
+        };
         for k in 0..n {
             let (fa, fb) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
             let (pa, pb) = (p0 + (p1 - p0) * fa, p0 + (p1 - p0) * fb);
-            state = self
-                .substep(
-                    &state,
-                    pa.max(0.0) / ratio,
-                    pb.max(0.0) / ratio,
-                    h_s / n as f64,
-                    input.seal_force_n,
-                    0,
+            // Both are >= 0: neither a pedal nor a pushrod pulls the piston.
+            let (da, db) = if by_pressure {
+                (pa.max(0.0), pb.max(0.0))
+            } else {
+                (
+                    pa.max(0.0) / self.params.pedal_ratio,
+                    pb.max(0.0) / self.params.pedal_ratio,
                 )
+            };
+            state = self
+                .substep(&state, da, db, h_s / n as f64, input.seal_force_n, 0)
                 .map_err(|e| HydraulicError(format!("t={:.6} s: {}", t_s + h_s * fa, e.0)))?;
         }
         self.state = state;
-        self.pedal_m = p1;
+        self.pedal_m = input.pedal_travel_m;
+        self.demand_pa = input.pressure_demand_pa;
         self.last = self.compute_output(input.seal_force_n);
         Ok(self.last)
     }
 
-    /// One implicit-Euler sub-step from master travel `sa` to `sb`; halves itself on Newton
+    /// One implicit-Euler sub-step with the drive going from `sa` to `sb` (master travel
+    /// [m], or under pressure drive the pressure demand [Pa]); halves itself on Newton
     /// failure up to `max_halvings` times (bounded work).
     fn substep(
         &self,
@@ -217,9 +237,14 @@ impl BrakeHydraulics {
     ) -> Result<State, HydraulicError> {
         let p = &self.params;
         let d = &self.derived;
+        let drive = if p.pressure_drive >= 0.5 {
+            MasterDrive::Pressure(sb)
+        } else {
+            MasterDrive::Travel(sb)
+        };
         let st = SubStep {
             h,
-            s_end: sb,
+            drive,
             seal_input_n: seal,
         };
         let np = NewtonParams {
@@ -229,6 +254,7 @@ impl BrakeHydraulics {
         // Absolute tolerances: velocity [m/s], pressures [Pa], flow [m³/s].
         let atol = Unknowns::from([1e-10, 1e-10, 1e-10, 1e-3, 1e-3, 1e-14]);
         let mut y = s0.unknowns();
+        y[3] = model::master_unknown(d, s0, drive);
         let res = newton(
             |y: &Unknowns, r: &mut Unknowns, j: &mut model::Jacobian| {
                 model::residual(p, d, s0, &st, y, r, j)

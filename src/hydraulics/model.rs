@@ -178,11 +178,23 @@ fn reservoir_inflow(p: &HydraulicParams, s: f64, pm: f64) -> (f64, f64) {
     )
 }
 
+/// d(reservoir inflow)/d(master travel) [m³/(s·m)] at travel `s` and chamber pressure `pm`:
+/// the port's conductance falls by `G/w` per metre across its closing width (the travel is
+/// an unknown only under pressure drive).
+fn reservoir_inflow_ds(p: &HydraulicParams, s: f64, pm: f64) -> f64 {
+    let s0 = p.master_cylinder_free_travel;
+    let w = PORT_CLOSING_WIDTH_M.min(s0);
+    if p.compensating_port_closed >= 0.5 || s <= s0 - w || s >= s0 {
+        return 0.0;
+    }
+    -p.compensating_port_conductance / w * (p.port_back_pressure() - pm)
+}
+
 /// Fluid temperature rise at the end of a sub-step [K]: it grows at
 /// `fluid_temperature_rise / fluid_heating_time` while the pedal is applied (the braking
 /// energy heats the caliper and its fluid) up to `fluid_temperature_rise`.
 pub fn fluid_heating(p: &HydraulicParams, s0: &State, st: &SubStep) -> f64 {
-    if pedal_released(p, st.s_end) || p.fluid_temperature_rise <= 0.0 {
+    if pedal_released(p, heating_travel(s0, st)) || p.fluid_temperature_rise <= 0.0 {
         return s0.fluid_dt;
     }
     (s0.fluid_dt + st.h * p.fluid_temperature_rise / p.fluid_heating_time)
@@ -295,13 +307,91 @@ pub fn forces(
     }
 }
 
+/// What moves the master piston over a sub-step (`pressure_drive`, docs/hydraulics.md
+/// "Pressure drive").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MasterDrive {
+    /// Master piston travel at the end of the sub-step [m] (pedal travel / pedal ratio).
+    Travel(f64),
+    /// Pushrod pressure demand at the end of the sub-step [Pa] (gauge): the pushrod force
+    /// over the piston area. The massless piston moves as far as it takes for the chamber to
+    /// hold this pressure, and rests on its stop (travel 0) while the chamber is above it.
+    Pressure(f64),
+}
+
 /// Inputs of one implicit-Euler sub-step.
 #[derive(Debug, Clone, Copy)]
 pub struct SubStep {
     pub h: f64,
-    /// Master piston travel at the end of the sub-step [m].
-    pub s_end: f64,
+    pub drive: MasterDrive,
     pub seal_input_n: f64,
+}
+
+/// The master piston at the end of a sub-step, from the fourth unknown `y3`: travel `s` [m],
+/// chamber pressure `pm` [Pa] and their derivatives with respect to `y3`.
+#[derive(Debug, Clone, Copy)]
+pub struct Master {
+    pub s: f64,
+    pub ds: f64,
+    pub pm: f64,
+    pub dpm: f64,
+}
+
+/// Travel per unit of the fourth unknown in pressure drive [Pa/m]: the pressure a sealed
+/// node M gains per metre of master travel, so that `y3` is of the size of a pressure.
+pub fn master_travel_scale(d: &Derived) -> f64 {
+    d.area_master / d.compliance_master
+}
+
+/// Under pedal drive `y3` is the chamber pressure and the travel is given. Under pressure
+/// drive `y3` parametrises the complementarity of the piston and its rest stop (travel
+/// s >= 0, chamber pressure p_m >= demand p_d, one of them at its bound): y3 > 0 is the
+/// piston off its stop at s = y3/k with p_m = p_d; y3 <= 0 is the piston on its stop with
+/// p_m = p_d - y3 (-y3 is the stop's reaction over the piston area). One unknown, so the
+/// 6-vector of the Newton solve is the same in both drives.
+pub fn master(d: &Derived, st: &SubStep, y3: f64) -> Master {
+    match st.drive {
+        MasterDrive::Travel(s) => Master {
+            s,
+            ds: 0.0,
+            pm: y3,
+            dpm: 1.0,
+        },
+        MasterDrive::Pressure(pd) if y3 > 0.0 => {
+            let k = master_travel_scale(d);
+            Master {
+                s: y3 / k,
+                ds: 1.0 / k,
+                pm: pd,
+                dpm: 0.0,
+            }
+        }
+        MasterDrive::Pressure(pd) => Master {
+            s: 0.0,
+            ds: 0.0,
+            pm: pd - y3,
+            dpm: -1.0,
+        },
+    }
+}
+
+/// The fourth unknown of state `s0` under `drive` (the Newton start; see [`master`]).
+pub fn master_unknown(d: &Derived, s0: &State, drive: MasterDrive) -> f64 {
+    match drive {
+        MasterDrive::Travel(_) => s0.p_m,
+        MasterDrive::Pressure(_) if s0.s_m > 0.0 => master_travel_scale(d) * s0.s_m,
+        MasterDrive::Pressure(pd) => pd - s0.p_m,
+    }
+}
+
+/// Master travel that decides the fluid heating of a sub-step: the given end travel under
+/// pedal drive; under pressure drive the travel at its start (the end travel is an unknown,
+/// and a switch inside the Newton solve would make it chatter; one sub-step of lag).
+fn heating_travel(s0: &State, st: &SubStep) -> f64 {
+    match st.drive {
+        MasterDrive::Travel(s) => s,
+        MasterDrive::Pressure(_) => s0.s_m,
+    }
 }
 
 /// Residual and Jacobian of the implicit-Euler equations of one sub-step.
@@ -317,7 +407,7 @@ pub fn residual(
     j: &mut Jacobian,
 ) {
     let h = st.h;
-    let (vp, v1, v2, pm, pc, q) = (y[0], y[1], y[2], y[3], y[4], y[5]);
+    let (vp, v1, v2, pc, q) = (y[0], y[1], y[2], y[4], y[5]);
     let f = forces(p, d, s0, y, h, st.seal_input_n);
     let x1 = s0.x_1 + h * v1;
     let x2 = s0.x_2 + h * v2;
@@ -352,10 +442,19 @@ pub fn residual(
     j[(2, 2)] = d.mass_2 / h + kt * h + ct - f.d_outer_dv2 + kg * f.dz_out;
 
     // Node M: C_M dp_m = A_m ds - q dt + (port + cup recuperation) inflow dt.
-    let (inflow, d_inflow) = reservoir_inflow(p, st.s_end, pm);
-    r[3] = d.compliance_master * (pm - s0.p_m) - d.area_master * (st.s_end - s0.s_m) + h * q
-        - h * inflow;
-    j[(3, 3)] = d.compliance_master - h * d_inflow;
+    let m = master(d, st, y[3]);
+    let pm = m.pm;
+    let (inflow, d_inflow) = reservoir_inflow(p, m.s, pm);
+    r[3] =
+        d.compliance_master * (pm - s0.p_m) - d.area_master * (m.s - s0.s_m) + h * q - h * inflow;
+    j[(3, 3)] = match st.drive {
+        MasterDrive::Travel(_) => d.compliance_master - h * d_inflow,
+        MasterDrive::Pressure(_) => {
+            d.compliance_master * m.dpm
+                - d.area_master * m.ds
+                - h * (d_inflow * m.dpm + reservoir_inflow_ds(p, m.s, pm) * m.ds)
+        }
+    };
     j[(3, 5)] = h;
 
     // Node C: C_C dp_c = q dt - A d(x_p - x_1) + the fluid's thermal expansion.
@@ -368,7 +467,7 @@ pub fn residual(
 
     // Line: I dq/dt = p_m - p_c - R q.
     r[5] = d.line_inertance * (q - s0.q) - h * (pm - pc - d.line_resistance * q);
-    j[(5, 3)] = -h;
+    j[(5, 3)] = -h * m.dpm;
     j[(5, 4)] = h;
     j[(5, 5)] = d.line_inertance + h * d.line_resistance;
 }
@@ -377,8 +476,9 @@ pub fn residual(
 pub fn advance(p: &HydraulicParams, d: &Derived, s0: &State, st: &SubStep, y: &Unknowns) -> State {
     let h = st.h;
     let f = forces(p, d, s0, y, h, st.seal_input_n);
-    let pm = y[3];
-    let (inflow, _) = reservoir_inflow(p, st.s_end, pm);
+    let m = master(d, st, y[3]);
+    let pm = m.pm;
+    let (inflow, _) = reservoir_inflow(p, m.s, pm);
     State {
         x_p: s0.x_p + h * y[0],
         v_p: y[0],
@@ -392,7 +492,7 @@ pub fn advance(p: &HydraulicParams, d: &Derived, s0: &State, st: &SubStep, y: &U
         z_in: f.z_in,
         z_pin: f.z_pin,
         z_out: f.z_out,
-        s_m: st.s_end,
+        s_m: m.s,
         reservoir_inflow: s0.reservoir_inflow + h * inflow,
         fluid_dt: fluid_heating(p, s0, st),
     }

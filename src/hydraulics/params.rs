@@ -135,6 +135,10 @@ pub struct HydraulicParams {
     /// Lumped linear compliance of the other wheels' brakes fed by the master cylinder
     /// [m³/Pa] (not in the paper's single-caliper model: 0).
     pub other_wheels_compliance: f64,
+    /// What drives the master cylinder [1]: 0 = the pedal travel input (through
+    /// `pedal_ratio`), 1 = the `pressure_demand` input, a pushrod pressure the master-cylinder
+    /// pressure follows (a measured pressure trace; docs/hydraulics.md "Pressure drive").
+    pub pressure_drive: f64,
     /// Numerics of the implicit integrator.
     pub integrator: IntegratorParams,
 }
@@ -184,6 +188,7 @@ impl Default for HydraulicParams {
             effective_radius: 0.1,
             friction_faces: 2.0,
             other_wheels_compliance: 0.0,
+            pressure_drive: 0.0,
             integrator: IntegratorParams::default(),
         }
     }
@@ -489,6 +494,13 @@ static INFOS: &[ParamInfo] = &[
         1e-3,
         "largest internal implicit-Euler sub-step",
     ),
+    info(
+        "pressure_drive",
+        "1",
+        0.0,
+        1.0,
+        "0 = pedal_travel drives the master cylinder, 1 = its pressure follows pressure_demand",
+    ),
 ];
 
 impl HydraulicParams {
@@ -557,6 +569,7 @@ impl HydraulicParams {
             "friction_faces" => &mut self.friction_faces,
             "other_wheels_compliance" => &mut self.other_wheels_compliance,
             "max_substep" => &mut self.integrator.max_substep_s,
+            "pressure_drive" => &mut self.pressure_drive,
             _ => return None,
         })
     }
@@ -622,6 +635,11 @@ impl HydraulicParams {
         if self.caliper_layout != 0.0 && self.caliper_layout != 1.0 {
             return Err(HydraulicError(
                 "caliper_layout must be 0 (floating) or 1 (lumped)".into(),
+            ));
+        }
+        if self.pressure_drive != 0.0 && self.pressure_drive != 1.0 {
+            return Err(HydraulicError(
+                "pressure_drive must be 0 (pedal) or 1 (pressure)".into(),
             ));
         }
         if self.friction_faces != 1.0 && self.friction_faces != 2.0 {

@@ -31,7 +31,10 @@ const DOC_HTML: &str = r#"<p>BrakeHydraulics is the reference hydraulic brake mo
 Fig. 1 and Table 1: pedal and pedal ratio, master cylinder, hard line and expanding hose, caliper
 piston with its mass, pads with clearance and contact stiffness, caliper deformation, braking torque
 (eq. 1) and residual drag torque (eq. 2). It integrates its own stiff ODE inside each communication
-step. Input <code>seal_force</code> comes from SealDrag's <code>friction_force</code>; with
+step. With <code>pressure_drive</code> = 1 the input <code>pressure_demand</code> (a measured
+master-cylinder pressure) drives the master cylinder instead of <code>pedal_travel</code>: the
+piston moves as far as it takes for the chamber to hold that pressure, and rests on its stop, port
+open, when the chamber is above it. Input <code>seal_force</code> comes from SealDrag's <code>friction_force</code>; with
 <code>use_internal_seal_spring</code> = true the paper's internal seal spring is used instead and the
 FMU runs alone.</p>
 <p>Sign convention: piston displacement, velocity and the seal force are positive towards the disc.</p>
@@ -90,6 +93,7 @@ impl BrakeHydraulicsModel {
             input: HydraulicInput {
                 pedal_travel_m: start_real(VR_PEDAL_TRAVEL),
                 seal_force_n: start_real(VR_SEAL_FORCE),
+                pressure_demand_pa: start_real(VR_PRESSURE_DEMAND),
             },
             model: None,
             out: HydraulicOutput::default(),
@@ -108,6 +112,7 @@ fn finite_outputs(o: &HydraulicOutput) -> Result<(), String> {
         ("braking_torque", o.braking_torque_nm),
         ("drag_torque", o.drag_torque_nm),
         ("residual_pressure", o.residual_pressure_pa),
+        ("master_piston_travel", o.master_piston_travel_m),
     ];
     match all.iter().find(|(_, x)| !x.is_finite()) {
         Some((name, x)) => Err(format!("the step gives {name} = {x}")),
@@ -121,6 +126,8 @@ impl Model for BrakeHydraulicsModel {
         Ok(match vr {
             VR_PEDAL_TRAVEL => self.input.pedal_travel_m,
             VR_SEAL_FORCE => self.input.seal_force_n,
+            VR_PRESSURE_DEMAND => self.input.pressure_demand_pa,
+            VR_MASTER_PISTON_TRAVEL => o.master_piston_travel_m,
             VR_PISTON_VELOCITY => o.piston_velocity_mps,
             VR_PISTON_DISPLACEMENT => o.piston_displacement_m,
             VR_CALIPER_PRESSURE => o.caliper_pressure_pa,
@@ -152,6 +159,7 @@ impl Model for BrakeHydraulicsModel {
         match vr {
             VR_PEDAL_TRAVEL => self.input.pedal_travel_m = value,
             VR_SEAL_FORCE => self.input.seal_force_n = value,
+            VR_PRESSURE_DEMAND => self.input.pressure_demand_pa = value,
             _ => {
                 let name = super::real_parameter_name(VARIABLES, vr).ok_or(format!(
                     "no settable Real variable with value reference {vr}"
@@ -206,8 +214,8 @@ impl Model for BrakeHydraulicsModel {
                 Ok(())
             }
             Err(e) => Err(ModelError::Discard(format!(
-                "hydraulics integrator at pedal_travel = {} m, seal_force = {} N: {e}",
-                self.input.pedal_travel_m, self.input.seal_force_n
+                "hydraulics integrator at pedal_travel = {} m, seal_force = {} N, pressure_demand = {} Pa: {e}",
+                self.input.pedal_travel_m, self.input.seal_force_n, self.input.pressure_demand_pa
             ))),
         }
     }
@@ -251,6 +259,7 @@ impl Model for BrakeHydraulicsModel {
         let inputs = [
             ("pedal_travel", self.input.pedal_travel_m),
             ("seal_force", self.input.seal_force_n),
+            ("pressure_demand", self.input.pressure_demand_pa),
         ];
         if let Some((name, x)) = inputs.iter().find(|(_, x)| !x.is_finite()) {
             return Err(format!("field 'input.{name}' = {x} must be finite"));
