@@ -11,6 +11,7 @@ mod assess_inputs;
 mod assess_layout;
 mod assess_profile;
 mod assess_report;
+mod assess_trace;
 mod assess_verdict;
 mod bench_cli;
 mod cli_params;

@@ -5,6 +5,7 @@
 //! - [`runner`]: one condition through a [`crate::cosim::CoSimulation`], settled to steady state;
 //! - [`indices`]: Table 6's indices, the verdict function and the steady-state test;
 //! - [`vehicle`]: the caliper pressure from a condition's deceleration and a stated vehicle;
+//! - [`trace`]: a measured pedal or pressure trace replayed instead of a condition;
 //! - [`map`]: the verdict map over parameters the paper leaves open;
 //! - [`report`]: console table, CSV, SVG (Figs. 17–19), `report.md`.
 //!
@@ -15,12 +16,14 @@ pub mod map;
 pub mod profile;
 pub mod report;
 pub mod runner;
+pub mod trace;
 pub mod vehicle;
 
 pub use crate::conditions::{ConditionsFile, TypicalCondition, paper_table5};
 pub use indices::{Indices, PaperTorque, SettleParams, Verdict, VerdictLimits, verdict};
 pub use profile::{PedalProfile, ProfileRule, ProfileSpec, build_profile};
-pub use runner::{ConditionRun, RunOptions, run_condition};
+pub use runner::{ConditionRun, ProfileInput, RunOptions, run_condition};
+pub use trace::{Trace, TraceKind, parse_trace, read_trace};
 pub use vehicle::VehicleParams;
 
 use crate::cosim::{CoSimulation, CosimError, CosimParams, HydraulicsUnit, SealUnit};
@@ -39,6 +42,8 @@ pub enum AssessError {
     /// Indices that cannot be judged (non-finite).
     Result(String),
     Io(String),
+    /// A trace file that cannot be replayed (`file:line:column: what`).
+    Trace(String),
 }
 
 impl std::fmt::Display for AssessError {
@@ -49,6 +54,7 @@ impl std::fmt::Display for AssessError {
             AssessError::Cosim(e) => write!(f, "closed loop: {e}"),
             AssessError::Result(m) => write!(f, "result: {m}"),
             AssessError::Io(m) => write!(f, "output: {m}"),
+            AssessError::Trace(m) => write!(f, "trace {m}"),
         }
     }
 }
@@ -306,34 +312,65 @@ pub fn run_one(
     on_steps: &mut dyn FnMut(u64),
 ) -> Result<ConditionRun, AssessError> {
     let drive = drive_of(setup, spec)?;
-    let profile = &drive.profile;
     let opts = RunOptions {
         target_pressure_pa: drive.target_pressure_pa,
         ..setup.run.clone()
     };
-    let mut run = match setup.backend {
-        Backend::InProcess => {
-            let sim = crate::cosim::in_process(
-                setup.seal.clone(),
-                drive.hydraulics.clone(),
-                setup.cosim.clone(),
-            )
-            .map_err(AssessError::Cosim)?;
-            run_generic(sim, profile, &opts, on_steps)
-        }
-        Backend::Fmu => {
-            let sim = crate::cosim::fmu::load(
-                &setup.fmu_dir,
-                &setup.seal,
-                &drive.hydraulics,
-                setup.cosim.clone(),
-            )
-            .map_err(AssessError::Cosim)?;
-            run_generic(sim, profile, &opts, on_steps)
-        }
-    }?;
+    let mut run = run_loop(setup, &drive.hydraulics, &drive.profile, &opts, on_steps)?;
     run.target_pressure_pa = drive.target_pressure_pa;
     Ok(run)
+}
+
+/// Replay a measured trace on a fresh loop of the chosen backend, with the setup's
+/// parameters as they are: a trace has no speeds or deceleration, so nothing of the vehicle
+/// route applies (no pressure target, no braking-energy heating of a closed port's fluid;
+/// set `fluid_temperature_rise` for that). A pressure trace runs the hydraulics with
+/// `pressure_drive` = 1.
+pub fn run_trace(
+    setup: &Setup,
+    trace: &Trace,
+    on_steps: &mut dyn FnMut(u64),
+) -> Result<ConditionRun, AssessError> {
+    let mut hyd = setup.hydraulics.clone();
+    let input = match trace.kind {
+        TraceKind::Pedal => ProfileInput::PedalTravel,
+        TraceKind::Pressure => {
+            hyd.pressure_drive = 1.0;
+            ProfileInput::Pressure {
+                pedal_ratio: hyd.pedal_ratio,
+            }
+        }
+    };
+    let opts = RunOptions {
+        target_pressure_pa: None,
+        input,
+        ..setup.run.clone()
+    };
+    run_loop(setup, &hyd, &trace.profile(), &opts, on_steps)
+}
+
+/// One profile through a fresh loop of the setup's backend with hydraulics `hyd`.
+fn run_loop(
+    setup: &Setup,
+    hyd: &HydraulicParams,
+    profile: &PedalProfile,
+    opts: &RunOptions,
+    on_steps: &mut dyn FnMut(u64),
+) -> Result<ConditionRun, AssessError> {
+    match setup.backend {
+        Backend::InProcess => {
+            let sim =
+                crate::cosim::in_process(setup.seal.clone(), hyd.clone(), setup.cosim.clone())
+                    .map_err(AssessError::Cosim)?;
+            run_generic(sim, profile, opts, on_steps)
+        }
+        Backend::Fmu => {
+            let sim =
+                crate::cosim::fmu::load(&setup.fmu_dir, &setup.seal, hyd, setup.cosim.clone())
+                    .map_err(AssessError::Cosim)?;
+            run_generic(sim, profile, opts, on_steps)
+        }
+    }
 }
 
 /// Command-line arguments of `sealdrag assess`.
@@ -345,6 +382,10 @@ pub struct AssessArgs {
     /// A conditions file (the format `sealdrag conditions` writes); default: the paper's Table 5.
     #[arg(long, value_name = "FILE.json")]
     pub conditions: Option<PathBuf>,
+    /// Replay a measured trace instead of conditions: a CSV with `time_s` and `pedal_mm` or
+    /// `pressure_mpa` (the master-cylinder pressure drives the hydraulics); named by its stem.
+    #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["conditions", "sensitivity", "map"])]
+    pub trace: Option<PathBuf>,
     /// Set a seal or hydraulic parameter by name (repeatable), e.g. `--set dry_friction_coefficient=0.07`.
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
@@ -483,6 +524,7 @@ pub fn write_outputs(
     dir: &Path,
     runs: &[ConditionRun],
     setup: &Setup,
+    trace: Option<&Trace>,
     sensitivity: Option<&str>,
     elapsed_s: f64,
 ) -> Result<String, AssessError> {
@@ -516,7 +558,19 @@ pub fn write_outputs(
         } else {
             "floating (a gap on each side)"
         },
-        if setup.vehicle.from_vehicle() {
+        if let Some(t) = trace {
+            match t.kind {
+                TraceKind::Pedal => format!(
+                    "the pedal travel of trace {} at pedal ratio {}",
+                    t.name, setup.hydraulics.pedal_ratio
+                ),
+                TraceKind::Pressure => format!(
+                    "the master-cylinder pressure of trace {} (pressure drive; the pedal \
+                     travel shown is the master travel × pedal ratio {})",
+                    t.name, setup.hydraulics.pedal_ratio
+                ),
+            }
+        } else if setup.vehicle.from_vehicle() {
             format!(
                 "from the deceleration of a {:.0} kg vehicle (front share {}, tyre radius {} m)",
                 setup.vehicle.mass_kg, setup.vehicle.front_brake_share, setup.vehicle.tyre_radius_m
@@ -611,6 +665,17 @@ fn progress(total: u64, hidden: bool) -> indicatif::ProgressBar {
         pb.set_style(style.progress_chars("=> "));
     }
     pb
+}
+
+/// [`run_trace`] with a progress bar.
+fn run_trace_with_progress(setup: &Setup, trace: &Trace) -> Result<ConditionRun, AssessError> {
+    let total = runner::max_steps(&trace.profile(), &setup.run.settle, setup.cosim.step_s);
+    let pb = progress(total, false);
+    pb.set_message(trace.name.clone());
+    let r = run_trace(setup, trace, &mut |n| pb.inc(n))
+        .map_err(|e| AssessError::Condition(format!("{}: {e}", trace.name)));
+    pb.finish_and_clear();
+    r
 }
 
 /// Run all conditions of one setup with one progress bar; one result per condition, in
@@ -776,12 +841,15 @@ fn sensitivity_study(
 
 pub fn run(args: AssessArgs) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
+    // A trace is read first: a malformed file fails before any loop is built.
+    let trace = args.trace.as_deref().map(read_trace).transpose()?;
     let specs = match &args.conditions {
         Some(p) => {
             let text =
                 std::fs::read_to_string(p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
             conditions_from_json(&text)?
         }
+        None if trace.is_some() => Vec::new(),
         None => builtin_conditions(),
     };
     let mut seal = SealParams::default();
@@ -831,7 +899,12 @@ pub fn run(args: AssessArgs) -> anyhow::Result<()> {
     }
     let mut runs = Vec::new();
     let mut failures = Vec::new();
-    for r in run_all(&setup, &specs, "")? {
+    let results = match &trace {
+        Some(t) => vec![run_trace_with_progress(&setup, t)],
+        None => run_all(&setup, &specs, "")?,
+    };
+    let attempted = results.len();
+    for r in results {
         match r {
             Ok(r) => runs.push(r),
             Err(e) => failures.push(e.to_string()),
@@ -853,7 +926,7 @@ pub fn run(args: AssessArgs) -> anyhow::Result<()> {
             .iter()
             .map(|a| map::parse_axis(a))
             .collect::<Result<_, _>>()?
-    } else if args.conditions.is_none() && !args.no_map {
+    } else if args.conditions.is_none() && trace.is_none() && !args.no_map {
         map::default_axes(&setup)
     } else {
         Vec::new()
@@ -883,7 +956,7 @@ pub fn run(args: AssessArgs) -> anyhow::Result<()> {
         }
         extra.push('\n');
     }
-    write_outputs(&out, &runs, &setup, Some(&extra), elapsed)?;
+    write_outputs(&out, &runs, &setup, trace.as_ref(), Some(&extra), elapsed)?;
     if args.json {
         // serde_json writes NaN as null, which keeps the document valid.
         let text = serde_json::to_string(&json_of(&runs, grid.as_ref()))
@@ -917,7 +990,7 @@ pub fn run(args: AssessArgs) -> anyhow::Result<()> {
         anyhow::bail!(
             "{} of {} conditions failed (the others are in {})",
             failures.len(),
-            specs.len(),
+            attempted,
             out.display()
         );
     }

@@ -57,11 +57,12 @@ pub struct ProfileSpec {
     pub final_hold_mm: f64,
 }
 
-/// A piecewise-linear pedal-travel history.
+/// A piecewise-linear pedal-travel history (or, for a pressure trace, of the master-cylinder
+/// pressure: `RunOptions::input` says which).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PedalProfile {
     pub name: String,
-    /// Knots (t [s], travel [m]), times strictly increasing, first at t = 0.
+    /// Knots (t [s], travel [m] or pressure [Pa]), times strictly increasing, first at t = 0.
     pub knots: Vec<(f64, f64)>,
     /// Start of the first apply [s] (= lead-in).
     pub braking_start_s: f64,

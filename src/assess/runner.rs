@@ -3,7 +3,19 @@
 use super::AssessError;
 use super::indices::{Indices, PaperTorque, SettleParams, VerdictLimits, Window, verdict};
 use super::profile::PedalProfile;
-use crate::cosim::{CoSimulation, HydraulicsUnit, Sample, SealUnit};
+use crate::cosim::{CoSimulation, Demand, HydraulicsUnit, Sample, SealUnit};
+
+/// What a profile's values are and how they reach the hydraulics.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum ProfileInput {
+    /// Pedal travel [m] (the built-in conditions, a `pedal_mm` trace).
+    #[default]
+    PedalTravel,
+    /// Master-cylinder (pushrod) pressure [Pa] for a hydraulics with `pressure_drive` = 1 (a
+    /// `pressure_mpa` trace). The samples' pedal travel is then the travel the pressure took,
+    /// master piston travel × `pedal_ratio` [1], so the report reads it as for a pedal run.
+    Pressure { pedal_ratio: f64 },
+}
 
 /// Options of one run.
 #[derive(Debug, Clone, PartialEq)]
@@ -19,6 +31,8 @@ pub struct RunOptions {
     /// down to it (a driver brakes to a deceleration, not to a travel: in a second cycle the
     /// piston may start nearer the disc). None: the profile's travel as it is.
     pub target_pressure_pa: Option<f64>,
+    /// What the profile's values are.
+    pub input: ProfileInput,
 }
 
 impl Default for RunOptions {
@@ -30,6 +44,7 @@ impl Default for RunOptions {
             // 1 ms at the default 0.1 ms step: smooth plots, CSVs of ~30k rows.
             record_every: 10,
             target_pressure_pa: None,
+            input: ProfileInput::PedalTravel,
         }
     }
 }
@@ -92,9 +107,14 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
                 hold = Some(last.pedal_travel_m);
             }
         }
-        let s = sim
-            .step(hold.map_or(wanted, |x| wanted.min(x)))
-            .map_err(AssessError::Cosim)?;
+        let mut s = match opts.input {
+            ProfileInput::PedalTravel => sim.step(hold.map_or(wanted, |x| wanted.min(x))),
+            ProfileInput::Pressure { .. } => sim.step_demand(Demand::Pressure(wanted)),
+        }
+        .map_err(AssessError::Cosim)?;
+        if let ProfileInput::Pressure { pedal_ratio } = opts.input {
+            s.pedal_travel_m = s.hydraulics.master_piston_travel_m * pedal_ratio;
+        }
         *steps += 1;
         Ok(s)
     };

@@ -266,8 +266,32 @@ impl Builder {
     }
 }
 
-fn parse_num(s: &str) -> Option<f64> {
+/// A number cell of either text format: trimmed, Rust's f64 syntax.
+pub(crate) fn parse_num(s: &str) -> Option<f64> {
     s.trim().parse::<f64>().ok()
+}
+
+/// Column names of the named-column CSV (also `sealdrag assess --trace`).
+pub(crate) const COL_TIME: &str = "time_s";
+pub(crate) const COL_PEDAL: &str = "pedal_mm";
+pub(crate) const COL_PRESSURE: &str = "pressure_mpa";
+
+/// The named-column CSV convention, shared with `sealdrag assess --trace`: blank lines are
+/// skipped, the first other line is the header, names are trimmed and compared without case,
+/// fields are split at commas. The lines come with their 1-based file line numbers.
+pub(crate) fn csv_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l))
+        .filter(|(_, l)| !l.trim().is_empty())
+}
+
+/// The column names of a header line (see [`csv_lines`]).
+pub(crate) fn csv_columns(header: &str) -> Vec<String> {
+    header
+        .split(',')
+        .map(|s| s.trim().to_ascii_lowercase())
+        .collect()
 }
 
 /// Whitespace (or comma) separated numeric columns t, v\[, a\] without a header.
@@ -310,37 +334,31 @@ fn parse_columns(name: &str, text: &str) -> Result<(Vec<Log>, Vec<RowWarning>), 
 
 /// CSV with a header of named columns.
 fn parse_csv(name: &str, text: &str) -> Result<(Vec<Log>, Vec<RowWarning>), ConditionsError> {
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty());
+    let mut lines = csv_lines(text);
     let Some((_, header)) = lines.next() else {
         return Err(ConditionsError::Input(format!("{name}: empty file")));
     };
-    let cols: Vec<String> = header
-        .split(',')
-        .map(|s| s.trim().to_ascii_lowercase())
-        .collect();
+    let cols = csv_columns(header);
     let find = |n: &str| cols.iter().position(|c| c == n);
-    let (Some(it), Some(iv)) = (find("time_s"), find("speed_kmh")) else {
+    let (Some(it), Some(iv)) = (find(COL_TIME), find("speed_kmh")) else {
         return Err(ConditionsError::Input(format!(
             "{name}: header must name time_s and speed_kmh (found: {header})"
         )));
     };
-    let opt = [find("accel_mps2"), find("pedal_mm"), find("pressure_mpa")];
+    let opt = [find("accel_mps2"), find(COL_PEDAL), find(COL_PRESSURE)];
     let mut b = Builder::new(name, opt[0].is_some(), opt[1].is_some(), opt[2].is_some());
-    for (i, line) in lines {
+    for (line_no, line) in lines {
         let f: Vec<&str> = line.split(',').collect();
         if f.len() != cols.len() {
             b.warn(
-                i + 1,
+                line_no,
                 format!("{} fields, expected {}", f.len(), cols.len()),
             );
             continue;
         }
         let get = |j: usize| parse_num(f[j]);
         let (Some(t), Some(v)) = (get(it), get(iv)) else {
-            b.warn(i + 1, "non-numeric time or speed".into());
+            b.warn(line_no, "non-numeric time or speed".into());
             continue;
         };
         let mut rest = [None; 3];
@@ -354,10 +372,10 @@ fn parse_csv(name: &str, text: &str) -> Result<(Vec<Log>, Vec<RowWarning>), Cond
             }
         }
         if bad {
-            b.warn(i + 1, "non-numeric optional channel".into());
+            b.warn(line_no, "non-numeric optional channel".into());
             continue;
         }
-        b.push(i + 1, t, v, rest);
+        b.push(line_no, t, v, rest);
     }
     b.finish()
 }
