@@ -130,8 +130,10 @@ fn a_pedal_trace_of_a_builtin_profile_gives_that_conditions_result() {
     assert_eq!(a.indices.verdict, b.indices.verdict);
     assert_eq!(a.steady, b.steady);
     assert_eq!(a.steps, b.steps);
-    // The trace's travels are the profile's to 1 ulp (mm printed, read back, × 1e-3); the
-    // loop is continuous in its input, so the indices agree far inside these bounds.
+    // The trace's travels are the profile's to 1 ulp (mm printed, read back, × 1e-3), and
+    // the loop is continuous in its input: bounds far below what the verdict or a report
+    // digit could see (0.1 nm, 1 µN·m, 1 mPa). Observed here: bitwise equal (the knots come
+    // back as the same doubles).
     let (ia, ib) = (&a.indices, &b.indices);
     let close = |what: &str, x: f64, y: f64, tol: f64| {
         assert!((x - y).abs() <= tol, "{what}: condition {x} vs trace {y}");

@@ -839,19 +839,8 @@ fn sensitivity_study(
     Ok(s)
 }
 
-pub fn run(args: AssessArgs) -> anyhow::Result<()> {
-    let started = std::time::Instant::now();
-    // A trace is read first: a malformed file fails before any loop is built.
-    let trace = args.trace.as_deref().map(read_trace).transpose()?;
-    let specs = match &args.conditions {
-        Some(p) => {
-            let text =
-                std::fs::read_to_string(p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
-            conditions_from_json(&text)?
-        }
-        None if trace.is_some() => Vec::new(),
-        None => builtin_conditions(),
-    };
+/// The setup of `sealdrag assess` from its arguments, checked.
+fn setup_of(args: &AssessArgs) -> anyhow::Result<Setup> {
     let mut seal = SealParams::default();
     let mut hydraulics = HydraulicParams::default();
     let mut vehicle = VehicleParams::default();
@@ -894,6 +883,23 @@ pub fn run(args: AssessArgs) -> anyhow::Result<()> {
             "--seal-failure hold needs --backend in-process (an FMU is terminated by a discarded step)"
         );
     }
+    Ok(setup)
+}
+
+pub fn run(args: AssessArgs) -> anyhow::Result<()> {
+    let started = std::time::Instant::now();
+    // A trace is read first: a malformed file fails before any loop is built.
+    let trace = args.trace.as_deref().map(read_trace).transpose()?;
+    let specs = match &args.conditions {
+        Some(p) => {
+            let text =
+                std::fs::read_to_string(p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+            conditions_from_json(&text)?
+        }
+        None if trace.is_some() => Vec::new(),
+        None => builtin_conditions(),
+    };
+    let setup = setup_of(&args)?;
     if setup.backend == Backend::Fmu {
         crate::cosim::fmu::ensure_packaged(&setup.fmu_dir)?;
     }
