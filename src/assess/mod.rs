@@ -283,9 +283,14 @@ impl Setup {
     pub fn with(&self, name: &str, value: f64) -> Result<Setup, AssessError> {
         let mut s = self.clone();
         set_param(name, value, &mut s.seal, &mut s.hydraulics, &mut s.vehicle)?;
-        s.run.limits.single_side_clearance_m = s.hydraulics.pad_clearance;
-        s.run.paper_torque = PaperTorque::of(&s.hydraulics);
+        s.follow_hydraulics();
         Ok(s)
+    }
+
+    /// The verdict's clearance and the paper-torque scale from the hydraulic parameters.
+    fn follow_hydraulics(&mut self) {
+        self.run.limits.single_side_clearance_m = self.hydraulics.pad_clearance;
+        self.run.paper_torque = PaperTorque::of(&self.hydraulics);
     }
 }
 
@@ -857,43 +862,26 @@ fn sensitivity_study(
     Ok(s)
 }
 
-/// The setup of `sealdrag assess` from its arguments, checked.
+/// The setup of `sealdrag assess` from its arguments, checked: the sweep point's setup
+/// ([`point::setup_of`], one home for how the CLI's options become a setup) with `--set`.
 fn setup_of(args: &AssessArgs) -> anyhow::Result<Setup> {
-    let mut seal = SealParams::default();
-    let mut hydraulics = HydraulicParams::default();
-    let mut vehicle = VehicleParams::default();
-    apply_sets(&args.set, &mut seal, &mut hydraulics, &mut vehicle)?;
-    // The verdict's single-side clearance is the hydraulic model's own pad clearance (Table 1:
-    // 0.12 mm), so `--set pad_clearance=...` moves the threshold with the geometry.
-    let limits = VerdictLimits {
-        single_side_clearance_m: hydraulics.pad_clearance,
-        ..VerdictLimits::default()
-    };
-    let paper_torque = PaperTorque::of(&hydraulics);
-    let setup = Setup {
-        seal,
-        hydraulics,
-        cosim: CosimParams {
-            step_s: args.step,
-            seal_temperature_k: args.temperature + crate::cosim::KELVIN_OFFSET,
-            seal_failure: args.seal_failure,
-        },
-        vehicle,
-        rule: ProfileRule::default(),
-        run: RunOptions {
-            settle: SettleParams {
-                max_settle_s: args.max_settle,
-                min_settle_s: SettleParams::default().min_settle_s.min(args.max_settle),
-                ..SettleParams::default()
-            },
-            limits,
-            paper_torque,
-            ..RunOptions::default()
-        },
+    let o = point::PointOptions {
+        step_s: args.step,
+        max_settle_s: args.max_settle,
+        temperature_c: args.temperature,
         backend: args.backend,
         fmu_dir: crate::cosim::fmu::default_fmu_dir(),
-        jobs: args.jobs,
     };
+    let mut setup = point::setup_of(&o);
+    setup.cosim.seal_failure = args.seal_failure;
+    setup.jobs = args.jobs;
+    apply_sets(
+        &args.set,
+        &mut setup.seal,
+        &mut setup.hydraulics,
+        &mut setup.vehicle,
+    )?;
+    setup.follow_hydraulics();
     setup.cosim.validate()?;
     if setup.cosim.seal_failure == crate::cosim::SealFailure::Hold && setup.backend == Backend::Fmu
     {
