@@ -10,7 +10,7 @@
 //! replaced. Any edit of the declaration changes the GUID (importers that cache compiled
 //! wrappers by GUID, as Amesim does, then rebuild them); an unchanged file keeps it.
 
-use std::collections::{BTreeMap, HashMap, HashSet};
+use std::collections::{HashMap, HashSet};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -48,11 +48,13 @@ fn main() {
         std::fs::write(&xml_out, &xml)
             .unwrap_or_else(|e| fail(&format!("cannot write {}: {e}", xml_out.display())));
         match generate(&xml, &stem, &path, &xml_out) {
-            Ok(code) => {
-                debug_assert!(code.contains(&guid));
-                let out = Path::new(&out_dir).join(format!("{stem}_vars.rs"));
-                std::fs::write(&out, code)
-                    .unwrap_or_else(|e| fail(&format!("cannot write {}: {e}", out.display())));
+            Ok((vars, params)) => {
+                debug_assert!(vars.contains(&guid));
+                for (suffix, code) in [("vars", vars), ("params", params)] {
+                    let out = Path::new(&out_dir).join(format!("{stem}_{suffix}.rs"));
+                    std::fs::write(&out, code)
+                        .unwrap_or_else(|e| fail(&format!("cannot write {}: {e}", out.display())));
+                }
             }
             Err(e) => fail(&format!("{}: {e}", path.display())),
         }
@@ -77,6 +79,54 @@ struct Var {
     unit: Option<String>,
     display_unit: Option<String>,
     description: String,
+    /// Enumeration only: the SimpleType named by declaredType.
+    declared_type: Option<String>,
+}
+
+/// An Enumeration SimpleType of TypeDefinitions: its items (name, value, description).
+struct EnumType {
+    name: String,
+    items: Vec<(String, i32, String)>,
+}
+
+fn enum_types(td: Option<roxmltree::Node>) -> Result<Vec<EnumType>, String> {
+    let mut out: Vec<EnumType> = Vec::new();
+    let Some(td) = td else { return Ok(out) };
+    for st in td.children().filter(|n| n.has_tag_name("SimpleType")) {
+        let name = st.attribute("name").ok_or("SimpleType without name")?;
+        let ctx = format!("SimpleType '{name}'");
+        if out.iter().any(|t| t.name == name) {
+            return Err(format!("{ctx}: duplicate name"));
+        }
+        let e = st
+            .children()
+            .find(|n| n.has_tag_name("Enumeration"))
+            .ok_or(format!("{ctx}: only Enumeration types are supported"))?;
+        let mut items: Vec<(String, i32, String)> = Vec::new();
+        for it in e.children().filter(|n| n.has_tag_name("Item")) {
+            let n = it
+                .attribute("name")
+                .ok_or(format!("{ctx}: Item without name"))?;
+            let v: i32 = it
+                .attribute("value")
+                .ok_or(format!("{ctx}: Item '{n}' without value"))?
+                .parse()
+                .map_err(|_| format!("{ctx}: Item '{n}': value is not a 32-bit integer"))?;
+            if items.iter().any(|i| i.0 == n || i.1 == v) {
+                return Err(format!("{ctx}: Item '{n}' = {v}: duplicate name or value"));
+            }
+            let d = it.attribute("description").unwrap_or("").to_string();
+            items.push((n.to_string(), v, d));
+        }
+        if items.is_empty() {
+            return Err(format!("{ctx}: no Items"));
+        }
+        out.push(EnumType {
+            name: name.to_string(),
+            items,
+        });
+    }
+    Ok(out)
 }
 
 fn num(s: &str, what: &str) -> Result<f64, String> {
@@ -90,7 +140,12 @@ fn num(s: &str, what: &str) -> Result<f64, String> {
     Ok(v)
 }
 
-fn generate(text: &str, stem: &str, path: &Path, packaged: &Path) -> Result<String, String> {
+fn generate(
+    text: &str,
+    stem: &str,
+    path: &Path,
+    packaged: &Path,
+) -> Result<(String, String), String> {
     let doc = roxmltree::Document::parse(text).map_err(|e| format!("XML: {e}"))?;
     let root = doc.root_element();
     if root.tag_name().name() != "fmiModelDescription" {
@@ -152,6 +207,8 @@ fn generate(text: &str, stem: &str, path: &Path, packaged: &Path) -> Result<Stri
         }
     }
 
+    let enums = enum_types(child("TypeDefinitions"))?;
+
     let mut categories = Vec::new();
     if let Some(lc) = child("LogCategories") {
         for c in lc.children().filter(|n| n.has_tag_name("Category")) {
@@ -210,6 +267,7 @@ fn generate(text: &str, stem: &str, path: &Path, packaged: &Path) -> Result<Stri
             "Integer" => "Integer",
             "Boolean" => "Boolean",
             "String" => "String",
+            "Enumeration" => "Enumeration",
             other => return Err(format!("{ctx}: type {other} is not supported")),
         };
         let start = t.attribute("start").map(str::to_string);
@@ -218,6 +276,28 @@ fn generate(text: &str, stem: &str, path: &Path, packaged: &Path) -> Result<Stri
         let unit = t.attribute("unit").map(str::to_string);
         let display_unit = t.attribute("displayUnit").map(str::to_string);
         let description = sv.attribute("description").unwrap_or("").to_string();
+        let declared_type = t.attribute("declaredType").map(str::to_string);
+        let enum_ty = match (ty, &declared_type) {
+            ("Enumeration", Some(d)) => Some(enums.iter().find(|e| &e.name == d).ok_or(
+                format!("{ctx}: declaredType '{d}' is not in TypeDefinitions"),
+            )?),
+            ("Enumeration", None) => {
+                return Err(format!("{ctx}: an Enumeration needs a declaredType"));
+            }
+            (_, Some(d)) => {
+                return Err(format!(
+                    "{ctx}: declaredType '{d}' on a {ty} (only Enumerations have one here)"
+                ));
+            }
+            _ => None,
+        };
+        if ty == "Integer" || ty == "Enumeration" {
+            for (what, x) in [("min", min), ("max", max)] {
+                if x.is_some_and(|x| x.fract() != 0.0 || x.abs() > f64::from(i32::MAX)) {
+                    return Err(format!("{ctx}: {what} is not a 32-bit integer"));
+                }
+            }
+        }
 
         if ![
             "parameter",
@@ -304,13 +384,16 @@ fn generate(text: &str, stem: &str, path: &Path, packaged: &Path) -> Result<Stri
         }
         if let Some(s) = &start {
             match ty {
-                "Real" | "Integer" => {
+                "Real" | "Integer" | "Enumeration" => {
                     let v = num(s, &ctx)?;
-                    if ty == "Integer" && (v.fract() != 0.0 || v.abs() > i32::MAX as f64) {
+                    if ty != "Real" && (v.fract() != 0.0 || v.abs() > i32::MAX as f64) {
                         return Err(format!("{ctx}: start {s} is not a 32-bit integer"));
                     }
                     if min.is_some_and(|m| v < m) || max.is_some_and(|m| v > m) {
                         return Err(format!("{ctx}: start {s} outside [min, max]"));
+                    }
+                    if enum_ty.is_some_and(|e| !e.items.iter().any(|i| f64::from(i.1) == v)) {
+                        return Err(format!("{ctx}: start {s} is not an item of its type"));
                     }
                 }
                 "Boolean" if s != "true" && s != "false" => {
@@ -335,6 +418,7 @@ fn generate(text: &str, stem: &str, path: &Path, packaged: &Path) -> Result<Stri
             unit,
             display_unit,
             description,
+            declared_type,
         });
     }
     if vars.is_empty() {
@@ -407,26 +491,67 @@ fn generate(text: &str, stem: &str, path: &Path, packaged: &Path) -> Result<Stri
         return Err("Derivatives declared but the FMU has no continuous states".into());
     }
 
-    // Code.
+    let header = Header {
+        source: path.display().to_string(),
+        guid,
+        ident,
+        model_name,
+        description,
+        packaged: packaged.display().to_string(),
+        categories: &categories,
+    };
+    Ok((
+        vars_code(&header, &vars, &enums)?,
+        params_code(&header, &vars, &enums)?,
+    ))
+}
+
+/// What the generated variable module says about the model besides its variables.
+struct Header<'a> {
+    source: String,
+    guid: &'a str,
+    ident: &'a str,
+    model_name: &'a str,
+    description: &'a str,
+    packaged: String,
+    categories: &'a [&'a str],
+}
+
+/// `<modelIdentifier>_vars.rs`: identity, value-reference constants, the variable table and
+/// the input and output names (declaration order) a master looks up.
+fn vars_code(h: &Header, vars: &[Var], enums: &[EnumType]) -> Result<String, String> {
     let mut c = String::new();
     let _ = writeln!(
         c,
         "// Generated by build.rs from {}. Do not edit.",
-        path.display()
+        h.source
     );
-    let _ = writeln!(c, "pub const GUID: &str = {guid:?};");
-    let _ = writeln!(c, "pub const MODEL_IDENTIFIER: &str = {ident:?};");
-    let _ = writeln!(c, "pub const MODEL_NAME: &str = {model_name:?};");
-    let _ = writeln!(c, "pub const DESCRIPTION: &str = {description:?};");
+    let _ = writeln!(c, "pub const GUID: &str = {:?};", h.guid);
+    let _ = writeln!(c, "pub const MODEL_IDENTIFIER: &str = {:?};", h.ident);
+    let _ = writeln!(c, "pub const MODEL_NAME: &str = {:?};", h.model_name);
+    let _ = writeln!(c, "pub const DESCRIPTION: &str = {:?};", h.description);
     let _ = writeln!(
         c,
         "pub const MODEL_DESCRIPTION_XML: &str = include_str!({:?});",
-        packaged.display().to_string()
+        h.packaged
     );
-    let _ = writeln!(c, "pub const LOG_CATEGORIES: &[&str] = &{categories:?};");
-    let mut consts = BTreeMap::new();
-    for v in &vars {
-        consts.insert(v.vr, v.name.to_uppercase());
+    let _ = writeln!(
+        c,
+        "pub const LOG_CATEGORIES: &[&str] = &{:?};",
+        h.categories
+    );
+    for (what, causality) in [("INPUTS", "input"), ("OUTPUTS", "output")] {
+        let names: Vec<&str> = vars
+            .iter()
+            .filter(|v| v.causality == causality)
+            .map(|v| v.name.as_str())
+            .collect();
+        let _ = writeln!(
+            c,
+            "/// Names of the {causality}s, in declaration order.\npub const {what}: &[&str] = &{names:?};"
+        );
+    }
+    for v in vars {
         let _ = writeln!(c, "pub const VR_{}: u32 = {};", v.name.to_uppercase(), v.vr);
     }
     let _ = writeln!(c, "pub static VARIABLES: &[crate::fmi2::VarInfo] = &[");
@@ -438,29 +563,37 @@ fn generate(text: &str, stem: &str, path: &Path, packaged: &Path) -> Result<Stri
         Some(v) => format!("Some({v:?})"),
         None => "None".into(),
     };
-    for v in &vars {
+    for v in vars {
         let start = match (&v.start, v.ty) {
             (None, _) => "None".to_string(),
             (Some(s), "Real") => format!("Some(crate::fmi2::Start::Real({:?}))", num(s, "")?),
-            (Some(s), "Integer") => {
+            (Some(s), "Integer" | "Enumeration") => {
                 format!("Some(crate::fmi2::Start::Integer({}))", num(s, "")? as i64)
             }
             (Some(s), "Boolean") => format!("Some(crate::fmi2::Start::Boolean({}))", s == "true"),
             (Some(s), _) => format!("Some(crate::fmi2::Start::String({s:?}))"),
         };
-        let cap = |s: &str| {
-            let mut ch = s.chars();
-            ch.next()
-                .map(|f| f.to_ascii_uppercase().to_string() + ch.as_str())
-                .unwrap_or_default()
-        };
         let initial = match &v.initial {
             Some(i) => format!("Some(crate::fmi2::Initial::{})", cap(i)),
             None => "None".into(),
         };
+        let items = enum_of(v, enums)
+            .map(|e| {
+                let list: Vec<String> = e
+                    .items
+                    .iter()
+                    .map(|(n, x, d)| {
+                        format!(
+                            "crate::fmi2::EnumItem {{ name: {n:?}, value: {x}, description: {d:?} }}"
+                        )
+                    })
+                    .collect();
+                format!("&[{}]", list.join(", "))
+            })
+            .unwrap_or_else(|| "&[]".into());
         let _ = writeln!(
             c,
-            "    crate::fmi2::VarInfo {{ name: {:?}, vr: {}, ty: crate::fmi2::VarType::{}, causality: crate::fmi2::Causality::{}, variability: crate::fmi2::Variability::{}, initial: {}, start: {}, min: {}, max: {}, unit: {}, display_unit: {}, description: {:?} }},",
+            "    crate::fmi2::VarInfo {{ name: {:?}, vr: {}, ty: crate::fmi2::VarType::{}, causality: crate::fmi2::Causality::{}, variability: crate::fmi2::Variability::{}, initial: {}, start: {}, min: {}, max: {}, unit: {}, display_unit: {}, description: {:?}, declared_type: {}, items: {} }},",
             v.name,
             v.vr,
             v.ty,
@@ -472,9 +605,91 @@ fn generate(text: &str, stem: &str, path: &Path, packaged: &Path) -> Result<Stri
             opt_f(v.max),
             opt_s(&v.unit),
             opt_s(&v.display_unit),
-            v.description
+            v.description,
+            opt_s(&v.declared_type),
+            items
         );
     }
     let _ = writeln!(c, "];");
     Ok(c)
+}
+
+fn cap(s: &str) -> String {
+    let mut ch = s.chars();
+    ch.next()
+        .map(|f| f.to_ascii_uppercase().to_string() + ch.as_str())
+        .unwrap_or_default()
+}
+
+fn enum_of<'a>(v: &Var, enums: &'a [EnumType]) -> Option<&'a EnumType> {
+    let d = v.declared_type.as_ref()?;
+    enums.iter().find(|e| &e.name == d)
+}
+
+/// `<modelIdentifier>_params.rs`: the model's parameter table, the parameters of value
+/// reference 100 and up, as rows for `param_table::param_struct!` (see src/param_table.rs).
+/// The XML is the table's only source: its start is the struct's default, its min/max (the
+/// items for an Enumeration, 0/1 for a Boolean) the range, its unit ("1" if none).
+fn params_code(h: &Header, vars: &[Var], enums: &[EnumType]) -> Result<String, String> {
+    let mut rows = String::new();
+    for v in vars
+        .iter()
+        .filter(|v| v.causality == "parameter" && v.vr >= 100)
+    {
+        let ctx = format!("parameter '{}'", v.name);
+        let start = v.start.as_deref().ok_or(format!("{ctx}: no start"))?;
+        let need =
+            |x: Option<f64>, what: &str| x.ok_or(format!("{ctx}: a table parameter needs {what}"));
+        let (default, min, max, kind) = match v.ty {
+            "Real" => (
+                num(start, &ctx)?,
+                need(v.min, "min")?,
+                need(v.max, "max")?,
+                "Real".to_string(),
+            ),
+            "Integer" => (
+                num(start, &ctx)?,
+                need(v.min, "min")?,
+                need(v.max, "max")?,
+                "Integer".to_string(),
+            ),
+            "Boolean" => (
+                if start == "true" { 1.0 } else { 0.0 },
+                0.0,
+                1.0,
+                "Boolean".to_string(),
+            ),
+            "Enumeration" => {
+                let e = enum_of(v, enums).ok_or(format!("{ctx}: no declaredType"))?;
+                let lo = e.items.iter().map(|i| i.1).min().unwrap_or(0);
+                let hi = e.items.iter().map(|i| i.1).max().unwrap_or(0);
+                let items: Vec<String> = e
+                    .items
+                    .iter()
+                    .map(|(n, x, _)| format!("({n:?}, {x})"))
+                    .collect();
+                (
+                    num(start, &ctx)?,
+                    v.min.unwrap_or(f64::from(lo)),
+                    v.max.unwrap_or(f64::from(hi)),
+                    format!("Enumeration(&[{}])", items.join(", ")),
+                )
+            }
+            other => return Err(format!("{ctx}: a table parameter cannot be {other}")),
+        };
+        let unit = v.unit.as_deref().unwrap_or("1");
+        let _ = writeln!(
+            rows,
+            "        #[doc = {:?}]\n        {}: {default:?}, {unit:?}, {min:?}, {max:?}, {:?}, crate::param_table::ParamKind::{kind};",
+            format!("{} [{unit}]", v.description),
+            v.name,
+            v.description
+        );
+    }
+    Ok(format!(
+        "// Generated by build.rs from {}. Do not edit.\n\
+         /// Hands the parameter rows of the XML to `$then!` after the caller's struct header.\n\
+         macro_rules! declared_parameters {{\n    ($then:ident {{ $($head:tt)* }}) => {{\n        $then! {{ $($head)* rows: {{\n{rows}        }} }}\n    }};\n}}\n",
+        h.source
+    ))
 }

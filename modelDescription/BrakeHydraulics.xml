@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- The one declaration of BrakeHydraulics' variables (see SealDrag.xml). Real parameters
-     (vr 100+) must match sealdrag::hydraulics::HydraulicParams::infos() (tests/fmi_params.rs). -->
+<!-- The one declaration of BrakeHydraulics' variables (see SealDrag.xml): the parameters of
+     vr 100+ generate sealdrag::hydraulics::HydraulicParams (src/param_table.rs). -->
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="BrakeHydraulics"
@@ -78,6 +78,14 @@
       <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="CaliperLayout" description="How the caliper's pad/disc gaps are modelled">
+      <Enumeration>
+        <Item name="floating" value="0" description="A pad_clearance gap on each side; the housing slides on its guide pins (default)"/>
+        <Item name="lumped" value="1" description="One gap of pad_clearance on the piston side, the outer pad resting on the disc unloaded (the paper's Amesim layout, Table 1 Component 2)"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Warnings"/>
     <Category name="logStatusDiscard" description="A step the integrator could not complete (fmi2Discard)"/>
@@ -127,7 +135,7 @@
     <!-- 13 --><ScalarVariable name="use_internal_seal_spring" valueReference="10" causality="parameter" variability="fixed" initial="exact" description="Use the paper's internal seal spring (Table 1: 1.07e7 N/m) instead of the seal_force input, so the FMU runs alone">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- BEGIN HydraulicParams::infos() -->
+    <!-- HydraulicParams: vr 100+ -->
     <!-- 14 --><ScalarVariable name="pedal_ratio" valueReference="100" causality="parameter" variability="fixed" initial="exact" description="pedal travel / master-cylinder piston travel">
       <Real unit="1" start="4" min="1" max="20"/>
     </ScalarVariable>
@@ -146,8 +154,8 @@
     <!-- 19 --><ScalarVariable name="reservoir_pressure" valueReference="105" causality="parameter" variability="fixed" initial="exact" description="gauge pressure of the reservoir (head)">
       <Real unit="Pa" start="2500" min="0" max="1000000"/>
     </ScalarVariable>
-    <!-- 20 --><ScalarVariable name="compensating_port_closed" valueReference="106" causality="parameter" variability="fixed" initial="exact" description="1 = compensating port held closed (no pushrod free play), 0 = opens on release">
-      <Real unit="1" start="0" min="0" max="1"/>
+    <!-- 20 --><ScalarVariable name="compensating_port_closed" valueReference="106" causality="parameter" variability="fixed" initial="exact" description="true = compensating port held closed (no pushrod free play), false = opens on release">
+      <Boolean start="false"/>
     </ScalarVariable>
     <!-- 21 --><ScalarVariable name="residual_valve_pressure" valueReference="107" causality="parameter" variability="fixed" initial="exact" description="residual check valve setting above the reservoir head (drum ~48 kPa, disc 0)">
       <Real unit="Pa" start="0" min="0" max="1000000"/>
@@ -212,8 +220,8 @@
     <!-- 41 --><ScalarVariable name="pad_clearance" valueReference="127" causality="parameter" variability="fixed" initial="exact" description="single-side pad/disc clearance, each side (Table 1)">
       <Real unit="m" start="0.00012" min="0" max="0.005"/>
     </ScalarVariable>
-    <!-- 42 --><ScalarVariable name="caliper_layout" valueReference="128" causality="parameter" variability="fixed" initial="exact" description="caliper layout: 0 floating (gap each side), 1 lumped (one gap, paper's Amesim model)">
-      <Real unit="1" start="0" min="0" max="1"/>
+    <!-- 42 --><ScalarVariable name="caliper_layout" valueReference="128" causality="parameter" variability="fixed" initial="exact" description="caliper layout">
+      <Enumeration declaredType="CaliperLayout" start="0"/>
     </ScalarVariable>
     <!-- 43 --><ScalarVariable name="pad_contact_stiffness" valueReference="129" causality="parameter" variability="fixed" initial="exact" description="pad contact stiffness K_p per pad (Table 1)">
       <Real unit="N/m" start="34000000" min="100000" max="10000000000"/>
@@ -246,7 +254,7 @@
       <Real unit="m" start="0.1" min="0.01" max="1"/>
     </ScalarVariable>
     <!-- 53 --><ScalarVariable name="friction_faces" valueReference="139" causality="parameter" variability="fixed" initial="exact" description="rubbing faces in the torque: 2 both pads, 1 eq. 1 literally">
-      <Real unit="1" start="2" min="1" max="2"/>
+      <Integer start="2" min="1" max="2"/>
     </ScalarVariable>
     <!-- 54 --><ScalarVariable name="other_wheels_compliance" valueReference="140" causality="parameter" variability="fixed" initial="exact" description="lumped compliance of the other wheels on the master cylinder">
       <Real unit="m3/Pa" start="0" min="0" max="1e-9"/>
@@ -254,7 +262,6 @@
     <!-- 55 --><ScalarVariable name="max_substep" valueReference="141" causality="parameter" variability="fixed" initial="exact" description="largest internal implicit-Euler sub-step">
       <Real unit="s" start="5e-5" min="1e-7" max="0.001"/>
     </ScalarVariable>
-    <!-- END HydraulicParams::infos() -->
   </ModelVariables>
   <ModelStructure>
     <Outputs>

@@ -1,9 +1,11 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- The one declaration of SealDrag's variables. build.rs reads it and generates the
-     value-reference constants and the variable table; the packaged modelDescription.xml is
-     this file with the guid placeholder replaced by a hash of this file's content (build.rs).
-     Parameters (vr 100+) must match sealdrag::seal::SealParams::infos() (checked by
-     tests/fmi_params.rs, which prints the block to paste when they drift). -->
+<!-- The one declaration of SealDrag's variables and the single source of every fact about
+     its parameters (name, vr, type, default = start, range or items, unit, description).
+     build.rs reads it and generates the value-reference constants, the variable table, the
+     input/output name lists, and sealdrag::seal::SealParams itself (the parameters of vr 100+,
+     src/param_table.rs); the packaged modelDescription.xml is this file with the guid
+     placeholder replaced by a hash of this file's content (build.rs). New parameters go at the
+     end so that the value references hosts have stored stay valid. -->
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="SealDrag"
@@ -71,6 +73,14 @@
       <DisplayUnit name="MPa" factor="1e-06"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="SolverKind" description="The coupled seal solver">
+      <Enumeration>
+        <Item name="fast" value="0" description="The Newton iteration alone, on one column when the seal is axisymmetric (default)"/>
+        <Item name="reference_sor" value="1" description="The paper's point-SOR scheme for the Reynolds pressure inside the same Newton iteration (the reference)"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Warnings: inputs outside the physics' validity range (clamped)"/>
     <Category name="logStatusDiscard" description="A step the seal solver could not complete (fmi2Discard)"/>
@@ -126,7 +136,7 @@
     <!-- 15 --><ScalarVariable name="breakaway_force" valueReference="14" causality="output" variability="continuous" description="Breakaway (maximum static) friction at this step's pressure, speed and temperature (magnitude)">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- BEGIN SealParams::infos() -->
+    <!-- SealParams: vr 100+ -->
     <!-- 16 --><ScalarVariable name="piston_diameter_m" valueReference="100" causality="parameter" variability="fixed" initial="exact" description="piston outer diameter D_rod (Table 3)">
       <Real unit="m" start="0.05" min="0.001" max="1"/>
     </ScalarVariable>
@@ -187,8 +197,8 @@
     <!-- 35 --><ScalarVariable name="roughness_realisation_scale" valueReference="119" causality="parameter" variability="fixed" initial="exact" description="node-level roughness realisation amplitude / sigma (eq. 6), 0 = off">
       <Real unit="1" start="0" min="0" max="3"/>
     </ScalarVariable>
-    <!-- 36 --><ScalarVariable name="roughness_seed" valueReference="120" causality="parameter" variability="fixed" initial="exact" description="seed of the roughness realisation (integer)">
-      <Real unit="1" start="1" min="0" max="4294967295"/>
+    <!-- 36 --><ScalarVariable name="roughness_seed" valueReference="120" causality="parameter" variability="fixed" initial="exact" description="seed of the roughness realisation">
+      <Integer start="1" min="0" max="2147483647"/>
     </ScalarVariable>
     <!-- 37 --><ScalarVariable name="dry_friction_coefficient" valueReference="121" causality="parameter" variability="fixed" initial="exact" description="dry friction coefficient f_c (Table 3)">
       <Real unit="1" start="0.06" min="0" max="1"/>
@@ -226,20 +236,20 @@
     <!-- 48 --><ScalarVariable name="seal_shear_stiffness_n_per_m" valueReference="132" causality="parameter" variability="fixed" initial="exact" description="seal axial shear stiffness k_t; 0 = G(T)*pi*D*W/section">
       <Real unit="N/m" start="0" min="0" max="10000000000"/>
     </ScalarVariable>
-    <!-- 49 --><ScalarVariable name="grid_nx" valueReference="133" causality="parameter" variability="fixed" initial="exact" description="circumferential grid cells (integer, paper 40)">
-      <Real unit="1" start="40" min="1" max="2048"/>
+    <!-- 49 --><ScalarVariable name="grid_nx" valueReference="133" causality="parameter" variability="fixed" initial="exact" description="circumferential grid cells (paper 40)">
+      <Integer start="40" min="1" max="2048"/>
     </ScalarVariable>
-    <!-- 50 --><ScalarVariable name="grid_ny" valueReference="134" causality="parameter" variability="fixed" initial="exact" description="axial grid cells (integer, paper 20)">
-      <Real unit="1" start="20" min="2" max="2048"/>
+    <!-- 50 --><ScalarVariable name="grid_ny" valueReference="134" causality="parameter" variability="fixed" initial="exact" description="axial grid cells (paper 20)">
+      <Integer start="20" min="2" max="2048"/>
     </ScalarVariable>
-    <!-- 51 --><ScalarVariable name="solver" valueReference="135" causality="parameter" variability="fixed" initial="exact" description="coupled solver: 0 = fast, 1 = reference point SOR">
-      <Real unit="1" start="0" min="0" max="1"/>
+    <!-- 51 --><ScalarVariable name="solver" valueReference="135" causality="parameter" variability="fixed" initial="exact" description="coupled solver">
+      <Enumeration declaredType="SolverKind" start="0"/>
     </ScalarVariable>
     <!-- 52 --><ScalarVariable name="tolerance" valueReference="136" causality="parameter" variability="fixed" initial="exact" description="film convergence tolerance eps_h (max change / sigma; paper 1e-4)">
       <Real unit="1" start="0.0001" min="1e-12" max="0.1"/>
     </ScalarVariable>
-    <!-- 53 --><ScalarVariable name="max_iterations" valueReference="137" causality="parameter" variability="fixed" initial="exact" description="maximum coupled (outer) iterations (integer)">
-      <Real unit="1" start="300" min="1" max="1000000"/>
+    <!-- 53 --><ScalarVariable name="max_iterations" valueReference="137" causality="parameter" variability="fixed" initial="exact" description="maximum coupled (outer) iterations">
+      <Integer start="300" min="1" max="1000000"/>
     </ScalarVariable>
     <!-- 54 --><ScalarVariable name="reynolds_sor_factor" valueReference="138" causality="parameter" variability="fixed" initial="exact" description="SOR factor of the Reynolds sweeps (paper beta_h = 1.59)">
       <Real unit="1" start="1.59" min="0.05" max="1.99"/>
@@ -247,8 +257,8 @@
     <!-- 55 --><ScalarVariable name="linear_tolerance" valueReference="139" causality="parameter" variability="fixed" initial="exact" description="relative tolerance of the linear (SOR) solves">
       <Real unit="1" start="1e-9" min="1e-15" max="0.01"/>
     </ScalarVariable>
-    <!-- 56 --><ScalarVariable name="linear_max_sweeps" valueReference="140" causality="parameter" variability="fixed" initial="exact" description="maximum SOR sweeps per linear solve (integer)">
-      <Real unit="1" start="200000" min="1" max="100000000"/>
+    <!-- 56 --><ScalarVariable name="linear_max_sweeps" valueReference="140" causality="parameter" variability="fixed" initial="exact" description="maximum SOR sweeps per linear solve">
+      <Integer start="200000" min="1" max="100000000"/>
     </ScalarVariable>
     <!-- 57 --><ScalarVariable name="film_relaxation" valueReference="141" causality="parameter" variability="fixed" initial="exact" description="relaxation of the film update (eq. 36), &lt;= 1">
       <Real unit="1" start="1" min="0.01" max="1"/>
@@ -262,7 +272,6 @@
     <!-- 60 --><ScalarVariable name="groove_chamfer_angle_deg" valueReference="144" causality="parameter" variability="fixed" initial="exact" description="angle of the groove roll-back chamfer to the bore axis (assumed 20 deg, SAE 2002-01-0927)">
       <Real unit="deg" start="20" min="1" max="89"/>
     </ScalarVariable>
-    <!-- END SealParams::infos() -->
   </ModelVariables>
   <ModelStructure>
     <Outputs>

@@ -63,8 +63,19 @@ def test_ssd_declares_the_loop(ssd, seal, hyd):
                   for p in c.findall(".//ssv:ParameterSet/ssv:Parameters/ssv:Parameter", NS)}
         declared = [v for v in m.md.modelVariables if v.causality == "parameter"]
         assert set(params) == {v.name for v in declared}
+        types = {"Real": "Real", "Integer": "Integer", "Boolean": "Boolean",
+                 "Enumeration": "Enumeration"}
         for v in declared:
-            want = v.start if v.type != "Boolean" else str(v.start).lower()
+            # SSP 1.0: the parameter's ssv type is its FMI type; an Enumeration by item name.
+            elem = c.find(f".//ssv:Parameter[@name='{v.name}']", NS)[0]
+            assert elem.tag == f"{{{NS['ssv']}}}{types[v.type]}", (v.name, elem.tag)
+            if v.type == "Enumeration":
+                items = {int(i.value): i.name for i in v.declaredType.items}
+                want = items[int(v.start)]
+            elif v.type == "Boolean":
+                want = str(v.start).lower()
+            else:
+                want = v.start
             assert float(params[v.name]) == float(want) if v.type == "Real" else \
                 params[v.name] == str(want), v.name
     cons = {((c.get("startElement"), c.get("startConnector")),

@@ -35,7 +35,7 @@ def do_step(fmu, t, h):
 def seal_run(path):
     fmu, vr = slave(path, "seal")
     fmu.setupExperiment(startTime=0.0)
-    fmu.setReal([vr["grid_nx"], vr["grid_ny"]], [8.0, 4.0])
+    fmu.setInteger([vr["grid_nx"], vr["grid_ny"]], [8, 4])
     fmu.enterInitializationMode()
     fmu.exitInitializationMode()
     t, h = 0.0, 1e-3

@@ -5,7 +5,7 @@
 //! against, tests/fmi_params.rs), defaults from the parameter structs' `Default`.
 
 use crate::hydraulics::HydraulicParams;
-use crate::seal::{ParamInfo, SealParams};
+use crate::seal::{ParamInfo, ParamKind, SealParams};
 use anyhow::Context;
 use std::path::Path;
 
@@ -56,18 +56,31 @@ pub fn params_text(toml: bool) -> String {
         }
         for i in g.infos {
             let d = (g.default)(i.name).unwrap_or(f64::NAN);
-            let range = format!("[{}, {}]", i.min, i.max);
+            let range = range_text(i);
+            // Only Reals carry a unit (FMI 2.0); the others' "1" is not worth showing.
+            let unit = if i.kind == ParamKind::Real {
+                i.unit
+            } else {
+                ""
+            };
             if toml {
+                let unit = if unit.is_empty() {
+                    String::new()
+                } else {
+                    format!("{unit}, ")
+                };
                 out.push_str(&format!(
-                    "{} = {d:?}  # {}, {range}: {}\n",
-                    i.name, i.unit, i.description
+                    "{} = {}  # {unit}{range}: {}\n",
+                    i.name,
+                    toml_value(i, d),
+                    i.description
                 ));
             } else {
                 out.push_str(&format!(
                     "{:<40} {:>12} {:<8} {:<24} {}\n",
                     i.name,
-                    format!("{d}"),
-                    i.unit,
+                    i.show(d),
+                    unit,
                     range,
                     i.description
                 ));
@@ -78,6 +91,29 @@ pub fn params_text(toml: bool) -> String {
         }
     }
     out
+}
+
+/// The range column: [min, max] (integer: "integer in [min, max]"), or the allowed names.
+fn range_text(i: &ParamInfo) -> String {
+    match i.kind {
+        ParamKind::Real => format!("[{}, {}]", i.min, i.max),
+        ParamKind::Integer => format!("integer in [{}, {}]", i.min, i.max),
+        ParamKind::Boolean => "false | true".into(),
+        ParamKind::Enumeration(items) => {
+            let names: Vec<&str> = items.iter().map(|(n, _)| *n).collect();
+            names.join(" | ")
+        }
+    }
+}
+
+/// A default as TOML: a float, an integer, a boolean, or an item's name as a string.
+fn toml_value(i: &ParamInfo, d: f64) -> String {
+    match i.kind {
+        ParamKind::Real => format!("{d:?}"),
+        ParamKind::Integer => format!("{d}"),
+        ParamKind::Boolean => i.show(d),
+        ParamKind::Enumeration(_) => format!("{:?}", i.show(d)),
+    }
 }
 
 /// Levenshtein distance (for "did you mean").
@@ -133,12 +169,20 @@ fn unknown(name: &str, table: &str, infos: &[ParamInfo]) -> anyhow::Error {
     }
 }
 
-/// A TOML value as a number in `unit`: a number, or a string with a unit ("4mm").
-fn value_in(v: &toml::Value, unit: &str) -> Result<f64, String> {
+/// A TOML value as the parameter's number: a number, a string with a unit ("4mm"), an
+/// Enumeration item's name ("reference_sor"), or a boolean (true/false, also as a string).
+pub fn value_in(v: &toml::Value, info: &ParamInfo) -> Result<f64, String> {
     match v {
         toml::Value::Float(x) => Ok(*x),
         toml::Value::Integer(i) => Ok(*i as f64),
-        toml::Value::String(s) => crate::units::parse_in(s, unit),
+        toml::Value::Boolean(b) if info.kind == ParamKind::Boolean => Ok(f64::from(u8::from(*b))),
+        toml::Value::String(s) => match info.value_of_name(s.trim()) {
+            Some(x) => Ok(x),
+            None => crate::units::parse_in(s, info.unit).map_err(|e| match info.kind {
+                ParamKind::Real | ParamKind::Integer => e,
+                _ => format!("{e}; allowed: {}", range_text(info)),
+            }),
+        },
         other => Err(format!("expected a number, got {}", other.type_str())),
     }
 }
@@ -150,7 +194,7 @@ fn apply(p: &mut SealParams, name: &str, value: &toml::Value) -> anyhow::Result<
         .iter()
         .find(|i| i.name == name)
         .ok_or_else(|| unknown(name, "seal", infos))?;
-    let x = value_in(value, info.unit).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+    let x = value_in(value, info).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
     p.set(name, x).map_err(|e| anyhow::anyhow!("{e}"))
 }
 

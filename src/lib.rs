@@ -30,5 +30,6 @@ pub mod hydraulics;
 pub mod models;
 pub mod numerics;
 pub mod package;
+pub mod param_table;
 pub mod seal;
 pub mod units;

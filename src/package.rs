@@ -189,7 +189,7 @@ pub fn parameters_json(desc: &ModelDescriptor) -> anyhow::Result<String> {
         .iter()
         .filter(|v| v.causality == Causality::Parameter)
         .map(|v| {
-            serde_json::json!({
+            let mut p = serde_json::json!({
                 "name": v.name,
                 "value_reference": v.vr,
                 "type": format!("{:?}", v.ty),
@@ -198,7 +198,16 @@ pub fn parameters_json(desc: &ModelDescriptor) -> anyhow::Result<String> {
                 "min": v.min,
                 "max": v.max,
                 "description": v.description,
-            })
+            });
+            if !v.items.is_empty() {
+                let items: Vec<_> = v
+                    .items
+                    .iter()
+                    .map(|i| serde_json::json!({"name": i.name, "value": i.value}))
+                    .collect();
+                p["items"] = serde_json::Value::from(items);
+            }
+            p
         })
         .collect();
     let doc = serde_json::json!({

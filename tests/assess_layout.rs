@@ -91,7 +91,7 @@ fn the_lumped_layout_has_one_gap_the_floating_two() {
     p.set("caliper_layout", 1.0).unwrap();
     let l = BrakeHydraulics::new(p.clone()).unwrap().output();
     assert!((l.brake_clearance_double_m - p.pad_clearance).abs() < 1e-15);
-    assert!(p.set("caliper_layout", 0.5).is_ok() && p.validate().is_err());
+    assert!(p.set("caliper_layout", 0.5).is_err());
 }
 
 /// Eq. 1/2 as written, by hand: μ·R_e·(F_Δ + f_s + f_x) = 0.38·0.1·(100 + 12 + 8) = 4.56 N·m

@@ -1,7 +1,7 @@
 //! `sealdrag params [--toml]` and `sealdrag solve --config FILE.toml` (issue 15).
 
 use sealdrag::hydraulics::HydraulicParams;
-use sealdrag::seal::SealParams;
+use sealdrag::seal::{ParamKind, SealParams};
 use std::process::{Command, Output};
 
 fn sealdrag(args: &[&str]) -> Output {
@@ -25,8 +25,20 @@ fn params_lists_every_parameter() {
             .lines()
             .find(|l| l.split_whitespace().next() == Some(i.name))
             .unwrap_or_else(|| panic!("{} not listed", i.name));
-        assert!(line.contains(&format!("[{}, {}]", i.min, i.max)), "{line}");
+        let range = match i.kind {
+            ParamKind::Real => format!("[{}, {}]", i.min, i.max),
+            ParamKind::Integer => format!("integer in [{}, {}]", i.min, i.max),
+            ParamKind::Boolean => "false | true".into(),
+            ParamKind::Enumeration(items) => {
+                let names: Vec<&str> = items.iter().map(|(n, _)| *n).collect();
+                names.join(" | ")
+            }
+        };
+        assert!(line.contains(&range), "{line}");
     }
+    // Choices by name, their default too.
+    let solver = text.lines().find(|l| l.starts_with("solver ")).unwrap();
+    assert_eq!(solver.split_whitespace().nth(1), Some("fast"), "{solver}");
     let seal = SealParams::default();
     let width = text
         .lines()
@@ -69,12 +81,34 @@ fn config_file_sets_and_set_overrides() {
     std::fs::write(&file, &toml).unwrap();
     let f = file.to_str().unwrap();
     assert_eq!(solve(&["--config", f]), solve(&[]));
-    let edited = toml.replace("\ngrid_ny = 20.0", "\ngrid_ny = 10.0");
+    assert!(
+        toml.contains("\nsolver = \"fast\""),
+        "an Enumeration by item name"
+    );
+    let edited = toml.replace("\ngrid_ny = 20 ", "\ngrid_ny = 10 ");
     assert_ne!(edited, toml);
     std::fs::write(&file, &edited).unwrap();
     assert_eq!(solve(&["--config", f])["grid_ny"].as_u64(), Some(10));
     let over = solve(&["--config", f, "--set", "grid_ny=12"]);
     assert_eq!(over["grid_ny"].as_u64(), Some(12));
+    // An Enumeration by its item's name (the default item: the same solve).
+    assert_eq!(solve(&["--set", "solver=fast"]), solve(&[]));
+    let o = sealdrag(&[
+        "solve",
+        "--velocity",
+        "1mm/s",
+        "--pressure",
+        "1MPa",
+        "--temperature",
+        "60",
+        "--set",
+        "solver=sor",
+    ]);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && e.contains("fast | reference_sor"),
+        "{e}"
+    );
     // A misspelt name is an error with the close match.
     std::fs::write(&file, "[seal]\ngrid_nyy = 10\n").unwrap();
     let o = sealdrag(&[

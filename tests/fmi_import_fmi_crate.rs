@@ -38,8 +38,8 @@ fn thousand_steps_match_the_physics_bitwise() {
     // Parameters through the FMU: the coarse grid, also given to the direct model.
     let grid = fmi_support::COARSE_GRID;
     let vrs: Vec<u32> = grid.iter().map(|(n, _)| sd_vr(n)).collect();
-    let vals: Vec<f64> = grid.iter().map(|(_, v)| *v).collect();
-    inst.set_real(&vrs, &vals).unwrap();
+    let vals: Vec<i32> = grid.iter().map(|(_, v)| *v).collect();
+    inst.set_integer(&vrs, &vals).unwrap();
     inst.exit_initialization_mode().unwrap();
 
     let mut direct = SealDrag::new(fmi_support::coarse_params()).unwrap();

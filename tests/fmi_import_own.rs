@@ -13,7 +13,7 @@ use sealdrag::seal::{SealDrag, SealInput};
 fn seal_fmu_through_own_importer_matches_physics() {
     let mut s = Fmu2Slave::load(&fmi_support::seal_fmu(), "seal").unwrap();
     for (n, v) in fmi_support::COARSE_GRID {
-        s.set_real_by_name(n, v).unwrap();
+        s.set_integer_by_name(n, v).unwrap();
     }
     s.initialize(0.0).unwrap();
     let vv = s.vr("piston_velocity").unwrap();
@@ -59,7 +59,7 @@ fn seal_fmu_through_own_importer_matches_physics() {
 fn both_fmus_load_side_by_side_and_errors_carry_messages() {
     let mut seal = Fmu2Slave::load(&fmi_support::seal_fmu(), "seal").unwrap();
     for (n, v) in fmi_support::COARSE_GRID {
-        seal.set_real_by_name(n, v).unwrap();
+        seal.set_integer_by_name(n, v).unwrap();
     }
     let mut hyd = Fmu2Slave::load(&fmi_support::hydraulics_fmu(), "hyd").unwrap();
     assert_eq!(hyd.description().model_identifier, "BrakeHydraulics");

@@ -311,10 +311,7 @@ fn halving_the_step_changes_outputs_by_less_than_one_percent() {
         for h in [2e-4, 1e-4] {
             let p = HydraulicParams {
                 use_internal_seal_spring: internal,
-                integrator: IntegratorParams {
-                    max_substep_s: h, // integration step = communication step
-                    ..IntegratorParams::default()
-                },
+                max_substep: h, // integration step = communication step
                 ..HydraulicParams::default()
             };
             res.push(summary(&run_with(p, h, 14.0, seal_while_applied, |t| {
@@ -420,7 +417,7 @@ fn bad_inputs_and_parameters_are_errors_not_panics() {
     assert!(p.set("no_such_parameter", 1.0).is_err());
     assert!(p.set("pad_clearance", -1.0).is_err());
     assert!(p.set("pad_clearance", f64::INFINITY).is_err());
-    assert!(p.set("friction_faces", 1.5).is_ok() && p.validate().is_err());
+    assert!(p.set("friction_faces", 1.5).is_err());
     // Every declared parameter can be read and written, and its default is in range.
     let d = HydraulicParams::default();
     d.validate().unwrap();

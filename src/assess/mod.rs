@@ -194,7 +194,9 @@ pub fn conditions_from_json(text: &str) -> Result<Vec<ConditionSpec>, AssessErro
     Ok(out)
 }
 
-/// Parse one `name=value`: a number, or `caliper=floating|lumped` (→ `caliper_layout` 0/1).
+/// Parse one `name=value`: a number, an item's name for an Enumeration parameter
+/// (`caliper_layout=lumped`, `solver=reference_sor`), true/false for a Boolean one, or
+/// `caliper=floating|lumped` (→ `caliper_layout`).
 pub fn parse_setting(s: &str) -> Result<(String, f64), AssessError> {
     let (name, value) = s
         .split_once('=')
@@ -209,9 +211,20 @@ pub fn parse_setting(s: &str) -> Result<(String, f64), AssessError> {
             ))),
         };
     }
-    let v: f64 = value
-        .parse()
-        .map_err(|_| AssessError::Parameter(format!("{name}: '{value}' is not a number")))?;
+    let info = SealParams::infos()
+        .iter()
+        .chain(HydraulicParams::infos())
+        .find(|i| i.name == name);
+    if let Some(v) = info.and_then(|i| i.value_of_name(value)) {
+        return Ok((name.to_string(), v));
+    }
+    let v: f64 = value.parse().map_err(|_| {
+        let allowed = info
+            .filter(|i| i.kind != crate::param_table::ParamKind::Real)
+            .map(|i| format!(" (allowed: {})", i.allowed()))
+            .unwrap_or_default();
+        AssessError::Parameter(format!("{name}: '{value}' is not a number{allowed}"))
+    })?;
     Ok((name.to_string(), v))
 }
 

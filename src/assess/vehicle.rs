@@ -58,6 +58,7 @@ const fn info(n: &'static str, u: &'static str, min: f64, max: f64, d: &'static 
         min,
         max,
         description: d,
+        kind: crate::param_table::ParamKind::Real,
     }
 }
 

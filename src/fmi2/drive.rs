@@ -176,6 +176,11 @@ impl Host {
         self.set_reals(&[vr], &[v])
     }
 
+    pub fn set_integer(&mut self, vr: u32, v: i32) -> fmi2Status {
+        // SAFETY: one element each.
+        unsafe { fmi2SetInteger(self.c, &vr, 1, &v) }
+    }
+
     pub fn set_boolean(&mut self, vr: u32, v: bool) -> fmi2Status {
         let b = if v { fmi2True } else { fmi2False };
         // SAFETY: one element each.
@@ -308,18 +313,18 @@ impl Host {
         }
         for (name, cap) in SEAL_CAPS {
             if let Some(v) = self.desc.by_name(name) {
-                self.set_real(v.vr, *cap);
+                self.set_integer(v.vr, *cap);
             }
         }
     }
 }
 
 /// SealDrag parameters the drivers cap (name, value).
-const SEAL_CAPS: &[(&str, f64)] = &[
-    ("grid_nx", 4.0),
-    ("grid_ny", 2.0),
-    ("max_iterations", 60.0),
-    ("linear_max_sweeps", 5000.0),
+const SEAL_CAPS: &[(&str, i32)] = &[
+    ("grid_nx", 4),
+    ("grid_ny", 2),
+    ("max_iterations", 60),
+    ("linear_max_sweeps", 5000),
 ];
 
 impl Drop for Host {

@@ -204,7 +204,11 @@ impl Fuzz {
     }
 
     fn vars(&self, ty: VarType) -> Vec<&'static VarInfo> {
-        self.desc.variables.iter().filter(|v| v.ty == ty).collect()
+        self.desc
+            .variables
+            .iter()
+            .filter(|v| v.ty.access() == ty)
+            .collect()
     }
 
     fn pick<T: Copy>(&mut self, xs: &[T]) -> T {
@@ -270,11 +274,11 @@ impl Fuzz {
     fn after_reset(&mut self) {
         if self.is_seal() {
             let vrs = [seal_drag::vars::VR_GRID_NX, seal_drag::vars::VR_GRID_NY];
-            let nx = self.rng.random_range(1..9) as f64;
-            let ny = self.rng.random_range(2..5) as f64;
+            let nx = self.rng.random_range(1..9);
+            let ny = self.rng.random_range(2..5);
             let vals = [nx, ny];
             // SAFETY: arrays of 2.
-            let s = unsafe { fmi2SetReal(self.c, vrs.as_ptr(), 2, vals.as_ptr()) };
+            let s = unsafe { fmi2SetInteger(self.c, vrs.as_ptr(), 2, vals.as_ptr()) };
             self.note(format!("coarse grid {nx} x {ny}"));
             self.expect("coarse grid", s, &[fmi2OK]);
         }
@@ -394,7 +398,7 @@ impl Fuzz {
             .desc
             .variables
             .iter()
-            .find(|v| v.vr == vr && v.ty == ty)
+            .find(|v| v.vr == vr && v.ty.access() == ty)
         else {
             return false;
         };
@@ -410,8 +414,12 @@ impl Fuzz {
             }
             _ => false,
         };
+        // An Enumeration takes only its items' values (FMI 2.0 §2.2.3).
         let in_range = x.is_none_or(|x| {
-            x.is_finite() && v.min.is_none_or(|m| x >= m) && v.max.is_none_or(|m| x <= m)
+            x.is_finite()
+                && v.min.is_none_or(|m| x >= m)
+                && v.max.is_none_or(|m| x <= m)
+                && (v.ty != VarType::Enumeration || v.items.iter().any(|i| f64::from(i.value) == x))
         });
         settable && in_range
     }
@@ -518,7 +526,7 @@ impl Fuzz {
             self.desc
                 .variables
                 .iter()
-                .any(|v| v.vr == *vr && v.ty == ty)
+                .any(|v| v.vr == *vr && v.ty.access() == ty)
         });
         let want_ok =
             allowed(F::Get, self.o.st) && (n == 0 || (!null_vr && !null_val && all_known));
@@ -574,6 +582,7 @@ impl Fuzz {
                 }
                 s
             }
+            VarType::Enumeration => unreachable!("Enumerations are read by fmi2GetInteger"),
             VarType::String => {
                 let canary = c"canary".as_ptr();
                 let mut buf = vec![canary; n + 2];
@@ -611,7 +620,7 @@ impl Fuzz {
                 .desc
                 .variables
                 .iter()
-                .find(|v| v.vr == *vr && v.ty == ty);
+                .find(|v| v.vr == *vr && v.ty.access() == ty);
             let is_param = info.is_some_and(|v| v.causality == Causality::Parameter);
             let is_grid = self.is_seal()
                 && (*vr == seal_drag::vars::VR_GRID_NX || *vr == seal_drag::vars::VR_GRID_NY);
@@ -676,6 +685,7 @@ impl Fuzz {
                 // SAFETY: NULL or n elements.
                 unsafe { fmi2SetBoolean(self.c, vr_ptr, n, p) }
             }
+            VarType::Enumeration => unreachable!("Enumerations are set by fmi2SetInteger"),
             VarType::String => {
                 let strs = vec![c"s".as_ptr(); n];
                 let p = if null_val {

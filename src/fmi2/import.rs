@@ -218,6 +218,7 @@ struct Functions {
     set_real: FnSetReal,
     get_integer: FnGetInt,
     get_boolean: FnGetInt,
+    set_integer: FnSetInt,
     set_boolean: FnSetInt,
     do_step: FnDoStep,
     get_real_status: FnRealStatus,
@@ -443,6 +444,9 @@ impl Fmu2Slave {
                 ),
                 get_boolean: std::mem::transmute::<*mut c_void, FnGetInt>(
                     lib.sym("fmi2GetBoolean")?,
+                ),
+                set_integer: std::mem::transmute::<*mut c_void, FnSetInt>(
+                    lib.sym("fmi2SetInteger")?,
                 ),
                 set_boolean: std::mem::transmute::<*mut c_void, FnSetInt>(
                     lib.sym("fmi2SetBoolean")?,
@@ -678,6 +682,23 @@ impl Fmu2Slave {
     pub fn get_integer_by_name(&mut self, name: &str) -> Result<i32, ImportError> {
         let vr = self.typed_vr(name, VarType::Integer)?;
         self.get_integer(vr)
+    }
+
+    pub fn set_integer(&mut self, vr: u32, value: i32) -> Result<fmi2Status, ImportError> {
+        let v = [value];
+        // SAFETY: live component; one element each.
+        let s = unsafe { (self.fns.set_integer)(self.component, &vr, 1, v.as_ptr()) };
+        self.check("fmi2SetInteger", s)
+    }
+
+    /// Set an Integer or Enumeration variable (FMI 2.0: both through fmi2SetInteger).
+    pub fn set_integer_by_name(
+        &mut self,
+        name: &str,
+        value: i32,
+    ) -> Result<fmi2Status, ImportError> {
+        let vr = self.typed_vr(name, VarType::Integer)?;
+        self.set_integer(vr, value)
     }
 
     pub fn get_boolean(&mut self, vr: u32) -> Result<bool, ImportError> {

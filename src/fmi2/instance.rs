@@ -483,9 +483,7 @@ impl Instance {
             )));
         }
         if let Some(x) = value {
-            let bad =
-                !x.is_finite() || v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m);
-            if bad {
+            if !v.allows(x) {
                 let prev = match ty {
                     VarType::Real => self.model.get_real(vr).map(|p| p.to_string()),
                     VarType::Integer => self.model.get_integer(vr).map(|p| p.to_string()),
@@ -785,14 +783,13 @@ impl Instance {
         for v in self.desc.variables {
             let x = match v.ty {
                 VarType::Real => model.get_real(v.vr),
-                VarType::Integer => model.get_integer(v.vr).map(f64::from),
+                VarType::Integer | VarType::Enumeration => model.get_integer(v.vr).map(f64::from),
                 VarType::Boolean => model.get_boolean(v.vr).map(|_| 0.0),
                 VarType::String => continue,
             }
             .map_err(|e| format!("field 'model.{}': {e}", v.name))?;
             let ranged = matches!(v.causality, Causality::Input | Causality::Parameter);
-            let outside = ranged && (v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m));
-            if !x.is_finite() || outside {
+            if !x.is_finite() || (ranged && !v.allows(x)) {
                 return Err(format!(
                     "field 'model.{}' = {x} rejected: allowed range {} ({:?})",
                     v.name,

@@ -28,6 +28,6 @@ mod state_tests;
 mod tests;
 
 pub use model::{
-    Causality, Diagnostics, Initial, Level, Model, ModelDescriptor, ModelError, Start, VarInfo,
-    VarType, Variability,
+    Causality, Diagnostics, EnumItem, Initial, Level, Model, ModelDescriptor, ModelError, Start,
+    VarInfo, VarType, Variability,
 };

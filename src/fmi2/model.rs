@@ -13,6 +13,26 @@ pub enum VarType {
     Integer,
     Boolean,
     String,
+    /// Read and written through fmi2Get/SetInteger (FMI 2.0 §2.2.7); values are its items'.
+    Enumeration,
+}
+
+impl VarType {
+    /// The type of the fmi2Get/Set functions that access this variable.
+    pub fn access(self) -> VarType {
+        match self {
+            VarType::Enumeration => VarType::Integer,
+            t => t,
+        }
+    }
+}
+
+/// One Item of an Enumeration type (TypeDefinitions/SimpleType).
+#[derive(Debug, Clone, Copy)]
+pub struct EnumItem {
+    pub name: &'static str,
+    pub value: i32,
+    pub description: &'static str,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -63,11 +83,23 @@ pub struct VarInfo {
     pub unit: Option<&'static str>,
     pub display_unit: Option<&'static str>,
     pub description: &'static str,
+    /// Enumeration: the SimpleType's name and its items (empty for other types).
+    pub declared_type: Option<&'static str>,
+    pub items: &'static [EnumItem],
 }
 
 impl VarInfo {
-    /// Range as text for messages, e.g. "[0, 1] 1" or "any finite value".
+    /// Range as text for messages, e.g. "[0, 1] 1", "any finite value", or the items of an
+    /// Enumeration ("one of 0 (fast), 1 (reference_sor)").
     pub fn range_text(&self) -> String {
+        if self.ty == VarType::Enumeration {
+            let items: Vec<String> = self
+                .items
+                .iter()
+                .map(|i| format!("{} ({})", i.value, i.name))
+                .collect();
+            return format!("one of {}", items.join(", "));
+        }
         let unit = self.unit.map(|u| format!(" {u}")).unwrap_or_default();
         match (self.min, self.max) {
             (Some(a), Some(b)) => format!("[{a}, {b}]{unit}"),
@@ -75,6 +107,15 @@ impl VarInfo {
             (None, Some(b)) => format!("<= {b}{unit}"),
             (None, None) => format!("any finite value{unit}"),
         }
+    }
+    /// Whether `x` is an allowed value: finite, inside [min, max], and for an Enumeration one
+    /// of its items.
+    pub fn allows(&self, x: f64) -> bool {
+        x.is_finite()
+            && !self.min.is_some_and(|m| x < m)
+            && !self.max.is_some_and(|m| x > m)
+            && (self.ty != VarType::Enumeration
+                || self.items.iter().any(|i| f64::from(i.value) == x))
     }
     /// Whether the variable may be set in a state (FMI 2.0 §3.2.3 / §4.2.4 footnotes):
     /// before/during initialisation anything with initial exact/approx that is not constant
@@ -236,8 +277,12 @@ pub struct ModelDescriptor {
 }
 
 impl ModelDescriptor {
+    /// The variable of value reference `vr` that the fmi2Get/Set functions of type `ty`
+    /// access (Integer ones access Enumerations too).
     pub fn variable(&self, vr: u32, ty: VarType) -> Option<&'static VarInfo> {
-        self.variables.iter().find(|v| v.vr == vr && v.ty == ty)
+        self.variables
+            .iter()
+            .find(|v| v.vr == vr && v.ty.access() == ty)
     }
     pub fn by_name(&self, name: &str) -> Option<&'static VarInfo> {
         self.variables.iter().find(|v| v.name == name)

@@ -153,6 +153,9 @@ impl Host {
     fn set_real(&self, vr: u32, v: f64) -> fmi2Status {
         unsafe { fmi2SetReal(self.c, &vr, 1, &v) }
     }
+    fn set_integer(&self, vr: u32, v: i32) -> fmi2Status {
+        unsafe { fmi2SetInteger(self.c, &vr, 1, &v) }
+    }
     fn get_real(&self, vr: u32) -> (fmi2Status, f64) {
         let mut v = f64::NAN;
         let s = unsafe { fmi2GetReal(self.c, &vr, 1, &mut v) };
@@ -288,6 +291,70 @@ fn calls_out_of_sequence_are_illegal() {
     assert_eq!(unsafe { fmi2Reset(h.c) }, fmi2OK);
     h.init();
     assert_eq!(h.do_step(0.0, 1e-3), fmi2OK);
+}
+
+/// Issue 14: counts are Integer, choices Enumerations (set through fmi2SetInteger, FMI 2.0
+/// §2.2.7) and switches Boolean; a value outside the range or not an item is refused naming
+/// the variable and what is allowed, and nothing changes.
+#[test]
+fn typed_parameters_go_through_their_own_functions() {
+    use crate::models::brake_hydraulics::vars as bh;
+    // Gets are allowed from InitializationMode on (FMI 2.0 §4.2.4), sets of fixed parameters
+    // up to it.
+    let enter = |c: fmi2Component| unsafe {
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
+    };
+    let get_int = |c: fmi2Component, vr: u32| {
+        let mut i = -7;
+        let s = unsafe { fmi2GetInteger(c, &vr, 1, &mut i) };
+        (s, i)
+    };
+    let h = Host::seal();
+    enter(h.c);
+    assert_eq!(get_int(h.c, sd::VR_GRID_NX), (fmi2OK, 40));
+    assert_eq!(h.set_integer(sd::VR_GRID_NX, 8), fmi2OK);
+    assert_eq!(get_int(h.c, sd::VR_GRID_NX), (fmi2OK, 8));
+    assert_eq!(h.set_integer(sd::VR_GRID_NX, 0), fmi2Error);
+    let m = h.last_message();
+    assert!(
+        m.contains("grid_nx = 0 rejected: allowed range [1, 2048]"),
+        "{m}"
+    );
+    assert_eq!(get_int(h.c, sd::VR_GRID_NX), (fmi2OK, 8));
+    // Not a Real any more: fmi2SetReal names its type.
+    assert_eq!(h.set_real(sd::VR_GRID_NX, 8.0), fmi2Error);
+    assert!(h.last_message().contains("Integer variable 'grid_nx'"));
+    assert_eq!(get_int(h.c, sd::VR_SOLVER), (fmi2OK, 0));
+    assert_eq!(h.set_integer(sd::VR_SOLVER, 2), fmi2Error);
+    let m = h.last_message();
+    let items = "solver = 2 rejected: allowed range one of 0 (fast), 1 (reference_sor)";
+    assert!(m.contains(items), "{m}");
+    assert_eq!(h.set_integer(sd::VR_SOLVER, 1), fmi2OK);
+    assert_eq!(get_int(h.c, sd::VR_SOLVER), (fmi2OK, 1));
+
+    let b = Host::new(bh::GUID);
+    enter(b.c);
+    let get_bool = |vr: u32| {
+        let mut v = 7;
+        let s = unsafe { fmi2GetBoolean(b.c, &vr, 1, &mut v) };
+        (s, v)
+    };
+    let port = bh::VR_COMPENSATING_PORT_CLOSED;
+    assert_eq!(get_bool(port), (fmi2OK, fmi2False));
+    assert_eq!(unsafe { fmi2SetBoolean(b.c, &port, 1, &fmi2True) }, fmi2OK);
+    assert_eq!(get_bool(port), (fmi2OK, fmi2True));
+    assert_eq!(
+        unsafe { fmi2SetInteger(b.c, &bh::VR_CALIPER_LAYOUT, 1, &1) },
+        fmi2OK
+    );
+    assert_eq!(get_int(b.c, bh::VR_CALIPER_LAYOUT), (fmi2OK, 1));
+    assert_eq!(
+        unsafe { fmi2SetInteger(b.c, &bh::VR_FRICTION_FACES, 1, &3) },
+        fmi2Error
+    );
+    assert_eq!(get_int(b.c, bh::VR_FRICTION_FACES), (fmi2OK, 2));
+    unsafe { assert_eq!(fmi2ExitInitializationMode(b.c), fmi2OK) };
 }
 
 #[test]
@@ -452,9 +519,9 @@ type Trace = Vec<(fmi2Status, Vec<u64>)>;
 fn fmu_state_round_trip_restores_outputs_bitwise() {
     let h = Host::seal();
     // Coarse grid: the point is the state, not the resolution.
-    for (name, v) in [("grid_nx", 8.0), ("grid_ny", 4.0)] {
+    for (name, v) in [("grid_nx", 8), ("grid_ny", 4)] {
         let vr = sd::VARIABLES.iter().find(|x| x.name == name).unwrap().vr;
-        assert_eq!(h.set_real(vr, v), fmi2OK);
+        assert_eq!(h.set_integer(vr, v), fmi2OK);
     }
     h.init();
     let drive = |k: usize| -> (fmi2Status, Vec<u64>) {
@@ -752,6 +819,8 @@ static FLAKY_VARS: &[VarInfo] = &[
         unit: None,
         display_unit: None,
         description: "",
+        declared_type: None,
+        items: &[],
     },
     VarInfo {
         name: "limit",
@@ -766,6 +835,8 @@ static FLAKY_VARS: &[VarInfo] = &[
         unit: None,
         display_unit: None,
         description: "",
+        declared_type: None,
+        items: &[],
     },
 ];
 

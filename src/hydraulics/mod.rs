@@ -173,7 +173,7 @@ impl BrakeHydraulics {
                 input.pedal_travel_m, input.seal_force_n
             )));
         }
-        let hmax = self.params.integrator.max_substep_s;
+        let hmax = self.params.max_substep;
         let n = (h_s / hmax).ceil().max(1.0);
         if n > 1e7 {
             return Err(HydraulicError(format!(

@@ -22,16 +22,25 @@ pub fn descriptor_by_identifier(id: &str) -> Option<&'static ModelDescriptor> {
         .find(|d| d.model_identifier == id)
 }
 
-/// Name of the Real parameter with this value reference, if it is one.
-pub(crate) fn real_parameter_name(
+/// Name of the parameter with this value reference that the fmi2Get/Set functions of type
+/// `ty` access (Integer ones also Enumerations), if it is one.
+pub(crate) fn parameter_name(
     vars: &'static [crate::fmi2::VarInfo],
     vr: u32,
+    ty: crate::fmi2::VarType,
 ) -> Option<&'static str> {
     vars.iter()
         .find(|v| {
-            v.vr == vr
-                && v.ty == crate::fmi2::VarType::Real
-                && v.causality == crate::fmi2::Causality::Parameter
+            v.vr == vr && v.ty.access() == ty && v.causality == crate::fmi2::Causality::Parameter
         })
         .map(|v| v.name)
+}
+
+/// A table parameter (stored as an `f64` whole number, see `param_table`) as an fmi2Integer.
+pub(crate) fn whole(name: &str, x: Option<f64>) -> Result<i32, String> {
+    match x {
+        Some(x) if x.fract() == 0.0 && x.abs() <= f64::from(i32::MAX) => Ok(x as i32),
+        Some(x) => Err(format!("parameter '{name}' = {x} is not a 32-bit integer")),
+        None => Err(format!("parameter '{name}' is not in the parameter table")),
+    }
 }

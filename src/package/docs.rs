@@ -5,7 +5,7 @@
 //! units and descriptions from the modelDescription, the step from [`CosimParams`].
 
 use crate::cosim::CosimParams;
-use crate::fmi2::{ModelDescriptor, Start};
+use crate::fmi2::{ModelDescriptor, Start, VarType};
 
 use super::ssp::CONNECTIONS;
 
@@ -143,10 +143,18 @@ pub fn documentation_html(desc: &ModelDescriptor, platforms: &[&str]) -> String 
     for v in desc.variables {
         let start = match v.start {
             Some(Start::Real(x)) => x.to_string(),
-            Some(Start::Integer(x)) => x.to_string(),
+            Some(Start::Integer(x)) => match v.items.iter().find(|i| i64::from(i.value) == x) {
+                Some(item) => format!("{x} ({})", item.name),
+                None => x.to_string(),
+            },
             Some(Start::Boolean(x)) => x.to_string(),
             Some(Start::String(x)) => x.to_string(),
             None => String::new(),
+        };
+        // An Enumeration's items are its range: name them beside its meaning.
+        let description = match v.ty {
+            VarType::Enumeration => format!("{}: {}", v.description, v.range_text()),
+            _ => v.description.to_string(),
         };
         rows.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{:?}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
@@ -160,7 +168,7 @@ pub fn documentation_html(desc: &ModelDescriptor, platforms: &[&str]) -> String 
             esc(&start),
             opt_num(v.min),
             opt_num(v.max),
-            esc(v.description)
+            esc(&description)
         ));
     }
     format!(

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 
 use crate::cosim::CosimParams;
-use crate::fmi2::{Causality, ModelDescriptor, Start, VarType};
+use crate::fmi2::{Causality, ModelDescriptor, Start, VarInfo, VarType};
 
 use super::docs::esc;
 
@@ -61,10 +61,17 @@ fn type_element(ty: VarType) -> &'static str {
         VarType::Integer => "Integer",
         VarType::Boolean => "Boolean",
         VarType::String => "String",
+        VarType::Enumeration => "Enumeration",
     }
 }
 
-fn start_value(start: &Start) -> String {
+/// A start value as an SSV value: an Enumeration's by its item's name (SSP 1.0 ssv:Enumeration).
+fn start_value(v: &VarInfo, start: &Start) -> String {
+    if let (VarType::Enumeration, Start::Integer(x)) = (v.ty, start) {
+        if let Some(item) = v.items.iter().find(|i| i64::from(i.value) == *x) {
+            return esc(item.name);
+        }
+    }
     match start {
         Start::Real(x) => format!("{x:?}"),
         Start::Integer(x) => x.to_string(),
@@ -105,7 +112,7 @@ fn component_xml(element: &str, desc: &ModelDescriptor) -> String {
             params.push_str(&format!(
                 "                  <ssv:Parameter name=\"{}\"><ssv:{ty} value=\"{}\"/></ssv:Parameter>\n",
                 v.name,
-                start_value(s)
+                start_value(v, s)
             ));
         }
     }

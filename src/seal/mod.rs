@@ -59,15 +59,7 @@ impl std::fmt::Display for ParamError {
 }
 impl std::error::Error for ParamError {}
 
-/// Description of one settable parameter (name as in `SealParams`, SI unit, allowed range).
-#[derive(Debug, Clone, Copy)]
-pub struct ParamInfo {
-    pub name: &'static str,
-    pub unit: &'static str,
-    pub min: f64,
-    pub max: f64,
-    pub description: &'static str,
-}
+pub use crate::param_table::{ParamInfo, ParamKind};
 
 /// Which coupled solver to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]

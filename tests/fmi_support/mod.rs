@@ -65,13 +65,14 @@ pub fn input_profile(k: usize) -> (f64, f64) {
 }
 
 /// A coarse contact grid (8 x 4) keeps 1,000 solver steps cheap; the comparison is about
-/// the binding, not the resolution. (name, value) pairs set on both sides.
-pub const COARSE_GRID: [(&str, f64); 2] = [("grid_nx", 8.0), ("grid_ny", 4.0)];
+/// the binding, not the resolution. (name, value) pairs set on both sides (Integer
+/// parameters of the FMU).
+pub const COARSE_GRID: [(&str, i32); 2] = [("grid_nx", 8), ("grid_ny", 4)];
 
 pub fn coarse_params() -> sealdrag::seal::SealParams {
     let mut p = sealdrag::seal::SealParams::default();
     for (n, v) in COARSE_GRID {
-        p.set(n, v).expect("grid parameter");
+        p.set(n, f64::from(v)).expect("grid parameter");
     }
     p
 }

@@ -4,6 +4,8 @@ use super::{FMU_FILES, FmuHydraulics, FmuSeal, RealSlave, needs_packaging};
 use crate::cosim::CosimError;
 use crate::fmi2::import::{Fmu2Slave, ImportError};
 use crate::fmi2::model::VarType;
+use crate::fmi2::types::fmi2Status;
+use crate::param_table::{ParamInfo, ParamKind};
 
 /// Package the FMUs into `dir` if they are missing or older than the executable, from the
 /// cdylib next to the executable (`target/<profile>/libsealdrag.so`).
@@ -57,18 +59,31 @@ impl RealSlave for Fmu2Slave {
 }
 
 /// Load an FMU, set every parameter `params` lists by name, and initialise it at t = 0.
+/// One parameter value as the FMU declares its type (see `param_table::ParamKind`).
+fn set_param(s: &mut Fmu2Slave, info: &ParamInfo, v: f64) -> Result<fmi2Status, ImportError> {
+    match info.kind {
+        ParamKind::Real => s.set_real_by_name(info.name, v),
+        // Whole numbers of 32 bits by the table's own check (its min/max fit fmi2Integer).
+        ParamKind::Integer | ParamKind::Enumeration(_) => {
+            s.set_integer_by_name(info.name, v as i32)
+        }
+        ParamKind::Boolean => s.set_boolean_by_name(info.name, v != 0.0),
+    }
+}
+
 fn load_one(
     path: &std::path::Path,
     instance: &str,
-    params: &[(&str, f64)],
+    params: &[(&ParamInfo, f64)],
     booleans: &[(&str, bool)],
 ) -> Result<Fmu2Slave, CosimError> {
     let mut s = Fmu2Slave::load(path, instance).map_err(ie)?;
     s.setup_experiment(0.0, None).map_err(ie)?;
     s.enter_initialization_mode().map_err(ie)?;
-    for (name, v) in params {
-        s.set_real_by_name(name, *v)
-            .map_err(|e| CosimError::Fmu(format!("{instance}: parameter {name} = {v}: {e}")))?;
+    for (info, v) in params {
+        set_param(&mut s, info, *v).map_err(|e| {
+            CosimError::Fmu(format!("{instance}: parameter {} = {v}: {e}", info.name))
+        })?;
     }
     for (name, v) in booleans {
         s.set_boolean_by_name(name, *v)
@@ -86,13 +101,13 @@ pub fn load(
     hydraulics: &crate::hydraulics::HydraulicParams,
     params: crate::cosim::CosimParams,
 ) -> Result<FmuCoSimulation, CosimError> {
-    let hyd_params: Vec<(&str, f64)> = crate::hydraulics::HydraulicParams::infos()
+    let hyd_params: Vec<(&ParamInfo, f64)> = crate::hydraulics::HydraulicParams::infos()
         .iter()
-        .filter_map(|i| hydraulics.get(i.name).map(|v| (i.name, v)))
+        .filter_map(|i| hydraulics.get(i.name).map(|v| (i, v)))
         .collect();
-    let seal_params: Vec<(&str, f64)> = crate::seal::SealParams::infos()
+    let seal_params: Vec<(&ParamInfo, f64)> = crate::seal::SealParams::infos()
         .iter()
-        .filter_map(|i| seal.get(i.name).map(|v| (i.name, v)))
+        .filter_map(|i| seal.get(i.name).map(|v| (i, v)))
         .collect();
     let h = load_one(
         &dir.join(FMU_FILES[0]),
