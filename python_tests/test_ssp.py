@@ -61,18 +61,16 @@ def test_ssd_declares_the_loop(ssd, seal, hyd):
         # the default parameter set: every parameter at its start value
         params = {p.get("name"): p[0].get("value")
                   for p in c.findall(".//ssv:ParameterSet/ssv:Parameters/ssv:Parameter", NS)}
-        declared = [v for v in m.md.modelVariables if v.causality == "parameter"]
+        # Enumerations stay at their start value, out of the set: libcosim 0.0.6 aborts on
+        # ssv:Enumeration (src/package/ssp.rs).
+        declared = [v for v in m.md.modelVariables
+                    if v.causality == "parameter" and v.type != "Enumeration"]
         assert set(params) == {v.name for v in declared}
-        types = {"Real": "Real", "Integer": "Integer", "Boolean": "Boolean",
-                 "Enumeration": "Enumeration"}
         for v in declared:
-            # SSP 1.0: the parameter's ssv type is its FMI type; an Enumeration by item name.
+            # SSP 1.0: the parameter's ssv type is its FMI type.
             elem = c.find(f".//ssv:Parameter[@name='{v.name}']", NS)[0]
-            assert elem.tag == f"{{{NS['ssv']}}}{types[v.type]}", (v.name, elem.tag)
-            if v.type == "Enumeration":
-                items = {int(i.value): i.name for i in v.declaredType.items}
-                want = items[int(v.start)]
-            elif v.type == "Boolean":
+            assert elem.tag == f"{{{NS['ssv']}}}{v.type}", (v.name, elem.tag)
+            if v.type == "Boolean":
                 want = str(v.start).lower()
             else:
                 want = v.start

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 
 use crate::cosim::CosimParams;
-use crate::fmi2::{Causality, ModelDescriptor, Start, VarInfo, VarType};
+use crate::fmi2::{Causality, ModelDescriptor, Start, VarType};
 
 use super::docs::esc;
 
@@ -65,13 +65,7 @@ fn type_element(ty: VarType) -> &'static str {
     }
 }
 
-/// A start value as an SSV value: an Enumeration's by its item's name (SSP 1.0 ssv:Enumeration).
-fn start_value(v: &VarInfo, start: &Start) -> String {
-    if let (VarType::Enumeration, Start::Integer(x)) = (v.ty, start) {
-        if let Some(item) = v.items.iter().find(|i| i64::from(i.value) == *x) {
-            return esc(item.name);
-        }
-    }
+fn start_value(start: &Start) -> String {
     match start {
         Start::Real(x) => format!("{x:?}"),
         Start::Integer(x) => x.to_string(),
@@ -108,11 +102,15 @@ fn component_xml(element: &str, desc: &ModelDescriptor) -> String {
                 v.name
             ));
         }
-        if let (Causality::Parameter, Some(s)) = (v.causality, &v.start) {
+        // Enumerations stay at their start value and out of the set: libcosim 0.0.6's SSP
+        // parser aborts the process on ssv:Enumeration (ssp_parser.cpp: "Internal error"),
+        // and ssv:Integer for an Enumeration would misstate its type.
+        let in_set = v.ty != VarType::Enumeration;
+        if let (Causality::Parameter, Some(s), true) = (v.causality, &v.start, in_set) {
             params.push_str(&format!(
                 "                  <ssv:Parameter name=\"{}\"><ssv:{ty} value=\"{}\"/></ssv:Parameter>\n",
                 v.name,
-                start_value(v, s)
+                start_value(s)
             ));
         }
     }
