@@ -33,3 +33,6 @@ pub mod package;
 pub mod param_table;
 pub mod seal;
 pub mod units;
+
+// The cdylib serves both FMUs: the generic FMI layer exports them from this list.
+export_fmi2!(models::DESCRIPTORS);

@@ -20,6 +20,7 @@ use std::sync::Mutex;
 use super::exports::*;
 use super::model::{Causality, ModelDescriptor, VarInfo, VarType};
 use super::types::*;
+use crate::fmi2Instantiate;
 use crate::models::{brake_hydraulics, seal_drag};
 
 /// Messages the FMU logged: (status, text).

@@ -13,6 +13,7 @@ use std::sync::{Mutex, MutexGuard, PoisonError};
 use libc::{c_char, size_t};
 
 use super::instance::*;
+use super::model::ModelDescriptor;
 use super::types::*;
 
 /// The live instances of this process, by address. A component pointer is dereferenced only
@@ -195,10 +196,51 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     })
 }
 
+/// Exports `fmi2Instantiate` for the models a binary serves: the FMI layer is generic and
+/// names no model; the crate hands it its list (`export_fmi2!(models::DESCRIPTORS)` in
+/// lib.rs), and the instance is of the model whose GUID the host asks for.
+#[macro_export]
+macro_rules! export_fmi2 {
+    ($models:expr) => {
+        /// # Safety
+        /// FMI 2.0 contract for fmi2Instantiate.
+        #[allow(unsafe_code, non_snake_case)]
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn fmi2Instantiate(
+            instanceName: $crate::fmi2::types::fmi2String,
+            fmuType: $crate::fmi2::types::fmi2Type,
+            fmuGUID: $crate::fmi2::types::fmi2String,
+            fmuResourceLocation: $crate::fmi2::types::fmi2String,
+            functions: *const $crate::fmi2::types::fmi2CallbackFunctions,
+            visible: $crate::fmi2::types::fmi2Boolean,
+            loggingOn: $crate::fmi2::types::fmi2Boolean,
+        ) -> $crate::fmi2::types::fmi2Component {
+            // The list outside the unsafe block: it is the caller's expression.
+            let models: &'static [&'static $crate::fmi2::ModelDescriptor] = $models;
+            // SAFETY: the host's arguments, passed on under the same contract.
+            unsafe {
+                $crate::fmi2::exports::instantiate(
+                    models,
+                    instanceName,
+                    fmuType,
+                    fmuGUID,
+                    fmuResourceLocation,
+                    functions,
+                    visible,
+                    loggingOn,
+                )
+            }
+        }
+    };
+}
+
+/// fmi2Instantiate over the model list `models` (see [`export_fmi2!`]).
+///
 /// # Safety
 /// FMI 2.0 contract for fmi2Instantiate.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2Instantiate(
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate(
+    models: &'static [&'static ModelDescriptor],
     instanceName: fmi2String,
     fmuType: fmi2Type,
     fmuGUID: fmi2String,
@@ -234,8 +276,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let Some(guid) = (unsafe { string(fmuGUID) }) else {
             return fail(format!("fmi2Instantiate: '{name}': fmuGUID is NULL"));
         };
-        let Some(desc) = crate::models::descriptor_by_guid(&guid) else {
-            let known: Vec<String> = crate::models::DESCRIPTORS
+        let Some(desc) = models.iter().copied().find(|d| d.guid == guid) else {
+            let known: Vec<String> = models
                 .iter()
                 .map(|d| format!("{} {}", d.model_identifier, d.guid))
                 .collect();

@@ -24,6 +24,7 @@ use super::instance::comm_point_tolerance;
 use super::model::*;
 use super::tests::{SinkPtr, callbacks};
 use super::types::*;
+use crate::fmi2Instantiate;
 use crate::models::{brake_hydraulics, seal_drag};
 
 /// States of spec §4.2.4 a synchronous slave can reach (StepInProgress/StepCanceled need an

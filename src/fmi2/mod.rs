@@ -8,7 +8,8 @@
 //! - `drive` (tests and feature `fuzzing`): a safe in-process host and the fuzz drivers.
 //! - [`import`]: a small safe importer (dlopen) for our own co-simulation master.
 //!
-//! `fmi2Instantiate` picks the model by GUID from [`crate::models::DESCRIPTORS`]; one cdylib
+//! The layer names no model: `export_fmi2!(list)` (invoked in lib.rs with the crate's model
+//! list) exports `fmi2Instantiate`, which picks the model by GUID from that list; one cdylib
 //! serves every FMU. Instances share nothing mutable.
 
 pub mod blob;
@@ -28,6 +29,6 @@ mod state_tests;
 mod tests;
 
 pub use model::{
-    Causality, Diagnostics, EnumItem, Initial, Level, Model, ModelDescriptor, ModelError, Start,
-    VarInfo, VarType, Variability,
+    Causality, Diagnostics, EnumItem, FmuModel, Initial, Level, Model, ModelDescriptor, ModelError,
+    Start, VarInfo, VarType, Variability,
 };

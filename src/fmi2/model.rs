@@ -5,6 +5,7 @@
 //! machine, value-reference lookup, type, finiteness, range and causality/variability checks,
 //! logging, FMU-state bookkeeping. A [`Model`] only stores values, steps, and (de)serialises.
 
+use serde::{Serialize, de::DeserializeOwned};
 use serde_json::Value;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -213,10 +214,37 @@ impl std::fmt::Display for ModelError {
     }
 }
 
-/// One FMU's model. Value references passed in are already checked by the layer to exist in
-/// [`ModelDescriptor::variables`], to have the right type, a finite in-range value and to be
-/// settable in the current state; the model may still refuse (e.g. parameter consistency).
+/// One FMU's model as the layer drives it (a trait object). Every model gets it from the one
+/// blanket implementation over [`FmuModel`]; only test doubles implement it by hand.
 pub trait Model: Send {
+    fn get_real(&self, vr: u32) -> Result<f64, String>;
+    fn get_integer(&self, vr: u32) -> Result<i32, String>;
+    fn get_boolean(&self, vr: u32) -> Result<bool, String>;
+    fn set_real(&mut self, vr: u32, value: f64, diag: &mut Diagnostics) -> Result<(), String>;
+    fn set_integer(&mut self, vr: u32, value: i32, diag: &mut Diagnostics) -> Result<(), String>;
+    fn set_boolean(&mut self, vr: u32, value: bool, diag: &mut Diagnostics) -> Result<(), String>;
+    fn exit_initialization(&mut self, diag: &mut Diagnostics) -> Result<(), ModelError>;
+    fn do_step(&mut self, t: f64, h: f64, diag: &mut Diagnostics) -> Result<(), ModelError>;
+    /// Back to the state right after instantiation (start values).
+    fn reset(&mut self);
+    fn clone_box(&self) -> Box<dyn Model>;
+    /// Full state as JSON (parameters, inputs, physics state, outputs).
+    fn save_state(&self) -> Result<Value, String>;
+    /// Inverse of [`Model::save_state`]; must reject anything inconsistent without changing `self`.
+    fn load_state(&mut self, state: Value) -> Result<(), String>;
+    /// [`FmuModel::validate`] of a state just restored by [`Model::load_state`].
+    fn validate_state(&self, initialized: Option<bool>) -> Result<(), String>;
+}
+
+/// What a model writes: its values, its steps and the check of a restored state. Value
+/// references passed in are already checked by the layer to exist in
+/// [`ModelDescriptor::variables`], to have the right type, an allowed value (finite, in range,
+/// an Enumeration's item) and to be settable in the current state; the model may still refuse
+/// (e.g. parameter consistency). Reset, copies and FMU states come from the blanket
+/// [`Model`] implementation: `Default` is the state after instantiation, `Clone` a copy, and
+/// serde the (de)serialised state, which is never trusted: every restored state passes
+/// [`FmuModel::validate`] before it is used.
+pub trait FmuModel: Clone + Default + Serialize + DeserializeOwned + Send + 'static {
     fn get_real(&self, vr: u32) -> Result<f64, String>;
     fn get_integer(&self, vr: u32) -> Result<i32, String> {
         Err(format!("no Integer variable with value reference {vr}"))
@@ -245,22 +273,62 @@ pub trait Model: Send {
     /// Advance from `t` to `t + h` with the inputs held; refresh the outputs. On `Err` the model
     /// must be unchanged (the layer relies on it for fmi2Discard).
     fn do_step(&mut self, t: f64, h: f64, diag: &mut Diagnostics) -> Result<(), ModelError>;
-    /// Back to the state right after instantiation (start values).
-    fn reset(&mut self);
-    fn clone_box(&self) -> Box<dyn Model>;
-    /// Full state as JSON (parameters, inputs, physics state, outputs).
-    fn save_state(&self) -> Result<Value, String>;
-    /// Inverse of [`Model::save_state`]; must reject anything inconsistent without changing `self`.
-    fn load_state(&mut self, state: Value) -> Result<(), String>;
-    /// Check a state just restored by [`Model::load_state`] (into a fresh model) for what the
-    /// layer cannot see. The layer has already checked every input and parameter against its
-    /// variable's range (the rules of fmi2SetReal) and every output for finiteness; the model
-    /// checks the rest: parameter consistency, grid sizes, and its physics' own state (within
-    /// the model's domain, consistent with the parameters). `initialized`: whether the restored
-    /// layer state is after a successful exitInitializationMode (the physics must exist then,
-    /// and not before); None when the layer cannot tell (the Error state, reached also by a
-    /// failed exitInitializationMode). An error names the field and the allowed values.
-    fn validate_state(&self, initialized: Option<bool>) -> Result<(), String>;
+    /// Check a deserialised state for what the layer cannot see. The layer checks every input
+    /// and parameter against its variable's range (the rules of the setters) and every output
+    /// for finiteness; the model checks the rest: parameter consistency, grid sizes, and its
+    /// physics' own state (within the model's domain, consistent with the parameters).
+    /// `initialized`: whether the restored layer state is after a successful
+    /// exitInitializationMode (the physics must exist then, and not before); None when the
+    /// layer cannot tell (the Error state, reached also by a failed exitInitializationMode,
+    /// and the model's own check while deserialising). An error names the field and the
+    /// allowed values.
+    fn validate(&self, initialized: Option<bool>) -> Result<(), String>;
+}
+
+impl<M: FmuModel> Model for M {
+    fn get_real(&self, vr: u32) -> Result<f64, String> {
+        FmuModel::get_real(self, vr)
+    }
+    fn get_integer(&self, vr: u32) -> Result<i32, String> {
+        FmuModel::get_integer(self, vr)
+    }
+    fn get_boolean(&self, vr: u32) -> Result<bool, String> {
+        FmuModel::get_boolean(self, vr)
+    }
+    fn set_real(&mut self, vr: u32, value: f64, diag: &mut Diagnostics) -> Result<(), String> {
+        FmuModel::set_real(self, vr, value, diag)
+    }
+    fn set_integer(&mut self, vr: u32, value: i32, diag: &mut Diagnostics) -> Result<(), String> {
+        FmuModel::set_integer(self, vr, value, diag)
+    }
+    fn set_boolean(&mut self, vr: u32, value: bool, diag: &mut Diagnostics) -> Result<(), String> {
+        FmuModel::set_boolean(self, vr, value, diag)
+    }
+    fn exit_initialization(&mut self, diag: &mut Diagnostics) -> Result<(), ModelError> {
+        FmuModel::exit_initialization(self, diag)
+    }
+    fn do_step(&mut self, t: f64, h: f64, diag: &mut Diagnostics) -> Result<(), ModelError> {
+        FmuModel::do_step(self, t, h, diag)
+    }
+    fn reset(&mut self) {
+        *self = M::default();
+    }
+    fn clone_box(&self) -> Box<dyn Model> {
+        Box::new(self.clone())
+    }
+    fn save_state(&self) -> Result<Value, String> {
+        serde_json::to_value(self).map_err(|e| e.to_string())
+    }
+    fn load_state(&mut self, state: Value) -> Result<(), String> {
+        let m: M = serde_json::from_value(state).map_err(|e| e.to_string())?;
+        // Whatever layer state comes with it: the physics, if present, must be sound.
+        m.validate(None)?;
+        *self = m;
+        Ok(())
+    }
+    fn validate_state(&self, initialized: Option<bool>) -> Result<(), String> {
+        self.validate(initialized)
+    }
 }
 
 /// What the layer needs to know about a model: its identity, its variables, and a factory.

@@ -9,6 +9,7 @@ use super::exports::*;
 use super::instance::{self, Instance};
 use super::model::*;
 use super::types::*;
+use crate::fmi2Instantiate;
 use crate::models::seal_drag::vars as sd;
 
 /// Raw messages as the host logger receives them: (status, category or None, text).
@@ -768,9 +769,22 @@ struct Flaky {
     panic: bool,
 }
 
+// By hand, not through FmuModel: its reset keeps the failure it was built with.
 impl Model for Flaky {
     fn get_real(&self, _vr: u32) -> Result<f64, String> {
         Ok(self.x)
+    }
+    fn get_integer(&self, vr: u32) -> Result<i32, String> {
+        Err(format!("no Integer {vr}"))
+    }
+    fn get_boolean(&self, vr: u32) -> Result<bool, String> {
+        Err(format!("no Boolean {vr}"))
+    }
+    fn set_integer(&mut self, vr: u32, _v: i32, _d: &mut Diagnostics) -> Result<(), String> {
+        Err(format!("no Integer {vr}"))
+    }
+    fn set_boolean(&mut self, vr: u32, _v: bool, _d: &mut Diagnostics) -> Result<(), String> {
+        Err(format!("no Boolean {vr}"))
     }
     fn set_real(&mut self, _vr: u32, v: f64, _d: &mut Diagnostics) -> Result<(), String> {
         self.fail_at_or_above = v;
