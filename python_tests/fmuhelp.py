@@ -261,6 +261,8 @@ def seal_input_table(model: Model, h: float, n_steps: int) -> np.ndarray:
 
 
 def real_outputs(model: Model) -> list[str]:
+    """Every Real output the packaged modelDescription.xml declares (tests that read "all the
+    outputs" take them from here, not from a list kept by hand)."""
     return [v.name for v in model.md.modelVariables if v.causality == "output" and v.type == "Real"]
 
 

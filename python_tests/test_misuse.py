@@ -148,7 +148,7 @@ def test_nan_input_rejected_previous_kept(seal, log, name):
         after = fmu.getReal([vr])[0]
         assert after == before, f"{name} changed from {before} to {after} by a rejected NaN"
         _step_ok(fmu)
-        assert all(math.isfinite(x) for x in fmu.getReal([seal.vr(n) for n in fh.SEAL_REAL_OUTPUTS]))
+        assert all(math.isfinite(x) for x in fmu.getReal([seal.vr(n) for n in fh.real_outputs(seal)]))
     finally:
         fmu.freeInstance()
 

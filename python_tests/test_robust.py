@@ -81,7 +81,7 @@ def test_huge_steps_are_refused_not_integrated(seal, log):
     13; now each is a discard naming the stroke and the largest step that fits, and the state
     is unchanged."""
     fmu = seal.start(log)
-    outs = [seal.vr(n) for n in fh.SEAL_REAL_OUTPUTS]
+    outs = [seal.vr(n) for n in fh.real_outputs(seal)]
     try:
         fmu.setReal([seal.vr("piston_velocity")], [0.01])
         before = fmu.getReal(outs)
