@@ -30,5 +30,9 @@ pub mod hydraulics;
 pub mod models;
 pub mod numerics;
 pub mod package;
+pub mod param_table;
 pub mod seal;
 pub mod units;
+
+// The cdylib serves both FMUs: the generic FMI layer exports them from this list.
+export_fmi2!(models::DESCRIPTORS);

@@ -61,6 +61,7 @@ fn type_element(ty: VarType) -> &'static str {
         VarType::Integer => "Integer",
         VarType::Boolean => "Boolean",
         VarType::String => "String",
+        VarType::Enumeration => "Enumeration",
     }
 }
 
@@ -101,7 +102,11 @@ fn component_xml(element: &str, desc: &ModelDescriptor) -> String {
                 v.name
             ));
         }
-        if let (Causality::Parameter, Some(s)) = (v.causality, &v.start) {
+        // Enumerations stay at their start value and out of the set: libcosim 0.0.6's SSP
+        // parser aborts the process on ssv:Enumeration (ssp_parser.cpp: "Internal error"),
+        // and ssv:Integer for an Enumeration would misstate its type.
+        let in_set = v.ty != VarType::Enumeration;
+        if let (Causality::Parameter, Some(s), true) = (v.causality, &v.start, in_set) {
             params.push_str(&format!(
                 "                  <ssv:Parameter name=\"{}\"><ssv:{ty} value=\"{}\"/></ssv:Parameter>\n",
                 v.name,
