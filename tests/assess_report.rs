@@ -258,12 +258,14 @@ fn verdict_map_json_shape_and_svg_cells() {
     assert_eq!(c["drag_torque_nm"], 12.0);
     assert_eq!(pts[1]["conditions"][0]["error"], "seal step failed");
     assert!(v["conditions"].as_array().unwrap().is_empty());
-    let s = svg(&m);
+    let s = svg(&m, 5.0);
     assert!(s.starts_with("<svg") && s.trim_end().ends_with("</svg>"));
     assert_eq!(
-        s.matches("<rect x=").count(),
+        s.matches("<rect class=\"cell\"").count(),
         2,
         "one cell per point and condition"
     );
+    // The colour bar marks the threshold.
+    assert!(s.contains("class=\"threshold\" data-value=\"5\""));
     assert!(s.contains("DRAG") && s.contains("failed") && s.contains("(defaults)"));
 }

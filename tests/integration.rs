@@ -7,6 +7,7 @@
 
 mod fmi_support;
 
+mod assess_figures;
 mod assess_inputs;
 mod assess_layout;
 mod assess_profile;

@@ -171,3 +171,52 @@ fn solve_reports_how_it_reached_the_steady_limit() {
     // On retraction the seal's force on the piston points towards the disc.
     assert!(v["friction_n"].as_f64().unwrap() > 0.0);
 }
+
+/// `solve --fields` (issue 15, the paper's Figs. 20–23 from the CLI): one CSV row per axial
+/// cell whose pressures integrate over the band (× π D) to the loads the solve reports, and
+/// a figure beside it with the two panels.
+#[test]
+fn solve_fields_integrate_to_the_reported_loads() {
+    let dir = std::env::temp_dir().join(format!("sealdrag_fields_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv_path = dir.join("f.csv");
+    let out = sealdrag()
+        .args(["solve", "--velocity", "-2mm/s", "--pressure", "1MPa"])
+        .args(["--temperature", "23", "--json", "--fields"])
+        .arg(&csv_path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let text = std::fs::read_to_string(&csv_path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').skip(2).map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len() as u64, v["grid_ny"].as_u64().unwrap());
+    let dy = v["contact_width_m"].as_f64().unwrap() / rows.len() as f64;
+    let area = dy * std::f64::consts::PI * 0.05; // piston_diameter_m default
+    for (field, load) in [
+        ("static_pressure_pa", "static_contact_force_n"),
+        ("asperity_pressure_pa", "asperity_load_n"),
+        ("fluid_pressure_pa", "fluid_load_n"),
+    ] {
+        let k = col(field) - 2;
+        let sum: f64 = rows.iter().map(|r| r[k]).sum::<f64>() * area;
+        let want = v[load].as_f64().unwrap();
+        assert!(
+            (sum / want - 1.0).abs() < 1e-5,
+            "{field}: {sum} vs {load} {want}"
+        );
+    }
+    let svg_path = v["fields_svg"].as_str().unwrap();
+    let svg = std::fs::read_to_string(svg_path).unwrap();
+    assert_eq!(sealdrag::assess::chart::plot_boxes(&svg).len(), 2);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -232,12 +232,159 @@ pub fn markdown(m: &VerdictMap) -> String {
     s
 }
 
-/// Colour of a drag torque: log scale from 0.1 N·m (pale) through 5 N·m (the threshold,
-/// orange) to 200 N·m (dark red).
-fn torque_colour(t: f64) -> String {
-    let x = ((t.max(0.1).log10() + 1.0) / (200f64.log10() + 1.0)).clamp(0.0, 1.0);
-    let (r, g, b) = (255.0 - 80.0 * x, 245.0 - 225.0 * x, 200.0 - 180.0 * x);
-    format!("#{:02x}{:02x}{:02x}", r as u8, g as u8, b as u8)
+/// The map's colour scale of the drag torque, fitted to the cells' torques and always
+/// holding the drag threshold: linear from the smallest torque (or 0) to 10 % above the
+/// larger of the largest torque and the threshold; logarithmic when that spans more than
+/// 50:1 (the paper's 2–112 N·m would otherwise leave every cell below 5 N·m alike). Below
+/// the threshold pale yellow to orange, from it on red to dark red: the hue says the side.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TorqueScale {
+    /// Ends of the scale [N·m].
+    pub lo_nm: f64,
+    pub hi_nm: f64,
+    /// Drag threshold [N·m].
+    pub threshold_nm: f64,
+    pub log: bool,
+}
+
+impl TorqueScale {
+    pub fn fit(torques_nm: impl Iterator<Item = f64>, threshold_nm: f64) -> Self {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for t in torques_nm.filter(|t| t.is_finite()) {
+            lo = lo.min(t.max(0.0));
+            hi = hi.max(t);
+        }
+        if lo > hi {
+            (lo, hi) = (0.0, threshold_nm);
+        }
+        let hi = hi.max(threshold_nm) * 1.1;
+        let lo = lo.min(threshold_nm);
+        if lo > 0.0 && hi / lo > 50.0 {
+            Self {
+                lo_nm: lo,
+                hi_nm: hi,
+                threshold_nm,
+                log: true,
+            }
+        } else {
+            Self {
+                lo_nm: if lo < 0.5 * threshold_nm {
+                    0.0
+                } else {
+                    lo * 0.9
+                },
+                hi_nm: hi,
+                threshold_nm,
+                log: false,
+            }
+        }
+    }
+
+    /// Position of a torque on the scale, 0..1.
+    pub fn position(&self, t_nm: f64) -> f64 {
+        let x = if self.log {
+            let t = t_nm.max(self.lo_nm);
+            (t / self.lo_nm).ln() / (self.hi_nm / self.lo_nm).ln()
+        } else {
+            (t_nm - self.lo_nm) / (self.hi_nm - self.lo_nm)
+        };
+        x.clamp(0.0, 1.0)
+    }
+
+    /// The fill of a cell with this torque.
+    pub fn colour(&self, t_nm: f64) -> String {
+        let x = self.position(t_nm);
+        let xt = self.position(self.threshold_nm);
+        let lerp = |a: [f64; 3], b: [f64; 3], f: f64| {
+            let f = f.clamp(0.0, 1.0);
+            let c = |k: usize| (a[k] + (b[k] - a[k]) * f).round() as u8;
+            format!("#{:02x}{:02x}{:02x}", c(0), c(1), c(2))
+        };
+        if t_nm >= self.threshold_nm {
+            let f = if xt < 1.0 { (x - xt) / (1.0 - xt) } else { 0.0 };
+            lerp([227.0, 74.0, 51.0], [103.0, 0.0, 13.0], f)
+        } else {
+            let f = if xt > 0.0 { x / xt } else { 0.0 };
+            lerp([255.0, 250.0, 220.0], [247.0, 152.0, 56.0], f)
+        }
+    }
+}
+
+/// A horizontal colour bar of `scale` at (x, y), `w` px wide, with ticks and the threshold
+/// marked (`class="threshold"`, its torque in `data-value`).
+fn colour_bar(s: &mut String, scale: &TorqueScale, x: f64, y: f64, w: f64) {
+    let n = 60;
+    for k in 0..n {
+        let f0 = k as f64 / n as f64;
+        let t = scale.torque_at((k as f64 + 0.5) / n as f64);
+        let _ = writeln!(
+            s,
+            "<rect x=\"{:.1}\" y=\"{y}\" width=\"{:.2}\" height=\"14\" fill=\"{}\"/>",
+            x + f0 * w,
+            w / n as f64 + 0.3,
+            scale.colour(t)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "<rect x=\"{x}\" y=\"{y}\" width=\"{w}\" height=\"14\" fill=\"none\" stroke=\"#666\"/>"
+    );
+    let ticks: Vec<f64> = if scale.log {
+        let mut v = Vec::new();
+        let mut d = 10f64.powf(scale.lo_nm.log10().floor());
+        while d <= scale.hi_nm {
+            for m in [1.0, 2.0, 5.0] {
+                let t = m * d;
+                if t >= scale.lo_nm && t <= scale.hi_nm {
+                    v.push(t);
+                }
+            }
+            d *= 10.0;
+        }
+        v
+    } else {
+        let step = super::chart::tick_step(scale.hi_nm - scale.lo_nm, 6.0);
+        let mut v = Vec::new();
+        let mut t = (scale.lo_nm / step).ceil() * step;
+        while t <= scale.hi_nm + 1e-9 {
+            v.push(t);
+            t += step;
+        }
+        v
+    };
+    for t in ticks {
+        let px = x + scale.position(t) * w;
+        let _ = writeln!(
+            s,
+            "<line x1=\"{px:.1}\" y1=\"{}\" x2=\"{px:.1}\" y2=\"{}\" stroke=\"#666\"/><text x=\"{px:.1}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
+            y + 14.0,
+            y + 18.0,
+            y + 30.0,
+            super::chart::fmt_tick(t, if scale.log { t } else { 0.1 })
+        );
+    }
+    let px = x + scale.position(scale.threshold_nm) * w;
+    let _ = writeln!(
+        s,
+        "<line class=\"threshold\" data-value=\"{}\" x1=\"{px:.2}\" y1=\"{}\" x2=\"{px:.2}\" y2=\"{}\" stroke=\"black\" stroke-width=\"2.5\"/>\
+         <text x=\"{px:.1}\" y=\"{}\" text-anchor=\"middle\" font-weight=\"bold\">{} N·m: drag threshold</text>",
+        scale.threshold_nm,
+        y - 4.0,
+        y + 18.0,
+        y - 7.0,
+        scale.threshold_nm
+    );
+}
+
+impl TorqueScale {
+    /// The torque at a position 0..1 of the scale (inverse of [`Self::position`]).
+    pub fn torque_at(&self, x: f64) -> f64 {
+        if self.log {
+            self.lo_nm * (self.hi_nm / self.lo_nm).powf(x)
+        } else {
+            self.lo_nm + x * (self.hi_nm - self.lo_nm)
+        }
+    }
 }
 
 fn esc(s: &str) -> String {
@@ -247,10 +394,18 @@ fn esc(s: &str) -> String {
 }
 
 /// The map as SVG: a column per grid point, a row per condition.
-pub fn svg(m: &VerdictMap) -> String {
+pub fn svg(m: &VerdictMap, threshold_nm: f64) -> String {
     let (cw, ch, left, top) = (100.0, 56.0, 130.0, 120.0);
-    let w = left + cw * m.points.len() as f64 + 20.0;
-    let h = top + ch * m.conditions.len() as f64 + 60.0;
+    let w = (left + cw * m.points.len() as f64 + 20.0).max(700.0);
+    let h = top + ch * m.conditions.len() as f64 + 120.0;
+    let scale = TorqueScale::fit(
+        m.points
+            .iter()
+            .flat_map(|p| p.runs.iter())
+            .filter_map(|r| r.as_ref().ok())
+            .map(|r| r.indices.drag_torque_nm),
+        threshold_nm,
+    );
     let mut s = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" \
          font-family=\"sans-serif\" font-size=\"11\">\n<rect width=\"{w}\" height=\"{h}\" fill=\"white\"/>\n\
@@ -286,7 +441,7 @@ pub fn svg(m: &VerdictMap) -> String {
                     let t = r.indices.drag_torque_nm;
                     let v = &r.indices.verdict;
                     (
-                        torque_colour(t),
+                        scale.colour(t),
                         if v.drag {
                             "DRAG".to_string()
                         } else {
@@ -300,7 +455,7 @@ pub fn svg(m: &VerdictMap) -> String {
             };
             let _ = writeln!(
                 s,
-                "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{fill}\" stroke=\"black\" stroke-width=\"{}\"{}/>",
+                "<rect class=\"cell\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{fill}\" stroke=\"black\" stroke-width=\"{}\"{}/>",
                 x + 2.0,
                 y + 2.0,
                 cw - 4.0,
@@ -340,10 +495,20 @@ pub fn svg(m: &VerdictMap) -> String {
             esc(c)
         );
     }
+    let bar_y = top + ch * m.conditions.len() as f64 + 40.0;
     let _ = writeln!(
         s,
-        "<text x=\"10\" y=\"{}\">colour: drag torque, log scale 0.1 N·m (pale) to 200 N·m (dark red); dashed: built-in defaults</text>\n</svg>",
-        h - 20.0
+        "<text x=\"10\" y=\"{}\">steady drag torque [N·m], {} scale</text>",
+        bar_y + 11.0,
+        if scale.log { "log" } else { "linear" }
+    );
+    colour_bar(&mut s, &scale, 260.0, bar_y, 400.0);
+    let _ = writeln!(
+        s,
+        "<text x=\"10\" y=\"{}\">thick frame: drag by any criterion (under 5 N·m a cell can drag by the pad contact</text>\n\
+         <text x=\"10\" y=\"{}\">or the piston advance); dashed frame: built-in defaults</text>\n</svg>",
+        h - 26.0,
+        h - 10.0
     );
     s
 }
@@ -422,10 +587,42 @@ mod tests {
         assert_eq!(g[3], vec![2.0, 3.0]);
     }
 
+    /// The assessment's torques (0.3–4.8 N·m) get distinct colours, the threshold stays on
+    /// the scale, and the hue changes side at 5 N·m.
     #[test]
-    fn torque_colour_darkens_with_torque() {
-        let (lo, hi) = (torque_colour(0.1), torque_colour(200.0));
-        assert_eq!(lo, "#fff5c8");
-        assert_eq!(hi, "#af1414");
+    fn torque_scale_fits_the_data_and_holds_the_threshold() {
+        let s = TorqueScale::fit([0.29, 0.52, 3.79, 4.8].into_iter(), 5.0);
+        assert!(!s.log);
+        assert!(s.hi_nm >= 5.0 && s.lo_nm <= 0.29);
+        let rgb = |c: String| {
+            let v = u32::from_str_radix(&c[1..], 16).unwrap();
+            [(v >> 16) as f64, ((v >> 8) & 255) as f64, (v & 255) as f64]
+        };
+        let (a, b) = (rgb(s.colour(0.3)), rgb(s.colour(4.8)));
+        let dist = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
+        assert!(dist > 80.0, "0.3 and 4.8 N·m too alike: {a:?} {b:?}");
+        // Below the threshold the green channel stays high (yellow/orange), above it drops.
+        assert!(rgb(s.colour(4.99))[1] > 120.0 && rgb(s.colour(5.0))[1] < 100.0);
+        // Wide data: log scale, ends at the data.
+        let l = TorqueScale::fit([0.3, 112.0].into_iter(), 5.0);
+        assert!(l.log && l.lo_nm == 0.3 && l.hi_nm > 112.0);
+        assert!((l.torque_at(l.position(5.0)) - 5.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn colour_bar_marks_the_threshold_at_its_torque() {
+        let scale = TorqueScale::fit([0.3, 4.8].into_iter(), 5.0);
+        let mut s = String::new();
+        colour_bar(&mut s, &scale, 260.0, 10.0, 400.0);
+        let line = s
+            .lines()
+            .find(|l| l.contains("class=\"threshold\""))
+            .unwrap();
+        assert_eq!(crate::assess::chart::attr(line, "data-value"), Some(5.0));
+        let x = crate::assess::chart::attr(line, "x1").unwrap();
+        assert!(
+            (x - (260.0 + 400.0 * 5.0 / scale.hi_nm)).abs() < 0.01,
+            "{x}"
+        );
     }
 }

@@ -6,10 +6,14 @@
 //! - [`indices`]: Table 6's indices, the verdict function and the steady-state test;
 //! - [`vehicle`]: the caliper pressure from a condition's deceleration and a stated vehicle;
 //! - [`map`]: the verdict map over parameters the paper leaves open;
-//! - [`report`]: console table, CSV, SVG (Figs. 17–19), `report.md`.
+//! - [`report`]: console table, CSV, `report.md`; [`figures`] (Figs. 17–19, the verdict
+//!   summary, the stick/slip loop) drawn by [`chart`].
 //!
 //! See `docs/assessment.md` for the definitions and the reasons behind them.
 
+pub mod chart;
+pub mod fields;
+pub mod figures;
 pub mod indices;
 pub mod map;
 pub mod profile;
@@ -381,6 +385,10 @@ pub struct AssessArgs {
     /// Run the models through the FMUs (default) or in-process.
     #[arg(long, value_enum, default_value_t = Backend::Fmu)]
     pub backend: Backend,
+    /// The condition whose contact fields (paper Figs. 22–23) are drawn at the paper's
+    /// instants, from an in-process rerun; `none` skips them.
+    #[arg(long, value_name = "CONDITION", default_value = "condition 2")]
+    pub fields: String,
 }
 
 /// The sensitivity study of §5.2: each parameter at ±20 % of its (possibly `--set`) value.
@@ -529,7 +537,11 @@ pub fn write_outputs(
         }
     );
     md.push_str(&report::table_markdown(runs));
-    md.push('\n');
+    write(
+        &dir.join("verdict_summary.svg"),
+        &figures::verdict_summary(runs, &setup.run.limits),
+    )?;
+    md.push_str("\n![verdict summary](verdict_summary.svg)\n\n");
     md.push_str(&report::mechanism_markdown(runs));
     md.push('\n');
     let seal_c = setup.cosim.seal_temperature_k - crate::cosim::KELVIN_OFFSET;
@@ -559,12 +571,16 @@ pub fn write_outputs(
             &dir.join(format!("{s}_fig18_friction.svg")),
             &report::fig18_friction(r),
         )?;
+        write(
+            &dir.join(format!("{s}_friction_loop.svg")),
+            &report::friction_loop(r),
+        )?;
         let _ = writeln!(
             md,
             "## {}\n\n{} steps, ended at {:.3} s ({}); restoring force (last extension) {} \
              sliding resistance (the paper's mechanism). Time history: [{s}.csv]({s}.csv).\n\n\
              ![velocity]({s}_fig17_velocity.svg)\n\n![pressure]({s}_fig17_pressure.svg)\n\n\
-             ![friction]({s}_fig18_friction.svg)\n",
+             ![friction]({s}_fig18_friction.svg)\n\n![stick/slip loop]({s}_friction_loop.svg)\n",
             r.name,
             r.steps,
             r.t_end_s,
@@ -580,13 +596,23 @@ pub fn write_outputs(
             },
         );
     }
+    let clearances = figures::Clearances {
+        double_at_rest_m: setup.hydraulics.pad_clearance
+            + setup.hydraulics.outer_clearance_at_rest(),
+        single_side_m: setup.run.limits.single_side_clearance_m,
+    };
     write(
         &dir.join("fig19_clearance.svg"),
-        &report::fig19_clearance(runs),
+        &report::fig19_clearance(runs, &clearances),
+    )?;
+    write(
+        &dir.join("drag_torque.svg"),
+        &figures::drag_torque(runs, &setup.run.limits),
     )?;
     let _ = writeln!(
         md,
-        "## Brake clearance (cf. Fig. 19)\n\n![clearance](fig19_clearance.svg)\n"
+        "## Brake clearance (cf. Fig. 19) and drag torque\n\n![clearance](fig19_clearance.svg)\n\n\
+         ![drag torque](drag_torque.svg)\n"
     );
     if let Some(s) = sensitivity {
         md.push_str(s);
@@ -872,8 +898,24 @@ pub fn run(args: AssessArgs) -> anyhow::Result<()> {
     if let Some(g) = &grid {
         std::fs::create_dir_all(&out)
             .map_err(|e| AssessError::Io(format!("{}: {e}", out.display())))?;
-        write(&out.join("verdict_map.svg"), &map::svg(g))?;
+        write(
+            &out.join("verdict_map.svg"),
+            &map::svg(g, setup.run.limits.drag_torque_nm),
+        )?;
         extra.push_str(&map::markdown(g));
+    }
+    if let Some((spec, run)) = specs
+        .iter()
+        .find(|s| s.condition.name == args.fields)
+        .and_then(|s| {
+            runs.iter()
+                .find(|r| r.name == s.condition.name)
+                .map(|r| (s, r))
+        })
+    {
+        std::fs::create_dir_all(&out)
+            .map_err(|e| AssessError::Io(format!("{}: {e}", out.display())))?;
+        extra.push_str(&fields::write(&out, &setup, spec, run)?);
     }
     extra.push_str(&sens.clone().unwrap_or_default());
     if !failures.is_empty() {

@@ -1,10 +1,10 @@
-//! Output of the assessment: the console table, CSV time histories, SVG plots (paper
-//! Figs. 17–19) and `report.md`.
-//!
-//! The SVG is written by hand (a polyline per series, axes, ticks, a legend): the plots are
-//! simple line charts, and a plotting crate would add a dependency tree to every build of the
-//! FMU binary for ~150 lines of text output.
+//! Output of the assessment: the console table, CSV time histories and `report.md`; the
+//! figures are in [`super::figures`] (drawn by [`super::chart`]).
 
+use super::chart::{Line, Panel, figure};
+pub use super::figures::{
+    COLORS, fig17_pressure, fig17_velocity, fig18_friction, fig19_clearance, friction_loop,
+};
 use super::runner::ConditionRun;
 use crate::cosim::Sample;
 use std::fmt::Write as _;
@@ -133,7 +133,20 @@ pub fn mechanism_markdown(runs: &[ConditionRun]) -> String {
     s
 }
 
-/// CSV of a history, SI units in the header.
+/// A CSV number at 7 significant digits (the solver's tolerances are ~1e-6 relative; full
+/// f64 digits only made the files 3x larger).
+pub fn csv_num(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else if x.is_finite() {
+        format!("{x:.6e}")
+    } else {
+        String::new()
+    }
+}
+
+/// CSV of a history, SI units in the header (`_s`, `_m`, `_mps`, `_pa`, `_n`, `_nm`;
+/// film ratios and the asperity share are dimensionless), 7 significant digits.
 pub fn history_csv(history: &[Sample]) -> String {
     let mut s = String::from(
         "t_s,pedal_travel_m,piston_velocity_mps,piston_displacement_m,caliper_pressure_pa,\
@@ -144,10 +157,9 @@ pub fn history_csv(history: &[Sample]) -> String {
     for x in history {
         let h = &x.hydraulics;
         let e = &x.seal;
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            x.t_s,
+        // Time on the 0.1 ms grid of the steps: 6 decimals keep any step >= 1 us exact.
+        let _ = write!(s, "{:.6}", x.t_s);
+        for v in [
             x.pedal_travel_m,
             h.piston_velocity_mps,
             h.piston_displacement_m,
@@ -165,8 +177,12 @@ pub fn history_csv(history: &[Sample]) -> String {
             e.film_ratio_min,
             e.film_ratio_mean,
             e.asperity_load_share,
-            e.wear_depth_max_m
-        );
+            e.wear_depth_max_m,
+        ] {
+            s.push(',');
+            s.push_str(&csv_num(v));
+        }
+        s.push('\n');
     }
     s
 }
@@ -178,258 +194,32 @@ pub struct Series<'a> {
     pub points: Vec<(f64, f64)>,
 }
 
-/// A "nice" tick step for a range (1, 2, 5 × 10^k), about `n` ticks.
-fn tick_step(range: f64, n: f64) -> f64 {
-    if !(range.is_finite() && range > 0.0) {
-        return 1.0;
-    }
-    let raw = range / n;
-    let mag = 10f64.powf(raw.log10().floor());
-    let f = raw / mag;
-    let m = if f < 1.5 {
-        1.0
-    } else if f < 3.5 {
-        2.0
-    } else if f < 7.5 {
-        5.0
-    } else {
-        10.0
-    };
-    m * mag
-}
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
-
-/// A line chart as SVG text. Non-finite points are skipped; series are thinned to at most
-/// ~4000 points by striding (the CSV keeps the full history).
+/// A single-panel line chart as SVG text ([`super::chart::figure`]). Non-finite points are
+/// skipped; series are thinned to at most ~4000 points by striding (the CSV keeps the full
+/// history).
 pub fn svg_chart(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> String {
-    let (w, h) = (900.0, 420.0);
-    let (ml, mr, mt, mb) = (80.0, 20.0, 40.0, 55.0);
-    let pw = w - ml - mr;
-    let ph = h - mt - mb;
-    let pts = series
-        .iter()
-        .flat_map(|s| s.points.iter())
-        .filter(|p| p.0.is_finite() && p.1.is_finite());
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for p in pts {
-        x0 = x0.min(p.0);
-        x1 = x1.max(p.0);
-        y0 = y0.min(p.1);
-        y1 = y1.max(p.1);
-    }
-    if x0 > x1 {
-        (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
-    }
-    if x1 - x0 <= 0.0 {
-        x1 = x0 + 1.0;
-    }
-    if y1 - y0 <= f64::EPSILON * y1.abs().max(1.0) {
-        let d = y1.abs().max(1.0) * 0.1;
-        y0 -= d;
-        y1 += d;
-    }
-    let pad = 0.05 * (y1 - y0);
-    y0 -= pad;
-    y1 += pad;
-    let sx = |x: f64| ml + (x - x0) / (x1 - x0) * pw;
-    let sy = |y: f64| mt + ph - (y - y0) / (y1 - y0) * ph;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
-    let _ = writeln!(
-        s,
-        r#"<text x="{}" y="22" text-anchor="middle" font-size="15">{}</text>"#,
-        w / 2.0,
-        esc(title)
-    );
-    // Grid and ticks.
-    let xs = tick_step(x1 - x0, 10.0);
-    let mut t = (x0 / xs).ceil() * xs;
-    while t <= x1 + 1e-12 * xs {
-        let px = sx(t);
-        let _ = writeln!(
-            s,
-            r##"<line x1="{px:.1}" y1="{mt}" x2="{px:.1}" y2="{:.1}" stroke="#ddd"/><text x="{px:.1}" y="{:.1}" text-anchor="middle">{}</text>"##,
-            mt + ph,
-            mt + ph + 16.0,
-            fmt_tick(t, xs)
-        );
-        t += xs;
-    }
-    let ys = tick_step(y1 - y0, 6.0);
-    let mut t = (y0 / ys).ceil() * ys;
-    while t <= y1 + 1e-12 * ys {
-        let py = sy(t);
-        let _ = writeln!(
-            s,
-            r##"<line x1="{ml}" y1="{py:.1}" x2="{:.1}" y2="{py:.1}" stroke="#ddd"/><text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"##,
-            ml + pw,
-            ml - 6.0,
-            py + 4.0,
-            fmt_tick(t, ys)
-        );
-        t += ys;
-    }
-    let _ = writeln!(
-        s,
-        r#"<rect x="{ml}" y="{mt}" width="{pw}" height="{ph}" fill="none" stroke="black"/>"#
-    );
-    let _ = writeln!(
-        s,
-        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
-        ml + pw / 2.0,
-        h - 12.0,
-        esc(x_label)
-    );
-    let _ = writeln!(
-        s,
-        r#"<text x="18" y="{:.1}" text-anchor="middle" transform="rotate(-90 18 {:.1})">{}</text>"#,
-        mt + ph / 2.0,
-        mt + ph / 2.0,
-        esc(y_label)
-    );
-    // Legend box (drawn after the curves below would hide them; drawn first, the curves
-    // would cross the text): curves first, then this box and the labels on top.
-    let mut legend = String::new();
-    if !series.is_empty() {
-        let _ = writeln!(
-            legend,
-            r##"<rect x="{:.1}" y="{:.1}" width="210" height="{:.1}" fill="white" fill-opacity="0.85" stroke="#999"/>"##,
-            ml + 5.0,
-            mt + 4.0,
-            16.0 * series.len() as f64 + 4.0
-        );
-    }
-    for (k, ser) in series.iter().enumerate() {
-        let stride = ser.points.len().div_ceil(4000).max(1);
-        let mut d = String::new();
-        for p in ser.points.iter().step_by(stride) {
-            if p.0.is_finite() && p.1.is_finite() {
-                let _ = write!(d, "{:.2},{:.2} ", sx(p.0), sy(p.1));
-            }
-        }
-        let _ = writeln!(
-            s,
-            r#"<polyline fill="none" stroke="{}" stroke-width="1.3" points="{}"/>"#,
-            ser.color,
-            d.trim_end()
-        );
-        let ly = mt + 14.0 + 16.0 * k as f64;
-        let _ = writeln!(
-            legend,
-            r#"<line x1="{:.1}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{}" stroke-width="2"/><text x="{:.1}" y="{:.1}">{}</text>"#,
-            ml + 10.0,
-            ml + 30.0,
-            ser.color,
-            ml + 35.0,
-            ly + 4.0,
-            esc(ser.label)
-        );
-    }
-    s.push_str(&legend);
-    s.push_str("</svg>\n");
-    s
-}
-
-fn fmt_tick(v: f64, step: f64) -> String {
-    let decimals = if step >= 1.0 {
-        0
-    } else {
-        (-step.log10()).ceil() as usize
-    };
-    let v = if v.abs() < step * 1e-9 { 0.0 } else { v };
-    format!("{v:.decimals$}")
-}
-
-const COLORS: [&str; 6] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
-];
-
-/// Figure 17: piston velocity [mm/s] and seal pressure [MPa] of one condition (two charts
-/// stacked in one file would need a layout engine: two files instead).
-pub fn fig17_velocity(run: &ConditionRun) -> String {
-    svg_chart(
-        &format!("Piston velocity, {} (cf. paper Fig. 17)", run.name),
-        "time [s]",
-        "piston velocity [mm/s]",
-        &[Series {
-            label: "piston velocity",
-            color: COLORS[0],
-            points: run
-                .history
-                .iter()
-                .map(|s| (s.t_s, s.hydraulics.piston_velocity_mps * 1e3))
-                .collect(),
-        }],
-    )
-}
-
-pub fn fig17_pressure(run: &ConditionRun) -> String {
-    svg_chart(
-        &format!("Seal (caliper) pressure, {} (cf. paper Fig. 17)", run.name),
-        "time [s]",
-        "seal pressure [MPa]",
-        &[Series {
-            label: "seal pressure",
-            color: COLORS[1],
-            points: run
-                .history
-                .iter()
-                .map(|s| (s.t_s, s.hydraulics.caliper_pressure_pa * 1e-6))
-                .collect(),
-        }],
-    )
-}
-
-/// Figure 18: friction force of the seal on the piston.
-pub fn fig18_friction(run: &ConditionRun) -> String {
-    svg_chart(
-        &format!(
-            "Seal friction on the piston, {} (cf. paper Fig. 18)",
-            run.name
-        ),
-        "time [s]",
-        "friction force [N] (> 0 towards the disc)",
-        &[Series {
-            label: "friction force",
-            color: COLORS[2],
-            points: run
-                .history
-                .iter()
-                .map(|s| (s.t_s, s.seal.friction_force_n))
-                .collect(),
-        }],
-    )
-}
-
-/// Figure 19: double-sided brake clearance of every condition in one chart.
-pub fn fig19_clearance(runs: &[ConditionRun]) -> String {
-    let series: Vec<Series> = runs
+    // chart::Line wants a 'static colour; the few callers pass one of ours or a literal.
+    let lines = series
         .iter()
         .enumerate()
-        .map(|(k, r)| Series {
-            label: &r.name,
-            color: COLORS[k % COLORS.len()],
-            points: r
-                .history
+        .map(|(k, s)| {
+            let color = COLORS
                 .iter()
-                .map(|s| (s.t_s, s.hydraulics.brake_clearance_double_m * 1e3))
-                .collect(),
+                .find(|c| **c == s.color)
+                .copied()
+                .unwrap_or(COLORS[k % COLORS.len()]);
+            Line::new(s.label, color, s.points.clone())
         })
         .collect();
-    svg_chart(
-        "Brake clearance, double-sided (cf. paper Fig. 19)",
-        "time [s]",
-        "clearance [mm] (< 0: pads compressed)",
-        &series,
+    figure(
+        title,
+        &[Panel {
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            lines,
+            height: 320.0,
+            ..Panel::default()
+        }],
     )
 }
 

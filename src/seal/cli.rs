@@ -31,6 +31,37 @@ pub struct SolveArgs {
     /// marching the time-dependent contact from rest to its steady limit.
     #[arg(long)]
     pub direct: bool,
+    /// Also write the contact fields across the seal (film pressure, asperity pressure,
+    /// static pressure, film thickness; paper Figs. 20–23) as CSV to this file, and as a
+    /// figure beside it (same name, `.svg`).
+    #[arg(long, value_name = "FILE.csv")]
+    pub fields: Option<std::path::PathBuf>,
+}
+
+/// Write the fields of `s` to `path` (CSV) and its `.svg` sibling; returns the SVG's path.
+fn write_fields(
+    path: &std::path::Path,
+    p: &SealParams,
+    input: &SealInput,
+    s: &super::ContactSolution,
+) -> anyhow::Result<std::path::PathBuf> {
+    let prof = super::fields::ContactProfile::of(s, p.composite_roughness_m())
+        .ok_or_else(|| anyhow::anyhow!("the solution holds no fields"))?;
+    let label = format!(
+        "{} MPa {} mm/s {} degC",
+        input.pressure_pa * 1e-6,
+        input.velocity_mps * 1e3,
+        input.temperature_c
+    );
+    let csv = super::fields::profiles_csv(&[(label.clone(), None, &prof)]);
+    std::fs::write(path, csv).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    let svg_path = path.with_extension("svg");
+    let svg = crate::assess::figures::contact_fields(
+        &format!("Contact across the seal at {label}"),
+        &[(label, &prof)],
+    );
+    std::fs::write(&svg_path, svg).map_err(|e| anyhow::anyhow!("{}: {e}", svg_path.display()))?;
+    Ok(svg_path)
 }
 
 /// Parse the `--set` overrides into parameters (errors name the parameter and its range;
@@ -55,6 +86,10 @@ pub fn run(args: SolveArgs) -> anyhow::Result<()> {
         let (s, info) = march_to_steady(&p, &input, None, None, &MarchParams::default())
             .map_err(|e| anyhow::anyhow!("no steady limit reached by marching from rest: {e}"))?;
         (s, Some(info))
+    };
+    let fields_svg = match &args.fields {
+        Some(path) => Some(write_fields(path, &p, &input, &s)?),
+        None => None,
     };
     let method = match &march {
         Some(m) => format!("marched from {}", m.started_from),
@@ -88,6 +123,8 @@ pub fn run(args: SolveArgs) -> anyhow::Result<()> {
             "grid_ny": s.ny,
             "method": method,
             "march": march,
+            "fields_csv": args.fields,
+            "fields_svg": fields_svg,
         });
         println!("{j}");
     } else {
@@ -132,6 +169,9 @@ pub fn run(args: SolveArgs) -> anyhow::Result<()> {
                 ""
             }
         );
+        if let (Some(csv), Some(svg)) = (&args.fields, &fields_svg) {
+            println!("fields: {} and {}", csv.display(), svg.display());
+        }
     }
     Ok(())
 }

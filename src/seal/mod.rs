@@ -31,6 +31,7 @@ use serde::{Deserialize, Serialize};
 pub mod cli;
 pub mod contact;
 pub mod elastic;
+pub mod fields;
 pub mod film;
 pub mod fluid;
 pub mod friction;

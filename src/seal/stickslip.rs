@@ -358,6 +358,17 @@ impl SealDrag {
     pub fn wear_depth_m(&self) -> &[f64] {
         &self.wear_m
     }
+    /// The contact solution of the last solved film step (read-only, for plots of the
+    /// fields: film and asperity pressure, film thickness). After a stuck step whose film
+    /// solve was deferred it is the last solved film (at most `film_defer_max_s` behind);
+    /// before the first step, an empty solution.
+    pub fn last_contact(&self) -> &ContactSolution {
+        if self.last.stuck {
+            &self.sol_stick
+        } else {
+            &self.sol_slip
+        }
+    }
 
     /// Sub-steps the film solves of the last step took (1 per solve when none was split;
     /// 0 for a step of length 0).

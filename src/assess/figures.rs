@@ -1,0 +1,679 @@
+//! The assessment's figures (paper Figs. 17–19 and what a design review needs beside them):
+//! thresholds drawn where the verdict reads them, apply/release shading with the pedal on a
+//! second axis, a panel at the µm scale of the end state (it decides the verdict), the
+//! friction/displacement loop and a one-figure verdict summary. Drawing: [`super::chart`].
+
+use super::chart::{Line, Panel, RefLine, RightAxis, Span, esc, figure};
+use super::indices::VerdictLimits;
+use super::runner::ConditionRun;
+use crate::cosim::Sample;
+use std::fmt::Write as _;
+
+pub const COLORS: [&str; 6] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
+];
+const APPLY_FILL: &str = "#dcebf7";
+const RELEASE_FILL: &str = "#fde3cc";
+const THRESHOLD: &str = "#b00020";
+const CONTACT: &str = "#555555";
+const PEDAL: &str = "#888888";
+
+/// Phase of the pedal between two samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// Pedal travel rising.
+    Apply,
+    /// Pedal held above zero (also a standstill hold).
+    Hold,
+    /// Pedal travel falling.
+    Release,
+    /// Pedal at zero.
+    Rest,
+}
+
+/// The phase of each sample (from its pedal travel against the sample before).
+pub fn phases(history: &[Sample]) -> Vec<Phase> {
+    let mut prev = 0.0;
+    history
+        .iter()
+        .map(|s| {
+            let x = s.pedal_travel_m;
+            let d = x - prev;
+            prev = x;
+            // 1 nm of pedal: below it the travel is held (the profile's knots are exact).
+            if d > 1e-9 {
+                Phase::Apply
+            } else if d < -1e-9 {
+                Phase::Release
+            } else if x > 0.0 {
+                Phase::Hold
+            } else {
+                Phase::Rest
+            }
+        })
+        .collect()
+}
+
+/// Shaded spans of the apply and release phases [s].
+pub fn phase_spans(history: &[Sample]) -> Vec<Span> {
+    let ph = phases(history);
+    let mut out: Vec<Span> = Vec::new();
+    let mut k = 0;
+    while k < ph.len() {
+        let p = ph[k];
+        let mut j = k;
+        while j + 1 < ph.len() && ph[j + 1] == p {
+            j += 1;
+        }
+        let (label, fill) = match p {
+            Phase::Apply => ("apply (pedal rising)", APPLY_FILL),
+            Phase::Release => ("release (pedal falling)", RELEASE_FILL),
+            _ => ("", ""),
+        };
+        if !label.is_empty() {
+            // A span covers its samples' steps: from the sample before the first.
+            let x0 = if k > 0 {
+                history[k - 1].t_s
+            } else {
+                history[k].t_s
+            };
+            out.push(Span {
+                x0,
+                x1: history[j].t_s,
+                label,
+                fill,
+            });
+        }
+        k = j + 1;
+    }
+    out
+}
+
+/// End of the last release [s]: the end of the last falling-pedal span (the run's end
+/// without one).
+pub fn release_end_s(history: &[Sample]) -> f64 {
+    phase_spans(history)
+        .iter()
+        .rev()
+        .find(|s| s.fill == RELEASE_FILL)
+        .map_or_else(|| history.last().map_or(0.0, |s| s.t_s), |s| s.x1)
+}
+
+fn pedal_axis(run: &ConditionRun) -> Option<RightAxis> {
+    Some(RightAxis {
+        label: "pedal travel [mm]".into(),
+        lines: vec![Line::new(
+            "pedal travel",
+            PEDAL,
+            run.history
+                .iter()
+                .map(|s| (s.t_s, s.pedal_travel_m * 1e3))
+                .collect(),
+        )],
+    })
+}
+
+/// A time history of one condition with the phases shaded and the pedal on the right axis.
+fn condition_panel(run: &ConditionRun, y_label: &str, line: Line) -> Panel {
+    Panel {
+        x_label: "time [s]".into(),
+        y_label: y_label.into(),
+        lines: vec![line],
+        spans: phase_spans(&run.history),
+        right: pedal_axis(run),
+        height: 300.0,
+        ..Panel::default()
+    }
+}
+
+fn series(run: &ConditionRun, f: impl Fn(&Sample) -> f64) -> Vec<(f64, f64)> {
+    run.history.iter().map(|s| (s.t_s, f(s))).collect()
+}
+
+/// Figure 17 (velocity): piston velocity [mm/s].
+pub fn fig17_velocity(run: &ConditionRun) -> String {
+    let line = Line::new(
+        "piston velocity",
+        COLORS[0],
+        series(run, |s| s.hydraulics.piston_velocity_mps * 1e3),
+    );
+    figure(
+        &format!("Piston velocity, {} (cf. paper Fig. 17)", run.name),
+        &[condition_panel(
+            run,
+            "piston velocity [mm/s] (> 0 towards the disc)",
+            line,
+        )],
+    )
+}
+
+/// Figure 17 (pressure): caliper (seal) pressure [MPa].
+pub fn fig17_pressure(run: &ConditionRun) -> String {
+    let line = Line::new(
+        "seal pressure",
+        COLORS[1],
+        series(run, |s| s.hydraulics.caliper_pressure_pa * 1e-6),
+    );
+    figure(
+        &format!("Seal (caliper) pressure, {} (cf. paper Fig. 17)", run.name),
+        &[condition_panel(run, "seal pressure [MPa]", line)],
+    )
+}
+
+/// Figure 18: the seal's friction on the piston [N].
+pub fn fig18_friction(run: &ConditionRun) -> String {
+    let line = Line::new(
+        "friction force",
+        COLORS[2],
+        series(run, |s| s.seal.friction_force_n),
+    );
+    figure(
+        &format!(
+            "Seal friction on the piston, {} (cf. paper Fig. 18)",
+            run.name
+        ),
+        &[condition_panel(
+            run,
+            "friction force [N] (> 0 towards the disc)",
+            line,
+        )],
+    )
+}
+
+/// Friction against piston displacement: the stick/slip loop, one colour per phase.
+pub fn friction_loop(run: &ConditionRun) -> String {
+    let ph = phases(&run.history);
+    let mut lines = [
+        (Phase::Apply, "apply (pedal rising)", COLORS[0]),
+        (Phase::Hold, "hold", PEDAL),
+        (Phase::Release, "release (pedal falling)", COLORS[4]),
+        (Phase::Rest, "at rest (before apply, settling)", COLORS[2]),
+    ]
+    .map(|(p, label, c)| {
+        (
+            p,
+            Line {
+                label: label.into(),
+                color: c,
+                dashed: false,
+                segments: Vec::new(),
+            },
+        )
+    });
+    let x = |s: &Sample| (s.hydraulics.piston_displacement_m - run.reference_displacement_m) * 1e3;
+    let mut k = 0;
+    while k < ph.len() {
+        let mut j = k;
+        while j + 1 < ph.len() && ph[j + 1] == ph[k] {
+            j += 1;
+        }
+        // Each segment starts at the last point of the one before: the loop stays closed.
+        let from = k.saturating_sub(1);
+        let seg: Vec<(f64, f64)> = run.history[from..=j]
+            .iter()
+            .map(|s| (x(s), s.seal.friction_force_n))
+            .collect();
+        if let Some((_, l)) = lines.iter_mut().find(|(p, _)| *p == ph[k]) {
+            l.segments.push(seg);
+        }
+        k = j + 1;
+    }
+    // Release dashed: a later apply that retraces it while stuck stays visible.
+    let lines: Vec<Line> = lines
+        .into_iter()
+        .map(|(p, l)| if p == Phase::Release { l.dashed() } else { l })
+        .filter(|l| !l.segments.is_empty())
+        .collect();
+    figure(
+        &format!(
+            "Friction against piston displacement (stick/slip loop), {}",
+            run.name
+        ),
+        &[Panel {
+            x_label: "piston displacement in the bore from the start of the first apply [mm]"
+                .into(),
+            y_label: "friction force [N] (> 0 towards the disc)".into(),
+            lines,
+            height: 380.0,
+            ..Panel::default()
+        }],
+    )
+}
+
+/// Geometry the clearance figure marks: both gaps at rest and the single-side threshold [m].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clearances {
+    /// Sum of both pad gaps at rest [m] (0.24 mm in the floating caliper).
+    pub double_at_rest_m: f64,
+    /// The verdict's single-side clearance [m] (0.12 mm).
+    pub single_side_m: f64,
+}
+
+fn per_condition(runs: &[ConditionRun], f: impl Fn(&ConditionRun) -> Vec<(f64, f64)>) -> Vec<Line> {
+    runs.iter()
+        .enumerate()
+        .map(|(k, r)| Line::new(r.name.clone(), COLORS[k % COLORS.len()], f(r)))
+        .collect()
+}
+
+fn threshold(value: f64, label: String, color: &'static str, extend: bool) -> RefLine {
+    RefLine {
+        value,
+        label,
+        color,
+        extend,
+    }
+}
+
+/// Figure 19: clearances of every condition with the thresholds, and the end state at the
+/// µm scale (time after the end of the last release).
+pub fn fig19_clearance(runs: &[ConditionRun], c: &Clearances) -> String {
+    let double = Panel {
+        heading: "Double-sided clearance (both pad gaps)".into(),
+        x_label: "time [s]".into(),
+        y_label: "clearance [mm] (< 0: pads compressed)".into(),
+        lines: per_condition(runs, |r| {
+            series(r, |s| s.hydraulics.brake_clearance_double_m * 1e3)
+        }),
+        refs: vec![
+            threshold(
+                c.double_at_rest_m * 1e3,
+                format!("both gaps at rest, {:.2} mm", c.double_at_rest_m * 1e3),
+                THRESHOLD,
+                true,
+            ),
+            threshold(0.0, "pads touch the disc".into(), CONTACT, true),
+        ],
+        height: 260.0,
+        ..Panel::default()
+    };
+    let inner = Panel {
+        heading: "Inner (piston-side) gap".into(),
+        lines: per_condition(runs, |r| {
+            series(r, |s| s.hydraulics.brake_clearance_m * 1e3)
+        }),
+        refs: vec![
+            threshold(
+                c.single_side_m * 1e3,
+                format!(
+                    "single-side clearance {:.2} mm (QC/T 592-2013)",
+                    c.single_side_m * 1e3
+                ),
+                THRESHOLD,
+                true,
+            ),
+            threshold(0.0, "inner pad touches the disc".into(), CONTACT, true),
+        ],
+        y_label: "inner gap [mm]".into(),
+        ..double.clone()
+    };
+    figure(
+        "Brake clearance (cf. paper Fig. 19)",
+        &[[double, inner], end_state_panels(runs, c)].concat(),
+    )
+}
+
+/// The end state at the µm scale: the inner gap after the last release, with the verdict's
+/// two gap tests (pad contact, the advance by the single-side clearance), and the inner pad
+/// force below it.
+fn end_state_panels(runs: &[ConditionRun], c: &Clearances) -> [Panel; 2] {
+    let tail = |r: &ConditionRun, f: &dyn Fn(&Sample) -> f64| -> Vec<(f64, f64)> {
+        let t0 = release_end_s(&r.history);
+        r.history
+            .iter()
+            .filter(|s| s.t_s >= t0)
+            .map(|s| (s.t_s - t0, f(s)))
+            .collect()
+    };
+    let mut refs = vec![threshold(
+        0.0,
+        "gap 0: inner pad touches, drag (inner_pad_loaded)".into(),
+        CONTACT,
+        true,
+    )];
+    // The advance test as a gap: the start gap less the clearance, one line per distinct
+    // value (they coincide when every condition starts from the same rest).
+    let mut advance: Vec<(f64, Vec<&str>, &'static str)> = Vec::new();
+    for (k, r) in runs.iter().enumerate() {
+        let end_gap = r
+            .history
+            .last()
+            .map_or(0.0, |s| s.hydraulics.brake_clearance_m);
+        let v = (r.indices.piston_advance_m + end_gap - c.single_side_m) * 1e6;
+        match advance.iter_mut().find(|x| (x.0 - v).abs() < 1e-3) {
+            Some(x) => x.1.push(&r.name),
+            None => advance.push((v, vec![&r.name], COLORS[k % COLORS.len()])),
+        }
+    }
+    let one = advance.len() == 1;
+    for (v, names, color) in advance {
+        refs.push(threshold(
+            v,
+            format!(
+                "advance of {:.2} mm: drag (piston_advance){}",
+                c.single_side_m * 1e3,
+                if one {
+                    String::new()
+                } else {
+                    format!(", {}", names.join(", "))
+                }
+            ),
+            if one { THRESHOLD } else { color },
+            true,
+        ));
+    }
+    let lines = runs
+        .iter()
+        .enumerate()
+        .map(|(k, r)| {
+            let last = r.history.last().map(|s| s.hydraulics);
+            Line::new(
+                format!(
+                    "{}: gap {:.3} µm, pad force {:.2} N at the end",
+                    r.name,
+                    last.map_or(f64::NAN, |h| h.brake_clearance_m * 1e6),
+                    last.map_or(f64::NAN, |h| h.pad_contact_force_n)
+                ),
+                COLORS[k % COLORS.len()],
+                tail(r, &|s| s.hydraulics.brake_clearance_m * 1e6),
+            )
+        })
+        .collect();
+    let gap = Panel {
+        heading: "End state at the µm scale (decides the verdict): inner gap".into(),
+        x_label: "time after the end of the last release [s]".into(),
+        y_label: "inner gap [µm]".into(),
+        lines,
+        refs,
+        height: 220.0,
+        ..Panel::default()
+    };
+    // A contact of a few nm is invisible as a gap but shows as newtons of pad force.
+    let force = Panel {
+        heading: "End state: inner pad contact force (> 0: drag by inner_pad_loaded)".into(),
+        y_label: "inner pad force [N]".into(),
+        lines: per_condition(runs, |r| tail(r, &|s| s.hydraulics.pad_contact_force_n)),
+        refs: vec![threshold(0.0, "no contact".into(), CONTACT, true)],
+        height: 180.0,
+        ..gap.clone()
+    };
+    [gap, force]
+}
+
+/// Drag torque of every condition against the 5 N·m threshold: the whole run, and after
+/// the end of the last release.
+pub fn drag_torque(runs: &[ConditionRun], limits: &VerdictLimits) -> String {
+    let t = limits.drag_torque_nm;
+    let label = format!("drag threshold {t} N·m (QC/T 592-2013)");
+    let whole = Panel {
+        heading: "Braking torque over the run".into(),
+        x_label: "time [s]".into(),
+        y_label: "braking torque [N·m]".into(),
+        lines: per_condition(runs, |r| series(r, |s| s.hydraulics.braking_torque_nm)),
+        refs: vec![threshold(t, label.clone(), THRESHOLD, true)],
+        height: 220.0,
+        ..Panel::default()
+    };
+    let tail = Panel {
+        heading: "After the last release (the steady value is the verdict's drag torque)".into(),
+        x_label: "time after the end of the last release [s]".into(),
+        y_label: "drag torque [N·m]".into(),
+        lines: per_condition(runs, |r| {
+            let t0 = release_end_s(&r.history);
+            r.history
+                .iter()
+                .filter(|s| s.t_s >= t0)
+                .map(|s| (s.t_s - t0, s.hydraulics.braking_torque_nm))
+                .collect()
+        }),
+        refs: vec![threshold(t, label, THRESHOLD, true)],
+        y_range: None,
+        height: 260.0,
+        ..Panel::default()
+    };
+    figure("Drag torque", &[whole, tail])
+}
+
+/// One column of the verdict summary: a quantity per condition against its threshold.
+struct Gauge {
+    title: String,
+    unit: &'static str,
+    threshold: f64,
+    /// (value, criterion fired) per condition.
+    values: Vec<(f64, bool)>,
+}
+
+/// The one-figure verdict: per condition (rows) the three criteria as bars against their
+/// thresholds (columns), and the verdict.
+pub fn verdict_summary(runs: &[ConditionRun], limits: &VerdictLimits) -> String {
+    let gauges = [
+        Gauge {
+            title: "inner pad force at the end".into(),
+            unit: "N",
+            threshold: 0.0,
+            values: runs
+                .iter()
+                .map(|r| (r.indices.inner_pad_force_n, r.indices.verdict.by_inner_pad))
+                .collect(),
+        },
+        Gauge {
+            title: "piston advance vs the disc".into(),
+            unit: "mm",
+            threshold: limits.single_side_clearance_m * 1e3,
+            values: runs
+                .iter()
+                .map(|r| {
+                    (
+                        r.indices.piston_advance_m * 1e3,
+                        r.indices.verdict.by_advance,
+                    )
+                })
+                .collect(),
+        },
+        Gauge {
+            title: "steady drag torque".into(),
+            unit: "N·m",
+            threshold: limits.drag_torque_nm,
+            values: runs
+                .iter()
+                .map(|r| (r.indices.drag_torque_nm, r.indices.verdict.by_torque))
+                .collect(),
+        },
+    ];
+    let (left, top, cw, rh, gap) = (110.0, 70.0, 220.0, 54.0, 20.0);
+    let w = left + 3.0 * (cw + gap) + 300.0;
+    let h = top + rh * runs.len() as f64 + 70.0;
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"sans-serif\" font-size=\"12\">\n\
+         <rect width=\"{w}\" height=\"{h}\" fill=\"white\"/>\n\
+         <text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">Verdict summary: each criterion against its threshold (red: fired)</text>\n",
+        w / 2.0
+    );
+    for (g, gauge) in gauges.iter().enumerate() {
+        let x0 = left + g as f64 * (cw + gap);
+        gauge_column(&mut s, gauge, x0, top, cw, rh);
+    }
+    let xv = left + 3.0 * (cw + gap);
+    let _ = writeln!(
+        s,
+        "<text x=\"{xv}\" y=\"{}\" font-weight=\"bold\">verdict</text>",
+        top - 12.0
+    );
+    for (i, r) in runs.iter().enumerate() {
+        let y = top + rh * i as f64 + rh / 2.0;
+        let _ = writeln!(
+            s,
+            "<text x=\"10\" y=\"{:.1}\">{}</text>\n<text class=\"verdict\" x=\"{xv}\" y=\"{:.1}\" font-weight=\"bold\" fill=\"{}\">{}</text>",
+            y + 4.0,
+            esc(&r.name),
+            y + 4.0,
+            if r.indices.verdict.drag {
+                THRESHOLD
+            } else {
+                "#1a7f37"
+            },
+            if r.indices.verdict.drag {
+                format!("DRAG ({})", r.indices.verdict.reason().replace('+', ", "))
+            } else {
+                "clear".to_string()
+            }
+        );
+    }
+    let _ = writeln!(
+        s,
+        "<text x=\"10\" y=\"{:.1}\">Drag when any criterion fires (paper §5.2 after QC/T 592-2013, in the disc frame). Dashed: the threshold.</text>\n</svg>",
+        h - 16.0
+    );
+    s
+}
+
+/// One gauge column: a horizontal bar per condition on a common scale, the threshold dashed.
+fn gauge_column(s: &mut String, g: &Gauge, x0: f64, top: f64, cw: f64, rh: f64) {
+    let lo = g.values.iter().fold(0.0_f64, |m, v| m.min(v.0));
+    let hi = g
+        .values
+        .iter()
+        .fold(g.threshold * 1.25, |m, v| m.max(v.0 * 1.1))
+        .max(lo + 1e-9);
+    let hi = if hi <= 0.0 { 1.0 } else { hi };
+    let sx = |v: f64| x0 + (v - lo) / (hi - lo) * cw;
+    let _ = writeln!(
+        s,
+        "<text x=\"{x0}\" y=\"{}\" font-weight=\"bold\">{} [{}]</text>",
+        top - 28.0,
+        esc(&g.title),
+        g.unit
+    );
+    let _ = writeln!(
+        s,
+        "<text x=\"{x0}\" y=\"{}\" fill=\"#444\">threshold {} {}</text>",
+        top - 12.0,
+        if g.threshold == 0.0 {
+            "> 0".to_string()
+        } else {
+            // Rounded to 1e-9 of its unit: 0.12 mm, not 0.12000000000000001.
+            format!("{}", (g.threshold * 1e9).round() / 1e9)
+        },
+        g.unit
+    );
+    let n = g.values.len() as f64;
+    for (i, (v, fired)) in g.values.iter().enumerate() {
+        let y = top + rh * i as f64 + 14.0;
+        let (a, b) = (sx(0.0_f64.max(lo)), sx(*v));
+        let _ = writeln!(
+            s,
+            "<rect class=\"bar\" data-value=\"{v}\" x=\"{:.1}\" y=\"{y:.1}\" width=\"{:.1}\" height=\"20\" fill=\"{}\"/>\n<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\">{}</text>",
+            a.min(b),
+            (b - a).abs().max(1.0),
+            if *fired { THRESHOLD } else { "#7aa6d6" },
+            x0,
+            y + 34.0,
+            fmt_value(*v)
+        );
+    }
+    let tx = sx(g.threshold);
+    let _ = writeln!(
+        s,
+        "<line class=\"ref\" data-value=\"{}\" x1=\"{tx:.2}\" y1=\"{}\" x2=\"{tx:.2}\" y2=\"{}\" stroke=\"{THRESHOLD}\" stroke-width=\"1.5\" stroke-dasharray=\"6,3\"/>\n<line x1=\"{x0}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#999\"/>",
+        g.threshold,
+        top + 6.0,
+        top + rh * n,
+        top + rh * n,
+        x0 + cw,
+        top + rh * n
+    );
+}
+
+/// A value at about 4 significant digits.
+fn fmt_value(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if v.abs() >= 0.01 {
+        format!("{v:.4}")
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
+/// The contact fields across the seal (paper Figs. 20–23) at one or more instants: film
+/// pressure (solid) and asperity pressure (dashed) in one panel, film thickness in the other
+/// with 3σ marked (film ratio 3: below it the contact is in mixed lubrication).
+pub fn contact_fields(
+    title: &str,
+    profiles: &[(String, &crate::seal::fields::ContactProfile)],
+) -> String {
+    let x = |p: &crate::seal::fields::ContactProfile, j: usize| p.y_m[j] / p.contact_width_m;
+    let mut pressures = Vec::new();
+    let mut films = Vec::new();
+    let mut sigma_um = f64::NAN;
+    for (k, (label, p)) in profiles.iter().enumerate() {
+        let c = COLORS[k % COLORS.len()];
+        let pts = |f: &[f64], scale: f64| -> Vec<(f64, f64)> {
+            (0..p.y_m.len()).map(|j| (x(p, j), f[j] * scale)).collect()
+        };
+        pressures.push(Line::new(
+            format!("{label}: film"),
+            c,
+            pts(&p.fluid_pressure_pa, 1e-6),
+        ));
+        pressures.push(
+            Line::new(
+                format!("{label}: asperity"),
+                c,
+                pts(&p.asperity_pressure_pa, 1e-6),
+            )
+            .dashed(),
+        );
+        films.push(Line::new(label.clone(), c, pts(&p.film_m, 1e6)));
+        if let Some(j) = (0..p.y_m.len()).find(|&j| p.film_ratio[j] > 0.0) {
+            sigma_um = p.film_m[j] / p.film_ratio[j] * 1e6;
+        }
+    }
+    let film_max_um = films
+        .iter()
+        .flat_map(|l| l.segments.iter().flatten())
+        .fold(0.0_f64, |m, p| m.max(p.1));
+    let refs = if sigma_um.is_finite() {
+        vec![threshold(
+            3.0 * sigma_um,
+            format!(
+                "3σ = {:.2} µm: film ratio 3 (mixed lubrication below){}",
+                3.0 * sigma_um,
+                if film_max_um < 3.0 * sigma_um {
+                    ", above every film here"
+                } else {
+                    ""
+                }
+            ),
+            THRESHOLD,
+            false,
+        )]
+    } else {
+        Vec::new()
+    };
+    let x_label = "position across the contact, y / W_c (0: air side, 1: fluid side)";
+    figure(
+        title,
+        &[
+            Panel {
+                heading: "Film pressure (solid) and asperity contact pressure (dashed)".into(),
+                x_label: x_label.into(),
+                y_label: "pressure [MPa]".into(),
+                lines: pressures,
+                x_range: Some((0.0, 1.0)),
+                height: 280.0,
+                ..Panel::default()
+            },
+            Panel {
+                heading: "Film thickness (expected gap)".into(),
+                x_label: x_label.into(),
+                y_label: "film thickness [µm]".into(),
+                lines: films,
+                refs,
+                x_range: Some((0.0, 1.0)),
+                height: 220.0,
+                ..Panel::default()
+            },
+        ],
+    )
+}

@@ -1,0 +1,174 @@
+//! The assessment's figures (issue 15): thresholds where the verdict reads them, the end
+//! state's panel at the µm scale, apply/release spans, the stick/slip loop and the verdict
+//! summary. Structure, not pixels: the chart writes its data ranges and reference values
+//! into the SVG (`sealdrag::assess::chart::{plot_boxes, ref_lines}`).
+
+use sealdrag::assess::chart::{PlotBox, attr, plot_boxes, ref_lines};
+use sealdrag::assess::figures::{
+    Clearances, drag_torque, fig19_clearance, friction_loop, phase_spans, release_end_s,
+    verdict_summary,
+};
+use sealdrag::assess::{ConditionRun, Indices, Verdict, VerdictLimits};
+use sealdrag::cosim::Sample;
+
+/// A constructed run: pedal 0 → 10 mm (apply) → hold → 0 (release) → rest; the inner gap
+/// goes from 0.12 mm to -0.2 mm and ends at -0.04 µm with 1.4 N on the pad (condition 1 of
+/// the defaults in miniature).
+fn run() -> ConditionRun {
+    let pedal_mm = [0.0, 5.0, 10.0, 10.0, 10.0, 5.0, 0.0, 0.0, 0.0, 0.0];
+    let gap_mm = [
+        0.12, 0.0, -0.2, -0.2, -0.2, -0.1, -4e-5, -4e-5, -4e-5, -4e-5,
+    ];
+    let disp_mm = [0.0, 0.1, 0.3, 0.3, 0.3, 0.25, 0.24, 0.24, 0.24, 0.24];
+    let force_n = [0.0, -30.0, -60.0, -60.0, -60.0, 0.0, 30.0, 30.0, 30.0, 30.0];
+    let history = (0..pedal_mm.len())
+        .map(|k| {
+            let mut s = Sample {
+                t_s: 0.5 * k as f64,
+                pedal_travel_m: pedal_mm[k] * 1e-3,
+                ..Sample::default()
+            };
+            s.hydraulics.brake_clearance_m = gap_mm[k] * 1e-3;
+            s.hydraulics.brake_clearance_double_m = 2.0 * gap_mm[k] * 1e-3;
+            s.hydraulics.piston_displacement_m = disp_mm[k] * 1e-3;
+            s.hydraulics.pad_contact_force_n = if k >= 6 { 1.4 } else { 100.0 * k as f64 };
+            s.hydraulics.braking_torque_nm = if k >= 6 { 0.5 } else { 50.0 * k as f64 };
+            s.seal.friction_force_n = force_n[k];
+            s
+        })
+        .collect();
+    ConditionRun {
+        name: "constructed".into(),
+        indices: Indices {
+            drag_torque_nm: 0.5,
+            drag_torque_paper_nm: 0.8,
+            residual_pressure_pa: 2500.0,
+            clearance_double_m: -8e-8,
+            piston_displacement_m: 0.24e-3,
+            piston_advance_m: 0.1201e-3,
+            inner_pad_force_n: 1.4,
+            peak_pressure_pa: 1e6,
+            restoring_force_first_n: 60.0,
+            restoring_force_n: 60.0,
+            sliding_resistance_n: 61.0,
+            restoring_below_sliding: true,
+            verdict: Verdict {
+                drag: true,
+                by_inner_pad: true,
+                by_advance: true,
+                by_torque: false,
+            },
+        },
+        steady: true,
+        t_end_s: 4.5,
+        reference_displacement_m: 0.0,
+        peak_pedal_m: 0.01,
+        target_pressure_pa: None,
+        history,
+        steps: 10,
+        held_seal_steps: 0,
+    }
+}
+
+/// The reference line of `value` that lies in `b` sits at `value`'s pixel row.
+fn assert_ref_at(svg: &str, b: &PlotBox, value: f64) {
+    let refs = ref_lines(svg);
+    let inside: Vec<&(f64, f64)> = refs
+        .iter()
+        .filter(|r| r.1 >= b.top_px - 0.01 && r.1 <= b.top_px + b.height_px + 0.01)
+        .collect();
+    let r = inside
+        .iter()
+        .find(|r| (r.0 - value).abs() < 1e-9 * value.abs().max(1.0))
+        .unwrap_or_else(|| panic!("no reference line at {value} in {b:?}: {inside:?}"));
+    assert!(
+        (r.1 - b.y_px(value)).abs() < 0.02,
+        "{r:?} vs {}",
+        b.y_px(value)
+    );
+}
+
+#[test]
+fn apply_and_release_spans_follow_the_pedal() {
+    let r = run();
+    let spans = phase_spans(&r.history);
+    assert_eq!(spans.len(), 2, "{spans:?}");
+    assert_eq!((spans[0].x0, spans[0].x1), (0.0, 1.0));
+    assert!(spans[0].label.starts_with("apply"));
+    assert_eq!((spans[1].x0, spans[1].x1), (2.0, 3.0));
+    assert!(spans[1].label.starts_with("release"));
+    assert_eq!(release_end_s(&r.history), 3.0);
+}
+
+#[test]
+fn clearance_figure_draws_the_thresholds_and_zooms_on_the_end_state() {
+    let c = Clearances {
+        double_at_rest_m: 0.24e-3,
+        single_side_m: 0.12e-3,
+    };
+    let svg = fig19_clearance(&[run()], &c);
+    let boxes = plot_boxes(&svg);
+    assert_eq!(boxes.len(), 4, "double, inner, end gap, end pad force");
+    assert_ref_at(&svg, &boxes[0], 0.24);
+    assert_ref_at(&svg, &boxes[0], 0.0);
+    assert_ref_at(&svg, &boxes[1], 0.12);
+    // The end state is in µm after the release: -0.04 µm and the contact line at 0 fit in
+    // a range of a few µm, not the 0.3 mm of the whole run.
+    let end = boxes[2];
+    assert!(end.x.0 >= 0.0 && end.x.1 <= 1.5 + 1e-9, "{:?}", end.x);
+    assert!(end.y.1 - end.y.0 < 5.0, "{:?}", end.y);
+    assert!(end.y.0 < -0.04 && end.y.1 > 0.0);
+    assert_ref_at(&svg, &end, 0.0);
+    // The advance test as a gap: the start gap (advance + end gap) less 0.12 mm, in µm.
+    let start_gap_um = (0.1201e-3 - 4e-8) * 1e6;
+    assert_ref_at(&svg, &end, start_gap_um - 120.0);
+    assert!(svg.contains("gap -0.040 µm, pad force 1.40 N at the end"));
+}
+
+#[test]
+fn torque_figure_marks_five_newton_metres_in_both_panels() {
+    let svg = drag_torque(&[run()], &VerdictLimits::default());
+    let boxes = plot_boxes(&svg);
+    assert_eq!(boxes.len(), 2);
+    assert_ref_at(&svg, &boxes[0], 5.0);
+    assert_ref_at(&svg, &boxes[1], 5.0);
+    // After the release the range is fitted to 0.5 N·m and the threshold, not to 250 N·m.
+    assert!(boxes[1].y.1 < 10.0, "{:?}", boxes[1].y);
+}
+
+#[test]
+fn friction_loop_has_a_polyline_per_phase_segment() {
+    let svg = friction_loop(&run());
+    // apply (samples 1-2), hold (3-4), release (5-6), rest (0 and 7-9): 5 segments.
+    assert_eq!(svg.matches("<polyline").count(), 5);
+    let b = plot_boxes(&svg)[0];
+    assert!(
+        b.x.0 <= 0.0 && b.x.1 >= 0.3 && b.y.0 <= -60.0 && b.y.1 >= 30.0,
+        "{b:?}"
+    );
+}
+
+#[test]
+fn verdict_summary_has_each_criterion_against_its_threshold() {
+    let r = run();
+    let svg = verdict_summary(&[r.clone(), r], &VerdictLimits::default());
+    let bars: Vec<f64> = svg
+        .lines()
+        .filter(|l| l.contains("class=\"bar\""))
+        .filter_map(|l| attr(l, "data-value"))
+        .collect();
+    assert_eq!(bars.len(), 6, "three criteria × two conditions");
+    assert!(bars.contains(&1.4) && bars.contains(&0.5));
+    let refs: Vec<f64> = svg
+        .lines()
+        .filter(|l| l.contains("class=\"ref\""))
+        .filter_map(|l| attr(l, "data-value"))
+        .collect();
+    assert_eq!(refs.len(), 3);
+    assert!(refs.contains(&5.0) && refs.iter().any(|v| (v - 0.12).abs() < 1e-12));
+    assert_eq!(
+        svg.matches("DRAG (inner_pad_loaded, piston_advance)")
+            .count(),
+        2
+    );
+}
