@@ -33,6 +33,7 @@ mod hydraulics_residual;
 mod numerics_axisymmetric;
 mod numerics_banded;
 mod numerics_step;
+mod readme_tables;
 mod seal_cli;
 mod seal_groove;
 mod seal_history;
