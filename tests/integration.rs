@@ -7,6 +7,7 @@
 
 mod fmi_support;
 
+mod assess_figures;
 mod assess_inputs;
 mod assess_layout;
 mod assess_profile;
@@ -34,6 +35,7 @@ mod hydraulics_residual;
 mod numerics_axisymmetric;
 mod numerics_banded;
 mod numerics_step;
+mod readme_tables;
 mod seal_cli;
 mod seal_groove;
 mod seal_history;
