@@ -46,6 +46,7 @@ FN(st, fmi2ExitInitializationMode, comp)
 FN(st, fmi2Terminate, comp)
 FN(st, fmi2SetReal, comp, const unsigned *, size_t, const double *)
 FN(st, fmi2GetReal, comp, const unsigned *, size_t, double *)
+FN(st, fmi2SetInteger, comp, const unsigned *, size_t, const int *)
 FN(st, fmi2DoStep, comp, double, double, int)
 FN(st, fmi2GetFMUstate, comp, void **)
 FN(st, fmi2SetFMUstate, comp, void *)
@@ -68,6 +69,7 @@ static int calls, steps, failures;
   } while (0)
 
 static void set(comp c, unsigned vr, double x) { EXPECT(fmi2SetReal(c, &vr, 1, &x), 0); }
+static void set_int(comp c, unsigned vr, int x) { EXPECT(fmi2SetInteger(c, &vr, 1, &x), 0); }
 
 static void seal(const char *guid) {
   callbacks cb = {logger, NULL, NULL, NULL, NULL};
@@ -76,9 +78,9 @@ static void seal(const char *guid) {
     fprintf(stderr, "SealDrag: fmi2Instantiate returned NULL\n");
     exit(1);
   }
-  /* vr 0 piston_velocity, 1 seal_pressure, 4 retraction, 133/134 grid */
-  set(c, 133, 8);
-  set(c, 134, 4);
+  /* vr 0 piston_velocity, 1 seal_pressure, 4 retraction, 133/134 grid (Integer) */
+  set_int(c, 133, 8);
+  set_int(c, 134, 4);
   EXPECT(fmi2SetupExperiment(c, 0, 0, 0.0, 0, 0), 0);
   EXPECT(fmi2EnterInitializationMode(c), 0);
   EXPECT(fmi2ExitInitializationMode(c), 0);
@@ -197,7 +199,7 @@ int main(int argc, char **argv) {
 #define LOAD(name) name = (name##_t)sym(#name)
   LOAD(fmi2Instantiate); LOAD(fmi2FreeInstance); LOAD(fmi2SetupExperiment);
   LOAD(fmi2EnterInitializationMode); LOAD(fmi2ExitInitializationMode); LOAD(fmi2Terminate);
-  LOAD(fmi2SetReal); LOAD(fmi2GetReal); LOAD(fmi2DoStep); LOAD(fmi2GetFMUstate);
+  LOAD(fmi2SetReal); LOAD(fmi2GetReal); LOAD(fmi2SetInteger); LOAD(fmi2DoStep); LOAD(fmi2GetFMUstate);
   LOAD(fmi2SetFMUstate); LOAD(fmi2FreeFMUstate); LOAD(fmi2SerializedFMUstateSize);
   LOAD(fmi2SerializeFMUstate); LOAD(fmi2DeSerializeFMUstate); LOAD(fmi2GetBooleanStatus);
   LOAD(fmi2GetRealStatus);

@@ -1,6 +1,6 @@
 //! Binds FMU variables (declared once in `modelDescription/*.xml`, turned into tables by
-//! build.rs) to the physics. Each model implements [`crate::fmi2::Model`]; the FMI layer picks
-//! one by GUID from [`DESCRIPTORS`].
+//! build.rs) to the physics. Each model implements [`crate::fmi2::FmuModel`]; [`DESCRIPTORS`]
+//! is the list lib.rs hands to the FMI layer (`export_fmi2!`), which picks one by GUID.
 
 pub mod brake_hydraulics;
 pub mod seal_drag;
@@ -10,10 +10,6 @@ use crate::fmi2::ModelDescriptor;
 /// Every model this binary serves.
 pub static DESCRIPTORS: &[&ModelDescriptor] =
     &[&seal_drag::DESCRIPTOR, &brake_hydraulics::DESCRIPTOR];
-
-pub fn descriptor_by_guid(guid: &str) -> Option<&'static ModelDescriptor> {
-    DESCRIPTORS.iter().copied().find(|d| d.guid == guid)
-}
 
 pub fn descriptor_by_identifier(id: &str) -> Option<&'static ModelDescriptor> {
     DESCRIPTORS
