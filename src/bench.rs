@@ -407,11 +407,8 @@ fn fmu_run(
     let vt = s
         .vr("seal_temperature")
         .map_err(|e| anyhow::anyhow!("{e:?}"))?;
-    s.set_real(
-        vt,
-        input(0.0).temperature_c + crate::models::seal_drag::KELVIN_OFFSET,
-    )
-    .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    s.set_real(vt, input(0.0).temperature_c + crate::units::KELVIN_OFFSET)
+        .map_err(|e| anyhow::anyhow!("{e:?}"))?;
     let vi = s
         .vr("solver_iterations")
         .map_err(|e| anyhow::anyhow!("{e:?}"))?;

@@ -4,7 +4,11 @@
 //! table generated from `modelDescription/*.xml` (the one source of the ranges).
 
 use crate::fmi2::VarInfo;
-use crate::models::seal_drag::KELVIN_OFFSET;
+
+/// T[K] = T[°C] + KELVIN_OFFSET: the one home of the offset. The FMUs take temperatures in K,
+/// the physics works in °C, and every conversion uses this, so both backends of the loop feed
+/// the physics bit-identical temperatures.
+pub const KELVIN_OFFSET: f64 = 273.15;
 
 /// One unit: its name, the SI unit it converts to, and value_si = value · factor + offset.
 struct Unit {

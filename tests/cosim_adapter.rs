@@ -5,9 +5,10 @@
 //! `tests/cosim_fmu.rs`.
 
 use sealdrag::cosim::fmu::{FmuHydraulics, FmuSeal, RealSlave};
-use sealdrag::cosim::{CoSimulation, CosimError, CosimParams, KELVIN_OFFSET, in_process};
+use sealdrag::cosim::{CoSimulation, CosimError, CosimParams, in_process};
 use sealdrag::hydraulics::{BrakeHydraulics, HydraulicInput, HydraulicParams};
 use sealdrag::seal::{SealDrag, SealInput, SealParams};
+use sealdrag::units::KELVIN_OFFSET;
 
 /// Value references as in modelDescription/BrakeHydraulics.xml.
 /// Plus two optional outputs at made-up references (10, 11).

@@ -14,9 +14,10 @@
 //! clearance).
 
 use sealdrag::assess::PedalProfile;
-use sealdrag::cosim::{CosimParams, KELVIN_OFFSET, fmu};
+use sealdrag::cosim::{CosimParams, fmu};
 use sealdrag::hydraulics::HydraulicParams;
 use sealdrag::seal::SealParams;
+use sealdrag::units::KELVIN_OFFSET;
 use std::path::PathBuf;
 
 use crate::fmi_support;

@@ -9,8 +9,9 @@ use crate::fmi_support;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::FmiImport;
-use sealdrag::models::seal_drag::{KELVIN_OFFSET, vars as sd};
+use sealdrag::models::seal_drag::vars as sd;
 use sealdrag::seal::{SealDrag, SealInput};
+use sealdrag::units::KELVIN_OFFSET;
 
 fn sd_vr(name: &str) -> u32 {
     sd::VARIABLES
@@ -33,7 +34,7 @@ fn thousand_steps_match_the_physics_bitwise() {
     assert_eq!(inst.get_types_platform(), "default");
     inst.setup_experiment(None, 0.0, None).unwrap();
     inst.enter_initialization_mode().unwrap();
-    let t_k = 273.15 + 60.0;
+    let t_k = KELVIN_OFFSET + 60.0;
     inst.set_real(&[sd::VR_SEAL_TEMPERATURE], &[t_k]).unwrap();
     // Parameters through the FMU: the coarse grid, also given to the direct model.
     let grid = fmi_support::COARSE_GRID;

@@ -6,8 +6,8 @@ use crate::fmi_support;
 
 use sealdrag::fmi2::import::Fmu2Slave;
 use sealdrag::fmi2::types::{fmi2Discard, fmi2Error};
-use sealdrag::models::seal_drag::KELVIN_OFFSET;
 use sealdrag::seal::{SealDrag, SealInput};
+use sealdrag::units::KELVIN_OFFSET;
 
 #[test]
 fn seal_fmu_through_own_importer_matches_physics() {

@@ -585,7 +585,7 @@ pub fn write_outputs(
             Backend::InProcess => "in-process",
         },
         setup.cosim.step_s * 1e3,
-        setup.cosim.seal_temperature_k - crate::cosim::KELVIN_OFFSET,
+        setup.cosim.seal_temperature_k - crate::units::KELVIN_OFFSET,
         elapsed_s
     );
     let _ = writeln!(
@@ -634,7 +634,7 @@ pub fn write_outputs(
     md.push_str("\n![verdict summary](verdict_summary.svg)\n\n");
     md.push_str(&report::mechanism_markdown(runs));
     md.push('\n');
-    let seal_c = setup.cosim.seal_temperature_k - crate::cosim::KELVIN_OFFSET;
+    let seal_c = setup.cosim.seal_temperature_k - crate::units::KELVIN_OFFSET;
     let k_t = crate::seal::SealDrag::new(setup.seal.clone())
         .map(|s| s.shear_stiffness_n_per_m(seal_c))
         .unwrap_or(f64::NAN);

@@ -7,9 +7,10 @@ use super::{
     AssessError, Backend, ConditionRun, ConditionSpec, PaperTorque, ProfileRule, RunOptions,
     SettleParams, Setup, VehicleParams, VerdictLimits, run_one,
 };
-use crate::cosim::{CosimParams, KELVIN_OFFSET, SealFailure};
+use crate::cosim::{CosimParams, SealFailure};
 use crate::hydraulics::HydraulicParams;
 use crate::seal::SealParams;
+use crate::units::KELVIN_OFFSET;
 use std::path::PathBuf;
 
 /// The seal temperature held by the master [°C], settable in a sweep like a parameter (it is

@@ -24,6 +24,7 @@ pub mod fmu;
 
 use crate::hydraulics::{BrakeHydraulics, HydraulicInput, HydraulicOutput};
 use crate::seal::{SealDrag, SealInput, StepOutput};
+use crate::units::KELVIN_OFFSET;
 use serde::Serialize;
 
 /// A failure of one unit or of the master itself.
@@ -77,10 +78,6 @@ pub struct SealUnitInput {
     /// Seal temperature [K].
     pub temperature_k: f64,
 }
-
-/// K → °C, the same operation as the FMU binding (`src/models/seal_drag.rs`), so the two
-/// backends feed the physics bit-identical temperatures.
-pub const KELVIN_OFFSET: f64 = 273.15;
 
 pub trait SealUnit {
     /// Advance `[t_s, t_s + h_s]` with `input` held; return the outputs at `t_s + h_s`.

@@ -11,6 +11,7 @@ use super::model::*;
 use super::types::*;
 use crate::fmi2Instantiate;
 use crate::models::seal_drag::vars as sd;
+use crate::units::KELVIN_OFFSET;
 
 /// Raw messages as the host logger receives them: (status, category or None, text).
 pub(super) type Sink = Mutex<Vec<(fmi2Status, Option<String>, String)>>;
@@ -495,7 +496,7 @@ fn temperature_outside_validity_warns() {
     let h = Host::seal();
     h.init();
     assert_eq!(
-        h.set_real(sd::VR_SEAL_TEMPERATURE, 273.15 + 150.0),
+        h.set_real(sd::VR_SEAL_TEMPERATURE, KELVIN_OFFSET + 150.0),
         fmi2Warning
     );
     let m = h.messages();
@@ -505,10 +506,16 @@ fn temperature_outside_validity_warns() {
         w.2.contains("seal_temperature") && w.2.contains("23-135 degC"),
         "{w:?}"
     );
-    assert_eq!(h.get_real(sd::VR_SEAL_TEMPERATURE).1, 273.15 + 150.0);
+    assert_eq!(h.get_real(sd::VR_SEAL_TEMPERATURE).1, KELVIN_OFFSET + 150.0);
     // Re-sending the same value does not warn again; an in-range value is OK.
-    assert_eq!(h.set_real(sd::VR_SEAL_TEMPERATURE, 273.15 + 150.0), fmi2OK);
-    assert_eq!(h.set_real(sd::VR_SEAL_TEMPERATURE, 273.15 + 80.0), fmi2OK);
+    assert_eq!(
+        h.set_real(sd::VR_SEAL_TEMPERATURE, KELVIN_OFFSET + 150.0),
+        fmi2OK
+    );
+    assert_eq!(
+        h.set_real(sd::VR_SEAL_TEMPERATURE, KELVIN_OFFSET + 80.0),
+        fmi2OK
+    );
     // Outside the declared min/max (233.15-473.15 K) it is an error, not a warning.
     assert_eq!(h.set_real(sd::VR_SEAL_TEMPERATURE, 10.0), fmi2Error);
 }

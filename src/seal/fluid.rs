@@ -3,19 +3,23 @@
 //! density (eq. 5's c_a, c_b).
 
 use super::SealParams;
+use crate::units::KELVIN_OFFSET;
 
 /// Kinematic viscosity [m²/s] at `t_c` from the Walther equation
 /// `log10 log10(ν[cSt] + 0.7) = A − B·log10(T[K])` through the −40 °C and 100 °C points.
 pub fn kinematic_viscosity_m2ps(p: &SealParams, t_c: f64) -> f64 {
     let ll = |nu_m2s: f64| (nu_m2s * 1e6 + 0.7).log10().log10();
-    let (t1, t2) = ((-40.0f64 + 273.15).log10(), (100.0f64 + 273.15).log10());
+    let (t1, t2) = (
+        (-40.0 + KELVIN_OFFSET).log10(),
+        (100.0 + KELVIN_OFFSET).log10(),
+    );
     let (y1, y2) = (
         ll(p.fluid_viscosity_m40_m2_per_s),
         ll(p.fluid_viscosity_100_m2_per_s),
     );
     let b = (y1 - y2) / (t2 - t1);
     let a = y1 + b * t1;
-    let y = a - b * (t_c + 273.15).log10();
+    let y = a - b * (t_c + KELVIN_OFFSET).log10();
     (10f64.powf(10f64.powf(y)) - 0.7).max(1e-3) * 1e-6
 }
 

@@ -3,6 +3,11 @@
 
 use super::SealParams;
 
+/// The paper's fit of the seal modulus (§3): E(T) = E_FIT_INTERCEPT_MPA − E_FIT_SLOPE_MPA_PER_C·T
+/// [MPa, T in °C]. The one home of the coefficients and of their range below.
+pub const E_FIT_INTERCEPT_MPA: f64 = 7.1717;
+/// See [`E_FIT_INTERCEPT_MPA`] [MPa/°C].
+pub const E_FIT_SLOPE_MPA_PER_C: f64 = 0.01364;
 /// Lower end of the validity range of the E(T) fit (§3) [°C].
 pub const E_FIT_MIN_C: f64 = 23.0;
 /// Upper end of the validity range of the E(T) fit (§3) [°C].
@@ -13,13 +18,13 @@ pub const T_ACCEPT_MIN_C: f64 = -40.0;
 /// See [`T_ACCEPT_MIN_C`].
 pub const T_ACCEPT_MAX_C: f64 = 200.0;
 
-/// Seal Young's modulus [Pa] from the paper's fit E(T) = 7.1717 − 0.01364·T MPa (§3), times
-/// `seal_modulus_factor`. Outside 23–135 °C the fit is evaluated at the nearest end and the
+/// Seal Young's modulus [Pa] from the paper's fit E(T) ([`E_FIT_INTERCEPT_MPA`]), times
+/// `seal_modulus_factor`. Outside [`E_FIT_MIN_C`]–[`E_FIT_MAX_C`] the fit is evaluated at the nearest end and the
 /// second value is `true` (the caller flags it; the FMU warns).
 pub fn seal_modulus_pa(p: &SealParams, t_c: f64) -> (f64, bool) {
     let tc = t_c.clamp(E_FIT_MIN_C, E_FIT_MAX_C);
     (
-        (7.1717 - 0.01364 * tc) * 1e6 * p.seal_modulus_factor,
+        (E_FIT_INTERCEPT_MPA - E_FIT_SLOPE_MPA_PER_C * tc) * 1e6 * p.seal_modulus_factor,
         tc != t_c,
     )
 }
@@ -159,14 +164,18 @@ pub fn static_contact_into(
 mod tests {
     use super::*;
 
-    /// E(23 °C) = 7.1717 − 0.31372 = 6.85798 MPa (paper's fit, hand-evaluated).
+    /// The paper's fit (§3), E(T) = 7.1717 − 0.01364·T MPa on 23–135 °C, evaluated by hand:
+    /// E(23 °C) = 7.1717 − 0.31372 = 6.85798 MPa; E(135 °C) = 7.1717 − 1.8414 = 5.3303 MPa,
+    /// which 150 °C is clamped to. The numbers are the paper's, not the constants', so a
+    /// changed constant fails here.
     #[test]
     fn modulus_fit_and_clamp() {
         let p = SealParams::default();
         let (e, c) = seal_modulus_pa(&p, 23.0);
         assert!((e - 6.85798e6).abs() < 1.0 && !c);
         let (e2, c2) = seal_modulus_pa(&p, 150.0);
-        assert!((e2 - (7.1717 - 0.01364 * 135.0) * 1e6).abs() < 1.0 && c2);
+        assert!((e2 - 5.3303e6).abs() < 1.0 && c2);
+        assert_eq!((E_FIT_MIN_C, E_FIT_MAX_C), (23.0, 135.0));
     }
 
     /// At 23 °C, p_cyl = 0, squeeze 4 % (Table 3's 0.2 mm on the 5 mm section): eq. 19 by
