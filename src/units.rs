@@ -1,5 +1,6 @@
-//! Numbers with units on the command line (issue 15): `--velocity 2mm/s`, `--pressure 5MPa`,
-//! `--temperature 60degC`. A bare number is in the option's documented unit. The value is
+//! Numbers with units (issue 15), on the command line (`--velocity 2mm/s`, `--pressure 5MPa`,
+//! `--temperature 60degC`: the binary parses them with [`parse_checked`]) and in parameter
+//! files. A bare number is in the option's documented unit. The value is
 //! converted to that unit and checked against the FMU's declared range, read from the variable
 //! table generated from `modelDescription/*.xml` (the one source of the ranges).
 
@@ -157,21 +158,6 @@ pub fn seal_var(name: &str) -> &'static VarInfo {
         .unwrap_or_else(|| panic!("SealDrag.xml declares no variable `{name}`"))
 }
 
-/// clap value parser of `--velocity` [m/s], range of the FMU input `piston_velocity`.
-pub fn velocity_mps(s: &str) -> Result<f64, String> {
-    parse_checked(s, "m/s", seal_var("piston_velocity"))
-}
-
-/// clap value parser of `--pressure` [Pa], range of the FMU input `seal_pressure`.
-pub fn pressure_pa(s: &str) -> Result<f64, String> {
-    parse_checked(s, "Pa", seal_var("seal_pressure"))
-}
-
-/// clap value parser of `--temperature` [°C], range of the FMU input `seal_temperature` (K).
-pub fn temperature_c(s: &str) -> Result<f64, String> {
-    parse_checked(s, "degC", seal_var("seal_temperature"))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -212,6 +198,9 @@ mod tests {
     // = [-40, 200] °C.
     #[test]
     fn ranges_from_the_model_description() {
+        let velocity_mps = |s| parse_checked(s, "m/s", seal_var("piston_velocity"));
+        let pressure_pa = |s| parse_checked(s, "Pa", seal_var("seal_pressure"));
+        let temperature_c = |s| parse_checked(s, "degC", seal_var("seal_temperature"));
         assert_eq!(velocity_mps("10m/s"), Ok(10.0));
         let e = velocity_mps("11").unwrap_err();
         assert!(

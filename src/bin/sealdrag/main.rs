@@ -1,4 +1,7 @@
-//! The `sealdrag` command line. Each subcommand's arguments and work live in its module.
+//! The `sealdrag` command line. Each subcommand's arguments (clap) and its printing live in a
+//! module here; the library has no command-line parsing, only functions and option structs.
+
+mod solve;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -21,7 +24,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Solve one point of the seal contact and print it.
-    Solve(sealdrag::seal::cli::SolveArgs),
+    Solve(solve::SolveArgs),
     /// Package the FMUs into target/fmu/.
     Package(sealdrag::package::PackageArgs),
     /// Run the drag assessment of typical braking conditions through the FMUs.
@@ -43,7 +46,7 @@ struct ParamsArgs {
 
 fn run(command: Command) -> anyhow::Result<()> {
     match command {
-        Command::Solve(a) => sealdrag::seal::cli::run(a),
+        Command::Solve(a) => solve::run(a),
         Command::Package(a) => sealdrag::package::run(a),
         Command::Assess(a) => sealdrag::assess::run(a),
         Command::Conditions(a) => sealdrag::conditions::run(a),

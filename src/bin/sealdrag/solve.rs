@@ -2,20 +2,22 @@
 //! time-dependent contact, marched from rest (docs/physics.md, "Time terms"), or with
 //! `--direct` the steady equations solved directly (with their continuation fallbacks).
 
-use super::transient::{MarchInfo, MarchParams, march_to_steady};
-use super::{SealInput, SealParams, solve_point};
+use sealdrag::seal::static_pressure::{E_FIT_MAX_C, E_FIT_MIN_C};
+use sealdrag::seal::transient::{MarchInfo, MarchParams, march_to_steady};
+use sealdrag::seal::{ContactSolution, SealInput, SealParams, fields, solve_point};
+use sealdrag::units::{parse_checked, seal_var};
 
 /// Command-line arguments of `sealdrag solve`.
 #[derive(Debug, clap::Args)]
 pub struct SolveArgs {
     /// Piston velocity [m/s], > 0 towards the disc (extension); units allowed: 2mm/s.
-    #[arg(long, allow_hyphen_values = true, value_parser = crate::units::velocity_mps)]
+    #[arg(long, allow_hyphen_values = true, value_parser = velocity_mps)]
     pub velocity: f64,
     /// Seal (caliper) fluid pressure [Pa]; units allowed: 5MPa, 50bar.
-    #[arg(long, allow_hyphen_values = true, value_parser = crate::units::pressure_pa)]
+    #[arg(long, allow_hyphen_values = true, value_parser = pressure_pa)]
     pub pressure: f64,
     /// Seal temperature [°C]; units allowed: 60degC, 333.15K.
-    #[arg(long, allow_hyphen_values = true, value_parser = crate::units::temperature_c)]
+    #[arg(long, allow_hyphen_values = true, value_parser = temperature_c)]
     pub temperature: f64,
     /// Seal parameters from the `[seal]` table of a TOML file (`sealdrag params --toml`
     /// writes one with every default); `--set` overrides it.
@@ -38,14 +40,29 @@ pub struct SolveArgs {
     pub fields: Option<std::path::PathBuf>,
 }
 
+/// `--velocity` [m/s], checked against the range of the FMU input `piston_velocity`.
+fn velocity_mps(s: &str) -> Result<f64, String> {
+    parse_checked(s, "m/s", seal_var("piston_velocity"))
+}
+
+/// `--pressure` [Pa], checked against the range of the FMU input `seal_pressure`.
+fn pressure_pa(s: &str) -> Result<f64, String> {
+    parse_checked(s, "Pa", seal_var("seal_pressure"))
+}
+
+/// `--temperature` [°C], checked against the range of the FMU input `seal_temperature` (K).
+fn temperature_c(s: &str) -> Result<f64, String> {
+    parse_checked(s, "degC", seal_var("seal_temperature"))
+}
+
 /// Write the fields of `s` to `path` (CSV) and its `.svg` sibling; returns the SVG's path.
 fn write_fields(
     path: &std::path::Path,
     p: &SealParams,
     input: &SealInput,
-    s: &super::ContactSolution,
+    s: &ContactSolution,
 ) -> anyhow::Result<std::path::PathBuf> {
-    let prof = super::fields::ContactProfile::of(s, p.composite_roughness_m())
+    let prof = fields::ContactProfile::of(s, p.composite_roughness_m())
         .ok_or_else(|| anyhow::anyhow!("the solution holds no fields"))?;
     let label = format!(
         "{} MPa {} mm/s {} degC",
@@ -53,10 +70,10 @@ fn write_fields(
         input.velocity_mps * 1e3,
         input.temperature_c
     );
-    let csv = super::fields::profiles_csv(&[(label.clone(), None, &prof)]);
+    let csv = fields::profiles_csv(&[(label.clone(), None, &prof)]);
     std::fs::write(path, csv).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     let svg_path = path.with_extension("svg");
-    let svg = crate::assess::figures::contact_fields(
+    let svg = sealdrag::assess::figures::contact_fields(
         &format!("Contact across the seal at {label}"),
         &[(label, &prof)],
     );
@@ -64,14 +81,8 @@ fn write_fields(
     Ok(svg_path)
 }
 
-/// Parse the `--set` overrides into parameters (errors name the parameter and its range;
-/// a value may carry a unit, an unknown name gets the close matches): `config::seal_params`.
-pub fn params_from_sets(sets: &[String]) -> anyhow::Result<SealParams> {
-    crate::config::seal_params(None, sets)
-}
-
 pub fn run(args: SolveArgs) -> anyhow::Result<()> {
-    let p = crate::config::seal_params(args.config.as_deref(), &args.set)?;
+    let p = sealdrag::config::seal_params(args.config.as_deref(), &args.set)?;
     let input = SealInput {
         velocity_mps: args.velocity,
         pressure_pa: args.pressure,
@@ -164,9 +175,9 @@ pub fn run(args: SolveArgs) -> anyhow::Result<()> {
             s.reynolds_sweeps,
             s.deflection_sweeps,
             if s.temperature_clamped {
-                " (E(T) clamped to 23-135 degC)"
+                format!(" (E(T) clamped to {E_FIT_MIN_C}-{E_FIT_MAX_C} degC)")
             } else {
-                ""
+                String::new()
             }
         );
         if let (Some(csv), Some(svg)) = (&args.fields, &fields_svg) {
