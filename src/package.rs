@@ -1,7 +1,7 @@
 //! Packaging of the FMUs into `<out>/<modelIdentifier>.fmu` (default `target/fmu/`).
 //!
-//! Takes the already built cdylib (`libsealdrag.so` next to the running executable, or
-//! `--lib PATH`) and, when it is there, the win64 DLL of the same target directory and profile
+//! Takes the already built cdylib (`sealdrag package`: `libsealdrag.so` next to the running
+//! executable, or `--lib PATH`) and, when it is there, the win64 DLL of the same target directory and profile
 //! (`target/x86_64-pc-windows-gnu/<profile>/sealdrag.dll`, see [`binaries`]); `sealdrag package`
 //! first builds that DLL when the Rust target and the mingw-w64 linker are installed. Writes,
 //! per model of [`crate::models::DESCRIPTORS`]: `modelDescription.xml` (the XML of
@@ -27,70 +27,6 @@ use zip::{CompressionMethod, DateTime, ZipWriter};
 use crate::fmi2::{Causality, ModelDescriptor, Start, VarInfo};
 pub use binaries::{Binaries, LIB_FILE};
 pub use docs::documentation_html;
-
-/// Command-line arguments of `sealdrag package`.
-#[derive(Debug, clap::Args)]
-pub struct PackageArgs {
-    /// Output directory [default: target/fmu next to the executable's target/<profile>/].
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// The cdylib to package [default: libsealdrag.so next to the executable].
-    #[arg(long)]
-    pub lib: Option<PathBuf>,
-    /// The win64 DLL to package [default: build it with cargo for x86_64-pc-windows-gnu when
-    /// the Rust target and x86_64-w64-mingw32-gcc are installed].
-    #[arg(long, conflicts_with = "no_win64")]
-    pub win64_dll: Option<PathBuf>,
-    /// Package the linux64 binary only.
-    #[arg(long)]
-    pub no_win64: bool,
-    /// Also write <out>/BrakeDrag.ssp: the closed loop as an SSP 1.0 system.
-    #[arg(long)]
-    pub ssp: bool,
-    /// Also write both FMUs in the modelica/fmi-cross-check layout under DIR
-    /// (fmus/2.0/cs/<platform>/sealdrag/<version>/<Model>/).
-    #[arg(long, value_name = "DIR")]
-    pub cross_check: Option<PathBuf>,
-}
-
-pub fn run(args: PackageArgs) -> anyhow::Result<()> {
-    let exe = std::env::current_exe().context("cannot locate the running executable")?;
-    let exe_dir = exe
-        .parent()
-        .context("executable has no directory")?
-        .to_path_buf();
-    let lib = args.lib.unwrap_or_else(|| exe_dir.join(LIB_FILE));
-    let out = match args.out {
-        Some(o) => o,
-        None => exe_dir
-            .parent()
-            .map(|p| p.join("fmu"))
-            .unwrap_or_else(|| PathBuf::from("target/fmu")),
-    };
-    let win64 = if args.no_win64 {
-        println!("win64: not packaged (--no-win64)");
-        None
-    } else if let Some(dll) = args.win64_dll {
-        Some(dll)
-    } else {
-        binaries::build_win64(&exe_dir)?
-    };
-    let bins = Binaries::load(&lib, win64.as_deref(), &out.join("debug"))?;
-    println!("platforms: {}", bins.platforms().join(", "));
-    let fmus = write_fmus(&bins, &out)?;
-    for p in &fmus {
-        println!("{}", p.display());
-    }
-    if args.ssp {
-        println!("{}", ssp::write(&out)?.display());
-    }
-    if let Some(dir) = args.cross_check {
-        for p in cross_check::write(&out, &dir)? {
-            println!("{}", p.display());
-        }
-    }
-    Ok(())
-}
 
 /// Package every model from the cdylib `lib` and, when built, the win64 DLL beside it
 /// ([`binaries::win64_beside`]); returns the written .fmu paths.

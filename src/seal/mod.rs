@@ -22,9 +22,9 @@
 //! [`linenewton`] (the Newton step of the coupled system, eqs. 4–5, 20, 28), [`solver`] (one
 //! coupled solve, steady or one time step; §4.1, eqs. 28, 36), [`transient`] (film levels and
 //! the steady limit), [`wear`] (eqs. 25–27), [`friction`] (eqs. 31–35), [`stickslip`] (§5.2),
-//! [`groove`] (roll-back chamfer, flank load), and [`params`]; `sealdrag solve` (src/bin/) prints one point. The iteration is generic:
-//! [`crate::numerics::newton`]. The physics and every parameter choice are documented in
-//! `docs/physics.md`.
+//! [`groove`] (roll-back chamfer, flank load) and [`params`]; `sealdrag solve` (src/bin/) prints
+//! one point. The iteration is generic: [`crate::numerics::newton`]. The physics and every
+//! parameter choice are documented in `docs/physics.md`.
 
 use serde::{Deserialize, Serialize};
 

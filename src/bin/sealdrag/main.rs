@@ -1,6 +1,7 @@
 //! The `sealdrag` command line. Each subcommand's arguments (clap) and its printing live in a
 //! module here; the library has no command-line parsing, only functions and option structs.
 
+mod package;
 mod solve;
 
 use clap::{Parser, Subcommand};
@@ -26,7 +27,7 @@ enum Command {
     /// Solve one point of the seal contact and print it.
     Solve(solve::SolveArgs),
     /// Package the FMUs into target/fmu/.
-    Package(sealdrag::package::PackageArgs),
+    Package(package::PackageArgs),
     /// Run the drag assessment of typical braking conditions through the FMUs.
     Assess(sealdrag::assess::AssessArgs),
     /// Find typical braking conditions in driving logs.
@@ -47,7 +48,7 @@ struct ParamsArgs {
 fn run(command: Command) -> anyhow::Result<()> {
     match command {
         Command::Solve(a) => solve::run(a),
-        Command::Package(a) => sealdrag::package::run(a),
+        Command::Package(a) => package::run(a),
         Command::Assess(a) => sealdrag::assess::run(a),
         Command::Conditions(a) => sealdrag::conditions::run(a),
         Command::Bench(a) => sealdrag::bench::run(a),
