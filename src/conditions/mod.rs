@@ -5,14 +5,13 @@
 //! [`segment`] (Table 4) -> [`features`] (15 per braking segment, pedal/pressure estimated from
 //! deceleration when not logged; estimated ones stay out of the clustering) -> [`pca`] ->
 //! [`kmeans`] for each k + Calinski–Harabasz -> representative segment of each cluster ->
-//! [`TypicalCondition`]s. [`pipeline::analyse`] runs it; [`cli`] is the command.
+//! [`TypicalCondition`]s. [`pipeline::analyse`] runs it; `sealdrag conditions` (src/bin/) is the command.
 //!
 //! This module owns the *conditions file*: the JSON that `sealdrag conditions` writes and
 //! `sealdrag assess --conditions FILE.json` reads. Its format is [`ConditionsFile`] (documented
 //! field by field below and in `docs/conditions.md`); [`paper_table5`] is the built-in default,
 //! the paper's Table 5.
 
-pub mod cli;
 pub mod features;
 pub mod kmeans;
 pub mod pca;
@@ -23,7 +22,6 @@ pub mod resample;
 pub mod segment;
 pub mod smooth;
 
-pub use cli::{ConditionsArgs, run};
 pub use pipeline::{Analysis, Params, analyse};
 pub use read::{Log, LogFormat};
 

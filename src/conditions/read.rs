@@ -11,7 +11,7 @@ use super::ConditionsError;
 use std::path::{Path, PathBuf};
 
 /// Input format of a log file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LogFormat {
     /// CSV if the first line is a header of names, else whitespace columns t, v\[, a\].
     Auto,

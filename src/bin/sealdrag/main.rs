@@ -1,6 +1,7 @@
 //! The `sealdrag` command line. Each subcommand's arguments (clap) and its printing live in a
 //! module here; the library has no command-line parsing, only functions and option structs.
 
+mod conditions;
 mod package;
 mod solve;
 
@@ -31,7 +32,7 @@ enum Command {
     /// Run the drag assessment of typical braking conditions through the FMUs.
     Assess(sealdrag::assess::AssessArgs),
     /// Find typical braking conditions in driving logs.
-    Conditions(sealdrag::conditions::ConditionsArgs),
+    Conditions(conditions::ConditionsArgs),
     /// Measure solver and FMU speed and print the figures.
     Bench(sealdrag::bench::BenchArgs),
     /// List every FMU parameter with its default, unit, range and FMU.
@@ -50,7 +51,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Solve(a) => solve::run(a),
         Command::Package(a) => package::run(a),
         Command::Assess(a) => sealdrag::assess::run(a),
-        Command::Conditions(a) => sealdrag::conditions::run(a),
+        Command::Conditions(a) => conditions::run(a),
         Command::Bench(a) => sealdrag::bench::run(a),
         Command::Params(a) => {
             print!("{}", sealdrag::config::params_text(a.toml));

@@ -1,14 +1,40 @@
-//! `sealdrag conditions`: the command line over [`super::pipeline::analyse`].
+//! `sealdrag conditions`: the command line over the library's `conditions::pipeline::analyse`.
 
-use super::features::{FEATURE_NAMES, RoadLoad};
-use super::kmeans::KMeansParams;
-use super::pipeline::{Analysis, Params, analyse};
-use super::plot::{ch_svg, pc_scatter_svg};
-use super::read::{LogFormat, collect_inputs, read_log};
-use super::segment::SegmentParams;
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
+use sealdrag::conditions::features::{FEATURE_NAMES, RoadLoad};
+use sealdrag::conditions::kmeans::KMeansParams;
+use sealdrag::conditions::pipeline::{Analysis, Params, analyse};
+use sealdrag::conditions::plot::{ch_svg, pc_scatter_svg};
+use sealdrag::conditions::read::{LogFormat, collect_inputs, read_log};
+use sealdrag::conditions::segment::SegmentParams;
 use std::path::PathBuf;
+
+/// `--format`: the library's [`LogFormat`] as a clap value (the library has no clap); the
+/// variants' docs are the help text.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// CSV if the first line is a header of names, else whitespace columns t, v\[, a\].
+    Auto,
+    /// Comma-separated with a header: `time_s`, `speed_kmh`, optional `accel_mps2`, `pedal_mm`,
+    /// `pressure_mpa` (any order, extra columns ignored).
+    Csv,
+    /// Keskin et al. OBD-II trips: whitespace-separated t \[s\], v \[km/h\], a \[m/s²\], no header.
+    Keskin,
+    /// NREL ADVISOR cycles: CSV `time_s,speed_kmh` with a header (read as `csv`).
+    Advisor,
+}
+
+impl From<Format> for LogFormat {
+    fn from(f: Format) -> Self {
+        match f {
+            Format::Auto => LogFormat::Auto,
+            Format::Csv => LogFormat::Csv,
+            Format::Keskin => LogFormat::Keskin,
+            Format::Advisor => LogFormat::Advisor,
+        }
+    }
+}
 
 /// Command-line arguments of `sealdrag conditions`.
 #[derive(Debug, clap::Args)]
@@ -18,7 +44,7 @@ pub struct ConditionsArgs {
     pub input: Vec<PathBuf>,
     /// Input format.
     #[arg(long, value_enum, default_value = "auto")]
-    pub format: LogFormat,
+    pub format: Format,
     /// Write the conditions file (the input of `sealdrag assess --conditions`).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -159,7 +185,7 @@ pub fn run(args: ConditionsArgs) -> anyhow::Result<()> {
     let mut logs = Vec::new();
     let mut warnings = Vec::new();
     for f in &files {
-        let (trips, w) = read_log(f, args.format)?;
+        let (trips, w) = read_log(f, args.format.into())?;
         logs.extend(trips);
         warnings.extend(w);
         bar.inc(1);
@@ -368,5 +394,21 @@ mod tests {
         assert!(Cli::try_parse_from(["x", "--input", "f", "--k-range", "1..3"]).is_err());
         assert!(Cli::try_parse_from(["x", "--input", "f", "--k-range", "2..51"]).is_err());
         assert_eq!(parse(&["--k-range", "2..=50"]).k_max, 50);
+    }
+
+    // The match is exhaustive: a format added to the library fails to compile here until
+    // `--format` has a value for it.
+    #[test]
+    fn every_log_format_has_a_value() {
+        use clap::ValueEnum;
+        let value = |f: LogFormat| match f {
+            LogFormat::Auto => Format::Auto,
+            LogFormat::Csv => Format::Csv,
+            LogFormat::Keskin => Format::Keskin,
+            LogFormat::Advisor => Format::Advisor,
+        };
+        for f in Format::value_variants() {
+            assert_eq!(value(LogFormat::from(*f)), *f);
+        }
     }
 }
