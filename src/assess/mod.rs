@@ -312,7 +312,7 @@ impl Setup {
 }
 
 /// Which implementation of the two units the loop runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Backend {
     /// The packaged FMUs through the FMI 2.0 C ABI (the product).
     Fmu,
@@ -413,58 +413,37 @@ fn run_loop(
     }
 }
 
-/// Command-line arguments of `sealdrag assess`.
-#[derive(Debug, clap::Args)]
-pub struct AssessArgs {
+/// What [`run`] does: the options of `sealdrag assess` (the binary parses them; see its
+/// `--help` for each).
+#[derive(Debug, Clone)]
+pub struct AssessOptions {
     /// Print only `{"conditions": [...]}` as JSON on stdout.
-    #[arg(long)]
     pub json: bool,
-    /// A conditions file (the format `sealdrag conditions` writes); default: the paper's Table 5.
-    #[arg(long, value_name = "FILE.json")]
+    /// A conditions file; `None`: the paper's Table 5.
     pub conditions: Option<PathBuf>,
-    /// Replay a measured trace instead of conditions: a CSV with `time_s` and `pedal_mm` or
-    /// `pressure_mpa` (the master-cylinder pressure drives the hydraulics); named by its stem.
-    #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["conditions", "sensitivity", "map"])]
+    /// A measured trace (CSV) replayed instead of conditions.
     pub trace: Option<PathBuf>,
-    /// Set a seal or hydraulic parameter by name (repeatable), e.g. `--set dry_friction_coefficient=0.07`.
-    #[arg(long = "set", value_name = "NAME=VALUE")]
+    /// `NAME=VALUE` parameter settings.
     pub set: Vec<String>,
-    /// Also run seal modulus, dry friction and viscosity at ±20 % and report verdict changes.
-    #[arg(long)]
+    /// Also run the ±20 % sensitivity study.
     pub sensitivity: bool,
-    /// A verdict-map axis `NAME=v1,v2,...` (repeatable; the grid is their product), e.g.
-    /// `--map seal_squeeze=0.10,0.15,0.20,0.25`. Without it, the built-in conditions get the
-    /// default map (squeeze 10–25 % × vehicle mass) unless `--no-map`.
-    #[arg(long = "map", value_name = "NAME=V1,V2,...")]
+    /// Verdict-map axes `NAME=v1,v2,...`.
     pub map: Vec<String>,
     /// Skip the default verdict map.
-    #[arg(long)]
     pub no_map: bool,
-    /// Output directory (default out/assess).
-    #[arg(long, value_name = "DIR")]
+    /// Output directory; `None`: out/assess.
     pub out: Option<PathBuf>,
     /// Communication step [s].
-    #[arg(long, value_name = "S", default_value_t = 1e-4)]
     pub step: f64,
     /// Longest settle time after the last release [s].
-    #[arg(long, value_name = "S", default_value_t = 5.0)]
     pub max_settle: f64,
     /// Seal temperature [°C].
-    #[arg(long, value_name = "C", default_value_t = 23.0)]
     pub temperature: f64,
-    /// Conditions to run in parallel (the machine may be shared: default 1).
-    #[arg(long, value_name = "N", default_value_t = 1)]
+    /// Conditions run in parallel.
     pub jobs: usize,
-    /// On a seal step that does not converge: fail (default), or, as a diagnostic with
-    /// `--backend in-process` only, hold the seal's last outputs and count the held steps.
-    #[arg(long, value_enum, default_value_t = crate::cosim::SealFailure::Fail)]
     pub seal_failure: crate::cosim::SealFailure,
-    /// Run the models through the FMUs (default) or in-process.
-    #[arg(long, value_enum, default_value_t = Backend::Fmu)]
     pub backend: Backend,
-    /// The condition whose contact fields (paper Figs. 22–23) are drawn at the paper's
-    /// instants, from an in-process rerun; `none` skips them.
-    #[arg(long, value_name = "CONDITION", default_value = "condition 2")]
+    /// The condition whose contact fields are drawn; `none` (or no such condition) skips them.
     pub fields: String,
 }
 
@@ -903,7 +882,7 @@ fn sensitivity_study(
 
 /// The setup of `sealdrag assess` from its arguments, checked: the sweep point's setup
 /// ([`point::setup_of`], one home for how the CLI's options become a setup) with `--set`.
-fn setup_of(args: &AssessArgs) -> anyhow::Result<Setup> {
+fn setup_of(args: &AssessOptions) -> anyhow::Result<Setup> {
     let o = point::PointOptions {
         step_s: args.step,
         max_settle_s: args.max_settle,
@@ -931,7 +910,9 @@ fn setup_of(args: &AssessArgs) -> anyhow::Result<Setup> {
     Ok(setup)
 }
 
-pub fn run(args: AssessArgs) -> anyhow::Result<()> {
+/// `sealdrag assess`: run the conditions (or the trace), write the report directory and
+/// print the summary (or the JSON).
+pub fn run(args: AssessOptions) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
     // A trace is read first: a malformed file fails before any loop is built.
     let trace = args.trace.as_deref().map(read_trace).transpose()?;

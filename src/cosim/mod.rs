@@ -133,7 +133,7 @@ impl SealUnit for InProcessSeal {
 }
 
 /// What the master does when the seal cannot complete a step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SealFailure {
     /// Stop the loop with the seal's error (default: no number is made up).
     #[default]

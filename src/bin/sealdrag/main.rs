@@ -1,6 +1,7 @@
 //! The `sealdrag` command line. Each subcommand's arguments (clap) and its printing live in a
 //! module here; the library has no command-line parsing, only functions and option structs.
 
+mod assess;
 mod conditions;
 mod package;
 mod solve;
@@ -30,7 +31,7 @@ enum Command {
     /// Package the FMUs into target/fmu/.
     Package(package::PackageArgs),
     /// Run the drag assessment of typical braking conditions through the FMUs.
-    Assess(sealdrag::assess::AssessArgs),
+    Assess(assess::AssessArgs),
     /// Find typical braking conditions in driving logs.
     Conditions(conditions::ConditionsArgs),
     /// Measure solver and FMU speed and print the figures.
@@ -50,7 +51,7 @@ fn run(command: Command) -> anyhow::Result<()> {
     match command {
         Command::Solve(a) => solve::run(a),
         Command::Package(a) => package::run(a),
-        Command::Assess(a) => sealdrag::assess::run(a),
+        Command::Assess(a) => assess::run(a),
         Command::Conditions(a) => conditions::run(a),
         Command::Bench(a) => sealdrag::bench::run(a),
         Command::Params(a) => {
