@@ -19,7 +19,6 @@
 #![cfg_attr(miri, feature(c_variadic))]
 
 pub mod assess;
-pub mod bench;
 pub mod conditions;
 pub mod config;
 pub mod content_guid;

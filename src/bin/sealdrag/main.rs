@@ -2,6 +2,7 @@
 //! module here; the library has no command-line parsing, only functions and option structs.
 
 mod assess;
+mod bench;
 mod conditions;
 mod package;
 mod solve;
@@ -35,7 +36,7 @@ enum Command {
     /// Find typical braking conditions in driving logs.
     Conditions(conditions::ConditionsArgs),
     /// Measure solver and FMU speed and print the figures.
-    Bench(sealdrag::bench::BenchArgs),
+    Bench(bench::BenchArgs),
     /// List every FMU parameter with its default, unit, range and FMU.
     Params(ParamsArgs),
 }
@@ -53,7 +54,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Package(a) => package::run(a),
         Command::Assess(a) => assess::run(a),
         Command::Conditions(a) => conditions::run(a),
-        Command::Bench(a) => sealdrag::bench::run(a),
+        Command::Bench(a) => bench::run(a),
         Command::Params(a) => {
             print!("{}", sealdrag::config::params_text(a.toml));
             Ok(())

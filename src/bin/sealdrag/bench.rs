@@ -12,7 +12,7 @@
 //!    never leaves the stuck phase (`fmu_real_time_factor_stuck`, the figure issue 4 had);
 //!    4s: the sliding history in-process, without the FMI layer.
 //! 5. Condition 2 of the drag assessment (as `sealdrag assess` runs it, settle included)
-//!    through both packaged FMUs in the project's master (`crate::cosim`) at h = 0.1 ms:
+//!    through both packaged FMUs in the project's master (`sealdrag::cosim`) at h = 0.1 ms:
 //!    `closed_loop_real_time_factor`.
 //!
 //! Each headline figure is printed with its target and pass/fail (`targets` in the JSON);
@@ -25,7 +25,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 
-use crate::seal::{SealDrag, SealInput, SealParams, SolverKind, solve_point};
+use sealdrag::seal::{SealDrag, SealInput, SealParams, SolverKind, solve_point};
 
 /// Command-line arguments of `sealdrag bench`.
 #[derive(Debug, clap::Args)]
@@ -65,7 +65,7 @@ pub struct BenchArgs {
 
 /// The 20 operating points of item 1: velocity [m/s] (> 0 extension), pressure [Pa],
 /// temperature [°C]; both directions, 0.1–10 MPa, 23–135 °C.
-pub const BENCH_POINTS: [(f64, f64, f64); 20] = [
+const BENCH_POINTS: [(f64, f64, f64); 20] = [
     (0.001, 1e6, 23.0),
     (0.001, 5e6, 23.0),
     (0.01, 5e6, 80.0),
@@ -208,7 +208,7 @@ fn reference_point_child(i: usize, roughness_scale: f64) -> anyhow::Result<()> {
     let pt = *BENCH_POINTS.get(i).context("point index")?;
     let params = params_rough(SolverKind::ReferenceSor, 40, 20, roughness_scale)?;
     // Build the process-wide GW table outside the timing (the parent's solves have it).
-    let _ = crate::seal::contact::GwTable::get();
+    let _ = sealdrag::seal::contact::GwTable::get();
     let j = match time_cold(&params, &input(pt), 1) {
         Ok((s, f)) => serde_json::json!({"s": s, "friction_n": f}),
         Err(e) => serde_json::json!({"error": format!("{e:#}")}),
@@ -356,7 +356,7 @@ fn grid_growth(repeats: usize, roughness_scale: f64) -> anyhow::Result<Vec<(usiz
 /// in 1 s, holds, releases in 0.5 s, rests; the piston velocity follows the fluid volume
 /// pushed past the seal (extension while pressure rises, retraction on release), a few
 /// tenths of a mm/s.
-pub fn condition2_like(t: f64) -> SealInput {
+fn condition2_like(t: f64) -> SealInput {
     let period = 11.0;
     let tc = t % period;
     let p_max = 5e6;
@@ -396,7 +396,7 @@ fn fmu_run(
     input: fn(f64) -> SealInput,
     via: &'static str,
 ) -> anyhow::Result<LoopFigures> {
-    use crate::fmi2::import::Fmu2Slave;
+    use sealdrag::fmi2::import::Fmu2Slave;
     let mut s = Fmu2Slave::load(fmu, "bench").map_err(|e| anyhow::anyhow!("{e:?}"))?;
     let vv = s
         .vr("piston_velocity")
@@ -407,8 +407,11 @@ fn fmu_run(
     let vt = s
         .vr("seal_temperature")
         .map_err(|e| anyhow::anyhow!("{e:?}"))?;
-    s.set_real(vt, input(0.0).temperature_c + crate::units::KELVIN_OFFSET)
-        .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    s.set_real(
+        vt,
+        input(0.0).temperature_c + sealdrag::units::KELVIN_OFFSET,
+    )
+    .map_err(|e| anyhow::anyhow!("{e:?}"))?;
     let vi = s
         .vr("solver_iterations")
         .map_err(|e| anyhow::anyhow!("{e:?}"))?;
@@ -422,7 +425,7 @@ fn fmu_run(
         s.set_reals(&[vv, vp], &[inp.velocity_mps, inp.pressure_pa])
             .map_err(|e| anyhow::anyhow!("{e:?}"))?;
         let st = s.do_step(dt).map_err(|e| anyhow::anyhow!("{e:?}"))?;
-        if st != crate::fmi2::types::fmi2OK {
+        if st != sealdrag::fmi2::types::fmi2OK {
             anyhow::bail!("fmi2DoStep returned {st} at step {k}");
         }
         if s.get_integer(vi).map_err(|e| anyhow::anyhow!("{e:?}"))? > 0 {
@@ -455,9 +458,9 @@ struct ClosedLoopFigures {
 
 /// The setup `sealdrag assess` runs with its default arguments (FMU backend, 0.1 ms, 23 °C,
 /// settle up to 5 s, the built-in parameters), FMUs from `fmu_dir`.
-fn assessment_setup(fmu_dir: &std::path::Path) -> crate::assess::Setup {
-    use crate::assess::{Backend, PaperTorque, ProfileRule, RunOptions, Setup, VerdictLimits};
-    let hydraulics = crate::hydraulics::HydraulicParams::default();
+fn assessment_setup(fmu_dir: &std::path::Path) -> sealdrag::assess::Setup {
+    use sealdrag::assess::{Backend, PaperTorque, ProfileRule, RunOptions, Setup, VerdictLimits};
+    let hydraulics = sealdrag::hydraulics::HydraulicParams::default();
     let run = RunOptions {
         limits: VerdictLimits {
             single_side_clearance_m: hydraulics.pad_clearance,
@@ -469,8 +472,8 @@ fn assessment_setup(fmu_dir: &std::path::Path) -> crate::assess::Setup {
     Setup {
         seal: SealParams::default(),
         hydraulics,
-        cosim: crate::cosim::CosimParams::default(),
-        vehicle: crate::assess::VehicleParams::default(),
+        cosim: sealdrag::cosim::CosimParams::default(),
+        vehicle: sealdrag::assess::VehicleParams::default(),
         rule: ProfileRule::default(),
         run,
         backend: Backend::Fmu,
@@ -488,23 +491,23 @@ fn closed_loop_run(fmu_dir: &std::path::Path) -> anyhow::Result<ClosedLoopFigure
         setup.cosim.step_s == 1e-4,
         "the master's default step is not 0.1 ms"
     );
-    let spec = crate::assess::builtin_conditions()
+    let spec = sealdrag::assess::builtin_conditions()
         .into_iter()
         .find(|c| c.condition.name == "condition 2")
         .context("no built-in condition 2")?;
-    let drive = crate::assess::drive_of(&setup, &spec)?;
-    let opts = crate::assess::RunOptions {
+    let drive = sealdrag::assess::drive_of(&setup, &spec)?;
+    let opts = sealdrag::assess::RunOptions {
         target_pressure_pa: drive.target_pressure_pa,
         ..setup.run.clone()
     };
-    let mut sim = crate::cosim::fmu::load(
+    let mut sim = sealdrag::cosim::fmu::load(
         &setup.fmu_dir,
         &setup.seal,
         &drive.hydraulics,
         setup.cosim.clone(),
     )?;
     let t0 = Instant::now();
-    let run = crate::assess::run_condition(&mut sim, &drive.profile, &opts, |_| {})?;
+    let run = sealdrag::assess::run_condition(&mut sim, &drive.profile, &opts, |_| {})?;
     let wall = t0.elapsed().as_secs_f64();
     Ok(ClosedLoopFigures {
         simulated_s: run.t_end_s,
@@ -521,7 +524,7 @@ fn closed_input_run(duration_s: f64) -> anyhow::Result<LoopFigures> {
     let dt = 1e-4;
     let steps = (duration_s / dt).round() as usize;
     let mut seal = SealDrag::new(params).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let _ = crate::seal::contact::GwTable::get();
+    let _ = sealdrag::seal::contact::GwTable::get();
     let mut solved_steps = 0;
     let t0 = Instant::now();
     for k in 0..steps {
@@ -547,7 +550,7 @@ fn closed_input_run(duration_s: f64) -> anyhow::Result<LoopFigures> {
 /// of travel is below the breakaway deflection): strokes of 0.24 s, extension at 10 mm/s
 /// under a pressure ramp 0.5→2 MPa, hold, retraction at 10 mm/s, rest, at 60 °C (as in
 /// tests/numerics_alloc.rs).
-pub fn sliding_strokes(t: f64) -> SealInput {
+fn sliding_strokes(t: f64) -> SealInput {
     let k = ((t / 1e-4).round() as usize) % 2400;
     let (v, p) = match k {
         0..1000 => (1e-2, 0.5e6 + 1.5e6 * k as f64 / 1000.0),
@@ -568,7 +571,7 @@ fn sliding_run(duration_s: f64) -> anyhow::Result<LoopFigures> {
     let dt = 1e-4;
     let steps = (duration_s / dt).round() as usize;
     let mut seal = SealDrag::new(params).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let _ = crate::seal::contact::GwTable::get();
+    let _ = sealdrag::seal::contact::GwTable::get();
     let mut solved_steps = 0;
     let t0 = Instant::now();
     for k in 0..steps {
@@ -768,8 +771,8 @@ fn packaged_fmu(explicit: Option<&std::path::Path>) -> anyhow::Result<Option<std
         anyhow::ensure!(f.is_file(), "--fmu {}: no such file", f.display());
         return Ok(Some(f.to_path_buf()));
     }
-    let dir = crate::cosim::fmu::default_fmu_dir();
-    match crate::cosim::fmu::ensure_packaged(&dir) {
+    let dir = sealdrag::cosim::fmu::default_fmu_dir();
+    match sealdrag::cosim::fmu::ensure_packaged(&dir) {
         Ok(()) => Ok(Some(dir.join("SealDrag.fmu"))),
         Err(e) => {
             eprintln!("item 4: no packaged FMU ({e}); SealDrag runs in-process");
@@ -778,16 +781,51 @@ fn packaged_fmu(explicit: Option<&std::path::Path>) -> anyhow::Result<Option<std
     }
 }
 
-pub fn run(args: BenchArgs) -> anyhow::Result<()> {
-    if let Some(i) = args.reference_point {
-        return reference_point_child(i, args.roughness);
+/// Every figure of one run; an item left out by `--items` (or failed) holds NaNs.
+struct Figures {
+    pts: PointFigures,
+    pts_r: PointFigures,
+    warm: WarmFigures,
+    warm_r: WarmFigures,
+    grids: Vec<(usize, usize, f64)>,
+    grids_r: Vec<(usize, usize, f64)>,
+    /// Item 4: the sliding-heavy history (the headline), the stuck path, and 4s in-process.
+    lp: LoopFigures,
+    lp_stuck: LoopFigures,
+    lps: LoopFigures,
+    closed: ClosedLoopFigures,
+}
+
+impl Figures {
+    fn growth(&self) -> f64 {
+        self.grids[2].2 / self.grids[0].2
     }
-    if let Some(i) = args.items.iter().find(|i| !(1..=5).contains(*i)) {
-        anyhow::bail!("--items: there is no item {i} (items are 1, 2, 3, 4, 5)");
+}
+
+fn nan_loop() -> LoopFigures {
+    LoopFigures {
+        steps: 0,
+        solved_steps: 0,
+        wall_s: f64::NAN,
+        real_time_factor: f64::NAN,
+        via: "not run",
     }
-    let want = |i: u32| args.items.is_empty() || args.items.contains(&i);
+}
+
+fn nan_closed() -> ClosedLoopFigures {
+    ClosedLoopFigures {
+        simulated_s: f64::NAN,
+        steps: 0,
+        wall_s: f64::NAN,
+        real_time_factor: f64::NAN,
+        peak_pressure_pa: f64::NAN,
+        steady: false,
+    }
+}
+
+/// Run the items `want` selects.
+fn measure(args: &BenchArgs, want: &impl Fn(u32) -> bool) -> anyhow::Result<Figures> {
     let budget = args.reference_budget_s;
-    let load_before = load_average();
     let reps = args.repeats;
     // Axisymmetric default (roughness_realisation_scale = 0: the one-column solve) and the
     // non-axisymmetric case (scale 1: the full 2-D solve), so neither figure misleads.
@@ -818,13 +856,6 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         )
     } else {
         (nan_grids(), nan_grids())
-    };
-    let nan_loop = || LoopFigures {
-        steps: 0,
-        solved_steps: 0,
-        wall_s: f64::NAN,
-        real_time_factor: f64::NAN,
-        via: "not run",
     };
     let fmu = if want(4) || want(5) {
         packaged_fmu(args.fmu.as_deref())?
@@ -857,14 +888,6 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     } else {
         nan_loop()
     };
-    let nan_closed = || ClosedLoopFigures {
-        simulated_s: f64::NAN,
-        steps: 0,
-        wall_s: f64::NAN,
-        real_time_factor: f64::NAN,
-        peak_pressure_pa: f64::NAN,
-        steady: false,
-    };
     let closed = if want(5) {
         let r = match &fmu {
             Some(f) => closed_loop_run(f.parent().unwrap_or(std::path::Path::new("."))),
@@ -876,44 +899,60 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     } else {
         nan_closed()
     };
-    let growth = grids[2].2 / grids[0].2;
-    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
-    // (key, value, target, pass) of every figure with a target; pass is None for an item
-    // that did not run (or failed: NaN).
-    let targets: Vec<(&str, f64, Target, Option<bool>)> = [
+    Ok(Figures {
+        pts,
+        pts_r,
+        warm,
+        warm_r,
+        grids,
+        grids_r,
+        lp,
+        lp_stuck,
+        lps,
+        closed,
+    })
+}
+
+/// A figure with a target: (key, value, target, pass); pass is None for an item that failed
+/// (NaN).
+type TargetRow = (&'static str, f64, Target, Option<bool>);
+
+/// The targets of the items that ran.
+fn targets(f: &Figures, want: &impl Fn(u32) -> bool) -> Vec<TargetRow> {
+    [
         (
             "sor_over_default_ratio",
-            pts.ratio,
+            f.pts.ratio,
             Target::AtLeast(100.0),
             want(1),
         ),
         (
             "max_friction_rel_diff",
-            pts.max_friction_rel_diff,
+            f.pts.max_friction_rel_diff,
             Target::AtMost(0.005),
             want(1),
         ),
         (
             "warm_over_cold_ratio",
-            warm.ratio,
+            f.warm.ratio,
             Target::AtMost(1.0 / 20.0),
             want(2),
         ),
         (
             "growth_160x80_over_40x20",
-            growth,
+            f.growth(),
             Target::AtMost(25.0),
             want(3),
         ),
         (
             "fmu_real_time_factor",
-            lp.real_time_factor,
+            f.lp.real_time_factor,
             Target::AtLeast(20.0),
             want(4),
         ),
         (
             "closed_loop_real_time_factor",
-            closed.real_time_factor,
+            f.closed.real_time_factor,
             Target::AtLeast(10.0),
             want(5),
         ),
@@ -921,7 +960,27 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     .into_iter()
     .filter(|t| t.3)
     .map(|(k, v, t, _)| (k, v, t, (!v.is_nan()).then(|| t.met(v))))
-    .collect();
+    .collect()
+}
+
+fn loop_json(l: &LoopFigures) -> serde_json::Value {
+    serde_json::json!({
+        "real_time_factor": l.real_time_factor,
+        "steps": l.steps,
+        "solved_steps": l.solved_steps,
+        "wall_s": l.wall_s,
+        "via": l.via,
+    })
+}
+
+/// The `--json` object.
+fn figures_json(
+    f: &Figures,
+    targets: &[TargetRow],
+    items_run: Vec<u32>,
+    cores: usize,
+    load_before: &str,
+) -> serde_json::Value {
     let targets_json: serde_json::Map<String, serde_json::Value> = targets
         .iter()
         .map(|(k, v, t, pass)| {
@@ -931,106 +990,98 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             )
         })
         .collect();
-    let summary = serde_json::json!({
+    let (pts, warm, lp, closed) = (&f.pts, &f.warm, &f.lp, &f.closed);
+    serde_json::json!({
         "sor_over_default_ratio": pts.ratio,
         "max_friction_rel_diff": pts.max_friction_rel_diff,
         "warm_over_cold_ratio": warm.ratio,
-        "growth_160x80_over_40x20": growth,
+        "growth_160x80_over_40x20": f.growth(),
         "fmu_real_time_factor": lp.real_time_factor,
+        "fmu_real_time_factor_stuck": f.lp_stuck.real_time_factor,
         "closed_loop_real_time_factor": closed.real_time_factor,
-    });
-    let loop_json = |l: &LoopFigures| {
-        serde_json::json!({
-            "real_time_factor": l.real_time_factor,
-            "steps": l.steps,
-            "solved_steps": l.solved_steps,
-            "wall_s": l.wall_s,
-            "via": l.via,
-        })
-    };
-    if args.json {
-        let j = serde_json::json!({
-            "sor_over_default_ratio": pts.ratio,
-            "max_friction_rel_diff": pts.max_friction_rel_diff,
-            "warm_over_cold_ratio": warm.ratio,
-            "growth_160x80_over_40x20": growth,
-            "fmu_real_time_factor": lp.real_time_factor,
-            "fmu_real_time_factor_stuck": lp_stuck.real_time_factor,
-            "closed_loop_real_time_factor": closed.real_time_factor,
-            "reference_median_s": pts.reference_median_s,
-            "default_median_s": pts.default_median_s,
-            "points_not_converged": pts.failed.len(),
-            "warm_step_s": warm.warm_step_s,
-            "warm_solve_s": warm.warm_solve_s,
-            "cold_solve_s": warm.cold_solve_s,
-            "grid_times_s": grids_json(&grids),
-            "non_axisymmetric": {
-                "points": points_json(&pts_r),
-                "warm_over_cold_ratio": warm_r.ratio,
-                "warm_step_s": warm_r.warm_step_s,
-                "warm_solve_s": warm_r.warm_solve_s,
-                "cold_solve_s": warm_r.cold_solve_s,
-                "grid_times_s": grids_json(&grids_r),
-                "growth_160x80_over_40x20": grids_r[2].2 / grids_r[0].2,
-            },
-            "loop_steps": lp.steps,
-            "loop_solved_steps": lp.solved_steps,
-            "loop_wall_s": lp.wall_s,
-            "loop_via": lp.via,
-            "loop_history": "sliding strokes at 10 mm/s, 60 degC",
-            "stuck_history": loop_json(&lp_stuck),
-            "sliding_history": loop_json(&lps),
-            "closed_loop": {
-                "condition": "condition 2",
-                "step_s": 1e-4,
-                "simulated_s": closed.simulated_s,
-                "steps": closed.steps,
-                "wall_s": closed.wall_s,
-                "peak_pressure_pa": closed.peak_pressure_pa,
-                "steady": closed.steady,
-                "via": "both packaged FMUs (fmi2::import) in crate::cosim, as `sealdrag assess`",
-            },
-            "targets": targets_json,
-            "items_run": (1..=5).filter(|&i| want(i)).collect::<Vec<u32>>(),
-            "cores": cores,
-            "load_average": load_before,
-            "load_average_after": load_average(),
-        });
-        println!("{j}");
-        return Ok(());
-    }
+        "reference_median_s": pts.reference_median_s,
+        "default_median_s": pts.default_median_s,
+        "points_not_converged": pts.failed.len(),
+        "warm_step_s": warm.warm_step_s,
+        "warm_solve_s": warm.warm_solve_s,
+        "cold_solve_s": warm.cold_solve_s,
+        "grid_times_s": grids_json(&f.grids),
+        "non_axisymmetric": {
+            "points": points_json(&f.pts_r),
+            "warm_over_cold_ratio": f.warm_r.ratio,
+            "warm_step_s": f.warm_r.warm_step_s,
+            "warm_solve_s": f.warm_r.warm_solve_s,
+            "cold_solve_s": f.warm_r.cold_solve_s,
+            "grid_times_s": grids_json(&f.grids_r),
+            "growth_160x80_over_40x20": f.grids_r[2].2 / f.grids_r[0].2,
+        },
+        "loop_steps": lp.steps,
+        "loop_solved_steps": lp.solved_steps,
+        "loop_wall_s": lp.wall_s,
+        "loop_via": lp.via,
+        "loop_history": "sliding strokes at 10 mm/s, 60 degC",
+        "stuck_history": loop_json(&f.lp_stuck),
+        "sliding_history": loop_json(&f.lps),
+        "closed_loop": {
+            "condition": "condition 2",
+            "step_s": 1e-4,
+            "simulated_s": closed.simulated_s,
+            "steps": closed.steps,
+            "wall_s": closed.wall_s,
+            "peak_pressure_pa": closed.peak_pressure_pa,
+            "steady": closed.steady,
+            "via": "both packaged FMUs (fmi2::import) in crate::cosim, as `sealdrag assess`",
+        },
+        "targets": targets_json,
+        "items_run": items_run,
+        "cores": cores,
+        "load_average": load_before,
+        "load_average_after": load_average(),
+    })
+}
+
+/// The text table of the items that ran (without `--json`).
+fn print_text(
+    f: &Figures,
+    targets: &[TargetRow],
+    want: &impl Fn(u32) -> bool,
+    duration_s: f64,
+    cores: usize,
+    load_before: &str,
+) {
     println!("sealdrag bench ({cores} cores, load average {load_before})");
     // Only the items that ran: a table of NaNs for an item left out by --items says nothing.
     if want(1) || want(2) || want(3) {
         println!("axisymmetric default seal (roughness_realisation_scale = 0, one-column solve):");
-        print_items(&want, ["1.", "2.", "3."], &pts, &warm, &grids);
+        print_items(want, ["1.", "2.", "3."], &f.pts, &f.warm, &f.grids);
         println!("non-axisymmetric seal (roughness_realisation_scale = 1, full 2-D solve):");
-        print_items(&want, ["1r.", "2r.", "3r."], &pts_r, &warm_r, &grids_r);
+        print_items(want, ["1r.", "2r.", "3r."], &f.pts_r, &f.warm_r, &f.grids_r);
     }
     if want(4) {
         print_loop(
             &format!(
                 "4. sliding-heavy history (strokes at 10 mm/s), {} s at 0.1 ms ({} steps),",
-                args.duration_s, lp.steps
+                duration_s, f.lp.steps
             ),
-            &lp,
+            &f.lp,
         );
         print_loop(
             &format!(
                 "4. condition-2-like input (stuck path), {} s at 0.1 ms ({} steps),",
-                args.duration_s, lp_stuck.steps
+                duration_s, f.lp_stuck.steps
             ),
-            &lp_stuck,
+            &f.lp_stuck,
         );
         print_loop(
             &format!(
                 "4s. sliding-heavy history (strokes at 10 mm/s), {} s at 0.1 ms,",
-                args.duration_s
+                duration_s
             ),
-            &lps,
+            &f.lps,
         );
     }
     if want(5) {
+        let closed = &f.closed;
         println!(
             "5. condition 2 of the assessment, both packaged FMUs in the project's master, 0.1 ms:"
         );
@@ -1048,7 +1099,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     }
     if !targets.is_empty() {
         println!("targets:");
-        for (k, v, t, pass) in &targets {
+        for (k, v, t, pass) in targets {
             let verdict = match pass {
                 Some(true) => "pass",
                 Some(false) => "MISS",
@@ -1066,7 +1117,38 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             );
         }
     }
+    let summary = serde_json::json!({
+        "sor_over_default_ratio": f.pts.ratio,
+        "max_friction_rel_diff": f.pts.max_friction_rel_diff,
+        "warm_over_cold_ratio": f.warm.ratio,
+        "growth_160x80_over_40x20": f.growth(),
+        "fmu_real_time_factor": f.lp.real_time_factor,
+        "closed_loop_real_time_factor": f.closed.real_time_factor,
+    });
     println!("load average after: {}", load_average());
     println!("summary (the --json keys): {summary}");
+}
+
+pub fn run(args: BenchArgs) -> anyhow::Result<()> {
+    if let Some(i) = args.reference_point {
+        return reference_point_child(i, args.roughness);
+    }
+    if let Some(i) = args.items.iter().find(|i| !(1..=5).contains(*i)) {
+        anyhow::bail!("--items: there is no item {i} (items are 1, 2, 3, 4, 5)");
+    }
+    let want = |i: u32| args.items.is_empty() || args.items.contains(&i);
+    let load_before = load_average();
+    let f = measure(&args, &want)?;
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    let targets = targets(&f, &want);
+    if args.json {
+        let items_run = (1..=5).filter(|&i| want(i)).collect();
+        println!(
+            "{}",
+            figures_json(&f, &targets, items_run, cores, &load_before)
+        );
+        return Ok(());
+    }
+    print_text(&f, &targets, &want, args.duration_s, cores, &load_before);
     Ok(())
 }
