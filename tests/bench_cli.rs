@@ -3,13 +3,13 @@
 
 use std::process::Command;
 
-use crate::fmi_support;
+use crate::common::fmus;
 
 #[test]
 fn bench_from_another_directory_prints_only_what_ran() {
     // The FMUs `sealdrag package` would write, from this test build's cdylib (cargo test does
     // not put libsealdrag.so where `sealdrag package` looks for it).
-    let dir = fmi_support::packaged();
+    let dir = fmus::packaged();
     // ... which is where bench looks: target/fmu beside the binary's target/<profile>/.
     let exe = std::path::PathBuf::from(env!("CARGO_BIN_EXE_sealdrag"));
     assert_eq!(dir, exe.parent().unwrap().parent().unwrap().join("fmu"));

@@ -7,8 +7,10 @@
 use sealdrag::cosim::fmu::{FmuHydraulics, FmuSeal, RealSlave};
 use sealdrag::cosim::{CoSimulation, CosimError, CosimParams, in_process};
 use sealdrag::hydraulics::{BrakeHydraulics, HydraulicInput, HydraulicParams};
-use sealdrag::seal::{SealDrag, SealInput, SealParams};
+use sealdrag::seal::{SealDrag, SealInput};
 use sealdrag::units::KELVIN_OFFSET;
+
+use crate::common::{self, coarse_params};
 
 /// Value references as in modelDescription/BrakeHydraulics.xml.
 /// Plus two optional outputs at made-up references (10, 11).
@@ -152,7 +154,7 @@ impl RealSlave for MockSeal {
 #[test]
 fn adapter_loop_reproduces_in_process_loop_bitwise() {
     let params = CosimParams::default();
-    let mut a = in_process(coarse(), HydraulicParams::default(), params.clone()).unwrap();
+    let mut a = in_process(coarse_params(), HydraulicParams::default(), params.clone()).unwrap();
     let hyd = FmuHydraulics::new(MockHyd {
         m: BrakeHydraulics::new(HydraulicParams::default()).unwrap(),
         u: [0.0; 2],
@@ -160,33 +162,14 @@ fn adapter_loop_reproduces_in_process_loop_bitwise() {
     })
     .unwrap();
     let seal = FmuSeal::new(MockSeal {
-        m: SealDrag::new(coarse()).unwrap(),
+        m: SealDrag::new(coarse_params()).unwrap(),
         u: [0.0; 3],
         y: [0.0; 12],
     })
     .unwrap();
     let mut b = CoSimulation::new(hyd, seal, params).unwrap();
     // 0.3 s: a 15 mm pedal ramp over 0.15 s and back.
-    let mut compared = 0;
-    for k in 1..=3000 {
-        let t = k as f64 * 1e-4;
-        let pedal = 15e-3 * (1.0 - (t - 0.15).abs() / 0.15).max(0.0);
-        // Where the seal solver does not converge both loops must fail at the same step (the
-        // FMU reports fmi2Discard); the comparison stops there.
-        let (sa, sb) = match (a.step(pedal), b.step(pedal)) {
-            (Ok(sa), Ok(sb)) => (sa, sb),
-            (Err(_), Err(_)) => {
-                eprintln!("both loops stopped by the seal solver at step {k}");
-                break;
-            }
-            (ra, rb) => panic!("step {k}: in-process {ra:?} vs other {rb:?}"),
-        };
-        compared += 1;
-        assert_eq!(
-            hyd_key(&sa.hydraulics),
-            hyd_key(&sb.hydraulics),
-            "hydraulics differ at step {k}"
-        );
+    let compared = common::compare_bitwise(&mut a, &mut b, 3000, 0.15, |sa, sb| {
         // The optional outputs the mock declares come through too.
         assert_eq!(
             sa.hydraulics.brake_clearance_double_m,
@@ -196,12 +179,7 @@ fn adapter_loop_reproduces_in_process_loop_bitwise() {
             sa.hydraulics.outer_clearance_m,
             sb.hydraulics.outer_clearance_m
         );
-        assert_eq!(
-            seal_key(&sa.seal),
-            seal_key(&sb.seal),
-            "seal differs at step {k}"
-        );
-    }
+    });
     // At least the apply and the first stick/slip transitions (30 ms) were compared.
     assert!(compared >= 300, "only {compared} steps compared");
 }
@@ -227,40 +205,4 @@ fn adapter_refuses_a_model_without_a_connected_variable() {
     assert!(e.to_string().contains("piston_velocity"), "{e}");
     let e = FmuHydraulics::new(Empty).err().expect("must fail");
     assert!(e.to_string().contains("pedal_travel"), "{e}");
-}
-
-/// The hydraulic outputs every BrakeHydraulics FMU declares (the adapter's required eight).
-fn hyd_key(o: &sealdrag::hydraulics::HydraulicOutput) -> [f64; 8] {
-    [
-        o.piston_velocity_mps,
-        o.piston_displacement_m,
-        o.caliper_pressure_pa,
-        o.brake_clearance_m,
-        o.pad_contact_force_n,
-        o.braking_torque_nm,
-        o.drag_torque_nm,
-        o.residual_pressure_pa,
-    ]
-}
-
-/// The seal's Real outputs every SealDrag FMU declares (what the adapter reads).
-fn seal_key(o: &sealdrag::seal::StepOutput) -> [f64; 8] {
-    [
-        o.friction_force_n,
-        o.retraction_m,
-        o.restoring_force_n,
-        o.sliding_resistance_n,
-        o.film_ratio_min,
-        o.film_ratio_mean,
-        o.asperity_load_share,
-        o.wear_depth_max_m,
-    ]
-}
-
-/// An 8 × 4 contact grid: the adapter, not the grid, is under test.
-fn coarse() -> SealParams {
-    let mut p = SealParams::default();
-    p.set("grid_nx", 8.0).unwrap();
-    p.set("grid_ny", 4.0).unwrap();
-    p
 }

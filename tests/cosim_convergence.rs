@@ -8,11 +8,14 @@
 //! clearance) because 2 % of zero is no tolerance at all.
 
 use sealdrag::assess::{
-    ProfileRule, ProfileSpec, RunOptions, SettleParams, build_profile, run_condition,
+    PedalProfile, ProfileRule, ProfileSpec, RunOptions, SettleParams, build_profile, run_condition,
 };
 use sealdrag::cosim::{CosimParams, in_process};
 
-fn run(step_s: f64) -> sealdrag::assess::ConditionRun {
+use crate::common::coarse_params;
+
+/// The short condition of the module doc and its settle limits (both seals run it).
+fn short_condition() -> (PedalProfile, RunOptions) {
     let spec = ProfileSpec {
         name: "short".into(),
         max_pedal_mm: 30.0,
@@ -23,15 +26,6 @@ fn run(step_s: f64) -> sealdrag::assess::ConditionRun {
         final_hold_mm: 0.0,
     };
     let profile = build_profile(&spec, &ProfileRule::default()).unwrap();
-    let mut sim = in_process(
-        coarse(),
-        Default::default(),
-        CosimParams {
-            step_s,
-            ..CosimParams::default()
-        },
-    )
-    .unwrap();
     let opts = RunOptions {
         settle: SettleParams {
             min_settle_s: 0.1,
@@ -40,6 +34,20 @@ fn run(step_s: f64) -> sealdrag::assess::ConditionRun {
         },
         ..RunOptions::default()
     };
+    (profile, opts)
+}
+
+fn run(step_s: f64) -> sealdrag::assess::ConditionRun {
+    let mut sim = in_process(
+        coarse_params(),
+        Default::default(),
+        CosimParams {
+            step_s,
+            ..CosimParams::default()
+        },
+    )
+    .unwrap();
+    let (profile, opts) = short_condition();
     run_condition(&mut sim, &profile, &opts, |_| {}).unwrap()
 }
 
@@ -75,15 +83,6 @@ fn halving_the_step_changes_drag_torque_and_clearance_by_less_than_2_percent() {
     );
 }
 
-/// An 8 × 4 contact grid instead of 40 × 20: the loop, not the grid, is under test here, and
-/// the seal solve dominates the test time.
-fn coarse() -> sealdrag::seal::SealParams {
-    let mut p = sealdrag::seal::SealParams::default();
-    p.set("grid_nx", 8.0).unwrap();
-    p.set("grid_ny", 4.0).unwrap();
-    p
-}
-
 /// A stiff elastic stick/slip seal (k = 1.07e7 N/m, the paper's Table 1 seal spring; breakaway
 /// 60 N, kinetic 55 N: the magnitudes of the paper's Fig. 18), so the master's step
 /// convergence against the real hydraulics is tested independently of the seal solver. With
@@ -115,16 +114,6 @@ impl sealdrag::cosim::SealUnit for SpringSeal {
 }
 
 fn run_spring(step_s: f64) -> sealdrag::assess::ConditionRun {
-    let spec = ProfileSpec {
-        name: "short".into(),
-        max_pedal_mm: 30.0,
-        avg_pedal_rate_mmps: 100.0,
-        braking_time_s: 0.6,
-        apply_cycles: 1,
-        release_rate_mmps: Some(150.0),
-        final_hold_mm: 0.0,
-    };
-    let profile = build_profile(&spec, &ProfileRule::default()).unwrap();
     let hyd = sealdrag::cosim::InProcessHydraulics(
         sealdrag::hydraulics::BrakeHydraulics::new(Default::default()).unwrap(),
     );
@@ -137,14 +126,7 @@ fn run_spring(step_s: f64) -> sealdrag::assess::ConditionRun {
         },
     )
     .unwrap();
-    let opts = RunOptions {
-        settle: SettleParams {
-            min_settle_s: 0.1,
-            max_settle_s: 0.4,
-            ..SettleParams::default()
-        },
-        ..RunOptions::default()
-    };
+    let (profile, opts) = short_condition();
     run_condition(&mut sim, &profile, &opts, |_| {}).unwrap()
 }
 

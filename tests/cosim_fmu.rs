@@ -9,59 +9,21 @@ use sealdrag::assess::{
 use sealdrag::cosim::{CosimError, CosimParams, fmu, in_process};
 use std::path::PathBuf;
 
-/// Package the FMUs from this test build's cdylib into a directory of our own.
-fn fmu_dir() -> PathBuf {
-    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
-    DIR.get_or_init(package).clone()
-}
+use crate::common::{self, coarse_params, fmus};
 
-fn package() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let profile = exe.parent().and_then(|d| d.parent()).unwrap().to_path_buf();
-    let lib = profile.join(sealdrag::package::LIB_FILE);
-    assert!(
-        lib.exists(),
-        "{} missing: cargo build --release --lib first",
-        lib.display()
-    );
-    let out = profile.join("fmu-cosim-test");
-    sealdrag::package::package_all(&lib, &out).expect("packaging");
-    out
+/// The FMUs of this test build, in a directory of this test's own.
+fn fmu_dir() -> PathBuf {
+    fmus::packaged_into("fmu-cosim-test")
 }
 
 #[test]
 fn fmu_loop_matches_in_process_loop_bitwise() {
     let dir = fmu_dir();
     let params = CosimParams::default();
-    let mut a = in_process(coarse(), Default::default(), params.clone()).unwrap();
-    let mut b = fmu::load(&dir, &coarse(), &Default::default(), params).unwrap();
+    let mut a = in_process(coarse_params(), Default::default(), params.clone()).unwrap();
+    let mut b = fmu::load(&dir, &coarse_params(), &Default::default(), params).unwrap();
     // 0.4 s: a 15 mm pedal ramp up over 0.2 s and back (apply, stick, slide, release).
-    let mut compared = 0;
-    for k in 1..=4000 {
-        let t = k as f64 * 1e-4;
-        let pedal = 15e-3 * (1.0 - (t - 0.2).abs() / 0.2).max(0.0);
-        // Where the seal solver does not converge both loops must fail at the same step (the
-        // FMU reports fmi2Discard); the comparison stops there.
-        let (sa, sb) = match (a.step(pedal), b.step(pedal)) {
-            (Ok(sa), Ok(sb)) => (sa, sb),
-            (Err(_), Err(_)) => {
-                eprintln!("both loops stopped by the seal solver at step {k}");
-                break;
-            }
-            (ra, rb) => panic!("step {k}: in-process {ra:?} vs other {rb:?}"),
-        };
-        compared += 1;
-        assert_eq!(
-            hyd_key(&sa.hydraulics),
-            hyd_key(&sb.hydraulics),
-            "hydraulics differ at step {k}"
-        );
-        assert_eq!(
-            seal_key(&sa.seal),
-            seal_key(&sb.seal),
-            "seal differs at step {k}"
-        );
-    }
+    let compared = common::compare_bitwise(&mut a, &mut b, 4000, 0.2, |_, _| {});
     // At least the apply and the first stick/slip transitions (30 ms) were compared.
     assert!(compared >= 300, "only {compared} steps compared");
 }
@@ -88,8 +50,8 @@ fn fmu_assessment_indices_match_in_process() {
         ..RunOptions::default()
     };
     let params = CosimParams::default();
-    let mut a = in_process(coarse(), Default::default(), params.clone()).unwrap();
-    let mut b = fmu::load(&dir, &coarse(), &Default::default(), params).unwrap();
+    let mut a = in_process(coarse_params(), Default::default(), params.clone()).unwrap();
+    let mut b = fmu::load(&dir, &coarse_params(), &Default::default(), params).unwrap();
     let (ra, rb) = match (
         run_condition(&mut a, &profile, &opts, |_| {}),
         run_condition(&mut b, &profile, &opts, |_| {}),
@@ -134,41 +96,4 @@ fn fmu_parameters_set_by_name_reach_the_model() {
         .err()
         .expect("out-of-range parameter must be refused");
     assert!(e.to_string().contains("dry_friction_coefficient"), "{e}");
-}
-
-/// The hydraulic outputs every BrakeHydraulics FMU declares (the adapter's required eight).
-fn hyd_key(o: &sealdrag::hydraulics::HydraulicOutput) -> [f64; 8] {
-    [
-        o.piston_velocity_mps,
-        o.piston_displacement_m,
-        o.caliper_pressure_pa,
-        o.brake_clearance_m,
-        o.pad_contact_force_n,
-        o.braking_torque_nm,
-        o.drag_torque_nm,
-        o.residual_pressure_pa,
-    ]
-}
-
-/// An 8 × 4 contact grid instead of 40 × 20: the loop, not the grid, is under test here, and
-/// the seal solve dominates the test time.
-fn coarse() -> sealdrag::seal::SealParams {
-    let mut p = sealdrag::seal::SealParams::default();
-    p.set("grid_nx", 8.0).unwrap();
-    p.set("grid_ny", 4.0).unwrap();
-    p
-}
-
-/// The seal's Real outputs every SealDrag FMU declares (what the adapter reads).
-fn seal_key(o: &sealdrag::seal::StepOutput) -> [f64; 8] {
-    [
-        o.friction_force_n,
-        o.retraction_m,
-        o.restoring_force_n,
-        o.sliding_resistance_n,
-        o.film_ratio_min,
-        o.film_ratio_mean,
-        o.asperity_load_share,
-        o.wear_depth_max_m,
-    ]
 }

@@ -20,20 +20,14 @@ use sealdrag::seal::SealParams;
 use sealdrag::units::KELVIN_OFFSET;
 use std::path::PathBuf;
 
-use crate::fmi_support;
+use crate::common::fmus;
 
 const SPEC: &str = include_str!("data/pedal_profiles.json");
 
 /// The FMUs of this test build, packaged into a directory of this test's own (the Python
 /// tests use target/fmu; a repackaging under their feet must not happen).
 fn fmu_dir() -> PathBuf {
-    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
-    DIR.get_or_init(|| {
-        let out = fmi_support::profile_dir().join("fmu-profiles-test");
-        sealdrag::package::package_all(&fmi_support::cdylib(), &out).expect("packaging");
-        out
-    })
-    .clone()
+    fmus::packaged_into("fmu-profiles-test")
 }
 
 struct Profile {

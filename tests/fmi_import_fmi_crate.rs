@@ -4,7 +4,7 @@
 //! inputs: any difference means the binding changed an input or an output. A step the
 //! physics cannot solve must come back from the FMU as fmi2Discard at the same step.
 
-use crate::fmi_support;
+use crate::common::{self, fmus};
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
@@ -23,7 +23,7 @@ fn sd_vr(name: &str) -> u32 {
 
 #[test]
 fn thousand_steps_match_the_physics_bitwise() {
-    let fmu = fmi_support::seal_fmu();
+    let fmu = fmus::seal_fmu();
     let import: Fmi2Import = fmi::import::from_path(&fmu).expect("fmi crate loads SealDrag.fmu");
     assert_eq!(import.model_description().fmi_version, "2.0");
     assert_eq!(import.model_description().guid, sd::GUID);
@@ -37,13 +37,13 @@ fn thousand_steps_match_the_physics_bitwise() {
     let t_k = KELVIN_OFFSET + 60.0;
     inst.set_real(&[sd::VR_SEAL_TEMPERATURE], &[t_k]).unwrap();
     // Parameters through the FMU: the coarse grid, also given to the direct model.
-    let grid = fmi_support::COARSE_GRID;
+    let grid = fmus::COARSE_GRID;
     let vrs: Vec<u32> = grid.iter().map(|(n, _)| sd_vr(n)).collect();
     let vals: Vec<i32> = grid.iter().map(|(_, v)| *v).collect();
     inst.set_integer(&vrs, &vals).unwrap();
     inst.exit_initialization_mode().unwrap();
 
-    let mut direct = SealDrag::new(fmi_support::coarse_params()).unwrap();
+    let mut direct = SealDrag::new(common::coarse_params()).unwrap();
     let h = 1e-4;
     let reals = [
         sd::VR_FRICTION_FORCE,
@@ -57,7 +57,7 @@ fn thousand_steps_match_the_physics_bitwise() {
     ];
     let mut t = 0.0;
     for k in 0..1000 {
-        let (v, p) = fmi_support::input_profile(k);
+        let (v, p) = fmus::input_profile(k);
         inst.set_real(&[sd::VR_PISTON_VELOCITY, sd::VR_SEAL_PRESSURE], &[v, p])
             .unwrap();
         let fmu_status = inst.do_step(t, h, true);

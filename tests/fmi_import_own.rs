@@ -2,7 +2,7 @@
 //! stepped through it matches the physics bitwise; both FMUs load side by side (same binary,
 //! two dlopen handles); errors carry the FMU's message.
 
-use crate::fmi_support;
+use crate::common::{self, fmus};
 
 use sealdrag::fmi2::import::Fmu2Slave;
 use sealdrag::fmi2::types::{fmi2Discard, fmi2Error};
@@ -11,8 +11,8 @@ use sealdrag::units::KELVIN_OFFSET;
 
 #[test]
 fn seal_fmu_through_own_importer_matches_physics() {
-    let mut s = Fmu2Slave::load(&fmi_support::seal_fmu(), "seal").unwrap();
-    for (n, v) in fmi_support::COARSE_GRID {
+    let mut s = Fmu2Slave::load(&fmus::seal_fmu(), "seal").unwrap();
+    for (n, v) in fmus::COARSE_GRID {
         s.set_integer_by_name(n, v).unwrap();
     }
     s.initialize(0.0).unwrap();
@@ -21,9 +21,9 @@ fn seal_fmu_through_own_importer_matches_physics() {
     let vf = s.vr("friction_force").unwrap();
     let vret = s.vr("retraction").unwrap();
     let t_k = s.get_real_by_name("seal_temperature").unwrap();
-    let mut direct = SealDrag::new(fmi_support::coarse_params()).unwrap();
+    let mut direct = SealDrag::new(common::coarse_params()).unwrap();
     for k in 0..200 {
-        let (v, p) = fmi_support::input_profile(k);
+        let (v, p) = fmus::input_profile(k);
         s.set_reals(&[vv, vp], &[v, p]).unwrap();
         s.do_step(1e-4).unwrap();
         let want = direct
@@ -57,11 +57,11 @@ fn seal_fmu_through_own_importer_matches_physics() {
 
 #[test]
 fn both_fmus_load_side_by_side_and_errors_carry_messages() {
-    let mut seal = Fmu2Slave::load(&fmi_support::seal_fmu(), "seal").unwrap();
-    for (n, v) in fmi_support::COARSE_GRID {
+    let mut seal = Fmu2Slave::load(&fmus::seal_fmu(), "seal").unwrap();
+    for (n, v) in fmus::COARSE_GRID {
         seal.set_integer_by_name(n, v).unwrap();
     }
-    let mut hyd = Fmu2Slave::load(&fmi_support::hydraulics_fmu(), "hyd").unwrap();
+    let mut hyd = Fmu2Slave::load(&fmus::hydraulics_fmu(), "hyd").unwrap();
     assert_eq!(hyd.description().model_identifier, "BrakeHydraulics");
     hyd.set_boolean_by_name("use_internal_seal_spring", true)
         .unwrap();

@@ -1,7 +1,7 @@
 //! Packaging: deterministic bytes, the required layout, contents generated from the same
 //! variable table; and the cdylib exports only the fmi2 API.
 
-use crate::fmi_support;
+use crate::common::fmus;
 
 use std::io::Read;
 
@@ -21,8 +21,8 @@ fn entries(fmu: &[u8]) -> Vec<(String, Vec<u8>)> {
 
 #[test]
 fn packaging_twice_gives_identical_bytes() {
-    let lib = fmi_support::cdylib();
-    let base = fmi_support::profile_dir().join("fmu-determinism-test");
+    let lib = fmus::cdylib();
+    let base = fmus::profile_dir().join("fmu-determinism-test");
     let a = sealdrag::package::package_all(&lib, &base.join("a")).unwrap();
     let b = sealdrag::package::package_all(&lib, &base.join("b")).unwrap();
     assert_eq!(a.len(), 2);
@@ -37,7 +37,7 @@ fn packaging_twice_gives_identical_bytes() {
 /// this target directory and profile has been built (`sealdrag package` builds it).
 fn expected_platforms() -> Vec<&'static str> {
     let mut p = vec!["linux64"];
-    if sealdrag::package::binaries::win64_beside(&fmi_support::cdylib()).is_some() {
+    if sealdrag::package::binaries::win64_beside(&fmus::cdylib()).is_some() {
         p.push("win64");
     }
     p
@@ -55,7 +55,7 @@ fn source_xml(id: &str) -> String {
 fn fmu_layout_and_contents() {
     let platforms = expected_platforms();
     for desc in sealdrag::models::DESCRIPTORS {
-        let path = fmi_support::packaged().join(format!("{}.fmu", desc.model_identifier));
+        let path = fmus::packaged().join(format!("{}.fmu", desc.model_identifier));
         let e = entries(&std::fs::read(&path).unwrap());
         let names: Vec<&str> = e.iter().map(|x| x.0.as_str()).collect();
         let binaries: Vec<String> = platforms
@@ -111,7 +111,7 @@ fn fmu_layout_and_contents() {
 
 #[test]
 fn cdylib_exports_exactly_the_fmi2_functions() {
-    let lib = fmi_support::cdylib();
+    let lib = fmus::cdylib();
     let out = std::process::Command::new("nm")
         .args(["-D", "--defined-only"])
         .arg(&lib)
@@ -179,9 +179,9 @@ fn pe_exports(objdump_p: &str) -> Vec<String> {
 fn shipped_binaries_export_only_fmi2_and_carry_no_debug_info() {
     let mut want: Vec<String> = FMI2_CS_FUNCTIONS.iter().map(|s| s.to_string()).collect();
     want.sort();
-    let dir = fmi_support::profile_dir().join("fmu-binaries-test");
+    let dir = fmus::profile_dir().join("fmu-binaries-test");
     std::fs::create_dir_all(&dir).unwrap();
-    let fmu = fmi_support::seal_fmu();
+    let fmu = fmus::seal_fmu();
     let bins = shipped_binaries(&fmu);
     let platforms: Vec<&str> = bins.iter().map(|b| b.0.as_str()).collect();
     assert_eq!(platforms, expected_platforms());
@@ -212,7 +212,7 @@ fn shipped_binaries_export_only_fmi2_and_carry_no_debug_info() {
         );
     }
     // The debug info is kept beside the FMUs.
-    let debug = fmi_support::packaged().join("debug");
+    let debug = fmus::packaged().join("debug");
     let kept = tool_output("objdump", &["-h"], &debug.join("libsealdrag.so.debug"));
     assert!(kept.contains(".debug_info"), "{kept}");
     let _ = std::fs::remove_dir_all(dir);

@@ -5,7 +5,7 @@
 //! `numerics_alloc.rs` stays a binary of its own: its counting global allocator must not
 //! see the other tests' allocations.
 
-mod fmi_support;
+mod common;
 
 mod assess_figures;
 mod assess_inputs;

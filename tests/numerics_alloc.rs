@@ -6,7 +6,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-mod fmi_support;
+mod common;
 
 thread_local! {
     static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
@@ -73,15 +73,11 @@ const STROKE_STEPS: usize = 2400;
 /// (`SealDrag::last_step_substeps` > 1: the sub-steps run in the scratch film state).
 #[test]
 fn seal_drag_steps_do_not_allocate() {
-    use sealdrag::seal::{SealDrag, SealParams};
+    use sealdrag::seal::SealDrag;
     // The 4 % installation this stroke was written for (Table 3's 0.2 mm as interference):
     // at the 0.20 default of issue 12 its −10 mm/s, 0.995 MPa step does not converge (a solver
     // hole reported with issue 12), which is not what this test is about.
-    let params = SealParams {
-        seal_squeeze: 0.04,
-        ..SealParams::default()
-    };
-    let mut seal = SealDrag::new(params).unwrap();
+    let mut seal = SealDrag::new(common::table3_installation()).unwrap();
     let (mut stuck, mut sliding, mut solved) = (0, 0, 0);
     for k in 0..STROKE_STEPS {
         seal.step(&stroke(k), 1e-4).unwrap();
@@ -159,8 +155,7 @@ fn fmu_model_do_step_does_not_allocate() {
 #[test]
 fn fmu_master_loop_steps_do_not_allocate() {
     use sealdrag::cosim::{CosimParams, fmu};
-    let dir = fmi_support::profile_dir().join("fmu-alloc-test");
-    sealdrag::package::package_all(&fmi_support::cdylib(), &dir).expect("packaging");
+    let dir = common::fmus::packaged_into("fmu-alloc-test");
     let mut sim = fmu::load(
         &dir,
         &Default::default(),
@@ -170,7 +165,7 @@ fn fmu_master_loop_steps_do_not_allocate() {
     .unwrap();
     // A 15 mm pedal ramp up over 0.1 s and back (apply, stick, slide, release); the first
     // half warms up, the second is counted.
-    let pedal = |k: usize| 15e-3 * (1.0 - (k as f64 * 1e-4 - 0.1).abs() / 0.1).max(0.0);
+    let pedal = |k: usize| common::pedal_triangle(k as f64 * 1e-4, 0.1);
     for k in 1..=1000 {
         sim.step(pedal(k)).unwrap();
     }

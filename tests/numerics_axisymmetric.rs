@@ -11,13 +11,7 @@
 use sealdrag::seal::solver::{self, Film, Start, Workspace};
 use sealdrag::seal::{ContactSolution, SealInput, SealParams};
 
-fn input(v: f64, p: f64, t: f64) -> SealInput {
-    SealInput {
-        velocity_mps: v,
-        pressure_pa: p,
-        temperature_c: t,
-    }
-}
+use crate::common::input;
 
 fn solve(
     p: &SealParams,

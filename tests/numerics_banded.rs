@@ -16,6 +16,26 @@ impl Rng {
     }
 }
 
+/// An n × n matrix of bandwidths (kl, ku), as banded and as dense: entry (r, c) of the band
+/// is `entry(r, c, u)` with u uniform in [−0.5, 0.5) from `rng`, drawn row by row.
+fn random_banded(
+    n: usize,
+    (kl, ku): (usize, usize),
+    rng: &mut Rng,
+    entry: impl Fn(usize, usize, f64) -> f64,
+) -> (BandedLu, nalgebra::DMatrix<f64>) {
+    let mut m = BandedLu::new(n, kl, ku);
+    let mut dense = nalgebra::DMatrix::<f64>::zeros(n, n);
+    for r in 0..n {
+        for c in r.saturating_sub(kl)..=(r + ku).min(n - 1) {
+            let v = entry(r, c, rng.next_f64() - 0.5);
+            m.add(r, c, v).unwrap();
+            dense[(r, c)] = v;
+        }
+    }
+    (m, dense)
+}
+
 #[test]
 fn matches_dense_lu_on_random_banded_matrices() {
     for &(n, kl, ku, weak_diag) in &[
@@ -30,19 +50,12 @@ fn matches_dense_lu_on_random_banded_matrices() {
         (12, 5, 4, true),
     ] {
         let mut rng = Rng(n as u64 * 7 + kl as u64);
-        let mut m = BandedLu::new(n, kl, ku);
-        let mut dense = nalgebra::DMatrix::<f64>::zeros(n, n);
-        for r in 0..n {
-            for c in r.saturating_sub(kl)..=(r + ku).min(n - 1) {
-                let mut v = rng.next_f64() - 0.5;
-                // A small diagonal forces row interchanges where there are sub-diagonals.
-                if r == c {
-                    v = if weak_diag { 1e-3 * v } else { v + 3.0 };
-                }
-                m.add(r, c, v).unwrap();
-                dense[(r, c)] = v;
-            }
-        }
+        let (mut m, dense) = random_banded(n, (kl, ku), &mut rng, |r, c, v| match r == c {
+            // A small diagonal forces row interchanges where there are sub-diagonals.
+            true if weak_diag => 1e-3 * v,
+            true => v + 3.0,
+            false => v,
+        });
         let b: Vec<f64> = (0..n).map(|_| rng.next_f64() - 0.5).collect();
         let exact = dense
             .clone()
@@ -107,17 +120,10 @@ fn singular_out_of_band_and_misuse_are_errors() {
 fn row_equilibration_keeps_the_solution_and_handles_mixed_units() {
     // Rows scaled by 1e12 and 1e-6 (Pa/m² next to Pa): equilibration must not change x.
     let n = 10;
-    let mut m = BandedLu::new(n, 2, 3);
-    let mut dense = nalgebra::DMatrix::<f64>::zeros(n, n);
-    let mut rng = Rng(5);
-    for r in 0..n {
+    let (mut m, dense) = random_banded(n, (2, 3), &mut Rng(5), |r, c, v| {
         let scale = if r % 2 == 0 { 1e12 } else { 1e-6 };
-        for c in r.saturating_sub(2)..=(r + 3).min(n - 1) {
-            let v = scale * (rng.next_f64() - 0.5 + if r == c { 2.0 } else { 0.0 });
-            m.add(r, c, v).unwrap();
-            dense[(r, c)] = v;
-        }
-    }
+        scale * (v + if r == c { 2.0 } else { 0.0 })
+    });
     let b: Vec<f64> = (0..n)
         .map(|r| if r % 2 == 0 { 1e12 } else { 1e-6 } * (r as f64 - 4.5))
         .collect();
@@ -142,18 +148,15 @@ fn row_equilibration_keeps_the_solution_and_handles_mixed_units() {
 fn log10_det_matches_dense_determinant() {
     for &(n, kl, ku) in &[(40, 2, 3), (9, 3, 1), (12, 1, 2)] {
         let mut rng = Rng(n as u64 * 13 + ku as u64);
-        let mut m = BandedLu::new(n, kl, ku);
-        let mut dense = nalgebra::DMatrix::<f64>::zeros(n, n);
-        for r in 0..n {
-            for c in r.saturating_sub(kl)..=(r + ku).min(n - 1) {
-                let mut v = rng.next_f64() - 0.5;
-                if r == c {
-                    v *= 1e-3;
-                }
-                m.add(r, c, v).unwrap();
-                dense[(r, c)] = v;
-            }
-        }
+        let (mut m, dense) =
+            random_banded(
+                n,
+                (kl, ku),
+                &mut rng,
+                |r, c, v| {
+                    if r == c { 1e-3 * v } else { v }
+                },
+            );
         assert_eq!(m.log10_det(), None, "before factoring");
         m.factor().unwrap();
         let (lg, sign) = m.log10_det().unwrap();

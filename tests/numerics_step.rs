@@ -1,25 +1,12 @@
 //! Issue 4: warm-started and cold solves agree within the solver tolerance.
 
+use sealdrag::seal::SealParams;
 use sealdrag::seal::solver::{self, Film, Start, Workspace};
-use sealdrag::seal::{SealInput, SealParams};
 
-fn input(v: f64, p: f64, t: f64) -> SealInput {
-    SealInput {
-        velocity_mps: v,
-        pressure_pa: p,
-        temperature_c: t,
-    }
-}
-
-/// The 4 % installation these cases were written for (Table 3's 0.2 mm as interference; the
-/// default is 0.20 since issue 12, where the rough 5 MPa case differs by 2.007e-4 σ against the
-/// 2e-4 σ bound and the skip stroke's −10 mm/s step does not converge: reported with issue 12).
-fn table3_installation() -> SealParams {
-    SealParams {
-        seal_squeeze: 0.04,
-        ..SealParams::default()
-    }
-}
+// The 4 % installation these cases were written for: at the 0.20 default of issue 12 the
+// rough 5 MPa case differs by 2.007e-4 σ against the 2e-4 σ bound and the skip stroke's
+// −10 mm/s step does not converge (reported with issue 12).
+use crate::common::{input, table3_installation};
 
 /// A solve warm-started from the converged state at a neighbouring input (one 0.1 ms step
 /// of a 5 MPa/s ramp is 500 Pa; here 1–5 % steps in pressure, a speed change, a temperature

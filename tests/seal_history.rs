@@ -7,6 +7,10 @@
 use sealdrag::seal::solver::{self, Film, Start, Workspace};
 use sealdrag::seal::{SealDrag, SealInput, SealParams, solve_point};
 
+// The installation the fold point was found at (the 4 % squeeze): at the issue-12 default
+// this point converges directly and the table's step 96 sticks.
+use crate::common::table3_installation;
+
 /// The python table's step 96 (python_tests/fmuhelp.py `seal_input_table` at t = 0.096 s:
 /// v = −3 mm/s·0.006/0.02, p = 3 MPa − 2.8 MPa·0.006/0.05).
 const REPRO: SealInput = SealInput {
@@ -14,16 +18,6 @@ const REPRO: SealInput = SealInput {
     pressure_pa: 2_664_000.0,
     temperature_c: 40.0,
 };
-
-/// The installation the fold point was found at: Table 3's 0.2 mm read as interference, a
-/// 4 % squeeze (the default before issue 12; at the 0.20 default this point converges
-/// directly and the table's step 96 sticks).
-fn table3_installation() -> SealParams {
-    SealParams {
-        seal_squeeze: 0.04,
-        ..SealParams::default()
-    }
-}
 
 #[test]
 fn the_fold_point_converges_cold_with_a_consistent_friction() {

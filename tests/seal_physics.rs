@@ -5,29 +5,15 @@
 use sealdrag::seal::groove;
 use sealdrag::seal::solver::{self, Film, Workspace};
 use sealdrag::seal::transient::{MarchParams, march_to_steady};
-use sealdrag::seal::{SealDrag, SealInput, SealParams, SolveError, SolverKind, solve_point};
+use sealdrag::seal::{SealDrag, SealParams, SolveError, SolverKind, solve_point};
 
-fn input(v: f64, p: f64, t: f64) -> SealInput {
-    SealInput {
-        velocity_mps: v,
-        pressure_pa: p,
-        temperature_c: t,
-    }
-}
+// The installation these scenarios and hand numbers were written for (the 4 % squeeze); see
+// `steady_limit_sweep_at_the_default_squeeze` for the sweep at the issue-12 default.
+use crate::common::{input, table3_installation};
 
 /// Zero velocity and p_cyl = 0: the Reynolds problem has zero source and zero boundary values,
 /// so p_f ≡ 0, the balance is solved by u = 0 (the asperities carry p_sc exactly) and the
 /// breakaway friction is f_c × ∫p_sc (analytical limit; 1 %).
-/// The installation these scenarios and hand numbers were written for: Table 3's 0.2 mm read
-/// as radial interference on the 5 mm section, a 4 % squeeze (the default before issue 12;
-/// the default is now 0.20). Tests that use it say so; see
-/// `steady_limit_sweep_at_the_default_squeeze` for the sweep at the new default.
-fn table3_installation() -> SealParams {
-    SealParams {
-        seal_squeeze: 0.04,
-        ..SealParams::default()
-    }
-}
 
 #[test]
 fn zero_velocity_is_dry_friction_times_static_force() {

@@ -17,10 +17,7 @@ use sealdrag::seal::{SealInput, SealParams, SolverKind, solve_point};
 #[test]
 fn default_and_reference_agree_over_the_robustness_grid() {
     // The 4 % installation the grid was written for (Table 3's 0.2 mm as interference).
-    agree_over_the_robustness_grid(SealParams {
-        seal_squeeze: 0.04,
-        ..SealParams::default()
-    });
+    agree_over_the_robustness_grid(crate::common::table3_installation());
 }
 
 /// At the issue-12 default squeeze (0.20) the two solvers disagree at −0.1 MPa (fast 971.9 N of

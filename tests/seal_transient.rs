@@ -7,13 +7,7 @@ use rand_chacha::ChaCha8Rng;
 use sealdrag::seal::transient::{MarchParams, march_to_steady};
 use sealdrag::seal::{SealDrag, SealInput, SealParams, StepOutput, solve_point};
 
-fn input(v: f64, p: f64, t: f64) -> SealInput {
-    SealInput {
-        velocity_mps: v,
-        pressure_pa: p,
-        temperature_c: t,
-    }
-}
+use crate::common::input;
 
 /// At constant inputs the implicit steps, marched with growing steps to 1e6 s, reach the
 /// steady solution of the steady equations (the time terms vanish as Δt → ∞): within 0.5 %

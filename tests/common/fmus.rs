@@ -1,8 +1,8 @@
-//! Shared by tests/fmi_*.rs: package the FMUs from the cdylib of this very test build.
-#![allow(dead_code)]
+//! The FMUs packaged from the cdylib of this very test build, and the inputs of the FMU
+//! comparison tests.
 
 use std::path::PathBuf;
-use std::sync::OnceLock;
+use std::sync::{Mutex, OnceLock};
 
 /// target/<profile>/ of the running test binary (target/<profile>/deps/<test>).
 pub fn profile_dir() -> PathBuf {
@@ -46,6 +46,19 @@ pub fn packaged() -> PathBuf {
     .clone()
 }
 
+/// Package once per test binary into target/<profile>/`name`: for tests that must not share
+/// target/fmu (the Python tests use it; a repackaging under their feet must not happen).
+pub fn packaged_into(name: &str) -> PathBuf {
+    static DIRS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+    let out = profile_dir().join(name);
+    let mut done = DIRS.lock().unwrap_or_else(|e| e.into_inner());
+    if !done.contains(&out) {
+        sealdrag::package::package_all(&cdylib(), &out).expect("packaging");
+        done.push(out.clone());
+    }
+    out
+}
+
 pub fn seal_fmu() -> PathBuf {
     packaged().join("SealDrag.fmu")
 }
@@ -68,11 +81,3 @@ pub fn input_profile(k: usize) -> (f64, f64) {
 /// the binding, not the resolution. (name, value) pairs set on both sides (Integer
 /// parameters of the FMU).
 pub const COARSE_GRID: [(&str, i32); 2] = [("grid_nx", 8), ("grid_ny", 4)];
-
-pub fn coarse_params() -> sealdrag::seal::SealParams {
-    let mut p = sealdrag::seal::SealParams::default();
-    for (n, v) in COARSE_GRID {
-        p.set(n, f64::from(v)).expect("grid parameter");
-    }
-    p
-}

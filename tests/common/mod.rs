@@ -1,0 +1,117 @@
+//! Set-up shared by the integration tests (and, as `mod common`, by tests/numerics_alloc.rs):
+//! the packaged FMUs of this build ([`fmus`]), seal inputs and installations, and the pieces
+//! of the closed-loop comparisons of tests/cosim_*.rs. Each binary uses a part of it.
+#![allow(dead_code)]
+
+pub mod fmus;
+
+use sealdrag::cosim::{CoSimulation, HydraulicsUnit, Sample, SealUnit};
+use sealdrag::hydraulics::HydraulicOutput;
+use sealdrag::seal::{SealInput, SealParams, StepOutput};
+
+pub fn input(v: f64, p: f64, t: f64) -> SealInput {
+    SealInput {
+        velocity_mps: v,
+        pressure_pa: p,
+        temperature_c: t,
+    }
+}
+
+/// Table 3's 0.2 mm read as radial interference on the 5 mm section: a 4 % squeeze, the
+/// default before issue 12 (now 0.20). Scenarios and hand numbers written for it use it and
+/// say why.
+pub fn table3_installation() -> SealParams {
+    SealParams {
+        seal_squeeze: 0.04,
+        ..SealParams::default()
+    }
+}
+
+/// An 8 × 4 contact grid ([`fmus::COARSE_GRID`]) instead of 40 × 20, for tests of the loop
+/// or the binding, not of the grid: the seal solve dominates their time.
+pub fn coarse_params() -> SealParams {
+    let mut p = SealParams::default();
+    for (n, v) in fmus::COARSE_GRID {
+        p.set(n, f64::from(v)).expect("grid parameter");
+    }
+    p
+}
+
+/// A 15 mm pedal ramp up to `peak_s` and back down by 2 `peak_s` (apply, stick, slide,
+/// release), 0 after [m].
+pub fn pedal_triangle(t: f64, peak_s: f64) -> f64 {
+    15e-3 * (1.0 - (t - peak_s).abs() / peak_s).max(0.0)
+}
+
+/// The hydraulic outputs every BrakeHydraulics FMU declares (the adapter's required eight).
+pub fn hyd_key(o: &HydraulicOutput) -> [f64; 8] {
+    [
+        o.piston_velocity_mps,
+        o.piston_displacement_m,
+        o.caliper_pressure_pa,
+        o.brake_clearance_m,
+        o.pad_contact_force_n,
+        o.braking_torque_nm,
+        o.drag_torque_nm,
+        o.residual_pressure_pa,
+    ]
+}
+
+/// The seal's Real outputs every SealDrag FMU declares (what the adapter reads).
+pub fn seal_key(o: &StepOutput) -> [f64; 8] {
+    [
+        o.friction_force_n,
+        o.retraction_m,
+        o.restoring_force_n,
+        o.sliding_resistance_n,
+        o.film_ratio_min,
+        o.film_ratio_mean,
+        o.asperity_load_share,
+        o.wear_depth_max_m,
+    ]
+}
+
+/// Step loops `a` (in-process) and `b` side by side over [`pedal_triangle`] peaking at
+/// `peak_s`, `steps` steps of 0.1 ms, and require the declared outputs to be equal bit for
+/// bit at every step (`also` checks more of each pair). Where the seal solver does not
+/// converge both loops must fail at the same step (an FMU reports fmi2Discard); the
+/// comparison stops there. Returns the steps compared.
+pub fn compare_bitwise<H1, S1, H2, S2>(
+    a: &mut CoSimulation<H1, S1>,
+    b: &mut CoSimulation<H2, S2>,
+    steps: usize,
+    peak_s: f64,
+    mut also: impl FnMut(&Sample, &Sample),
+) -> usize
+where
+    H1: HydraulicsUnit,
+    S1: SealUnit,
+    H2: HydraulicsUnit,
+    S2: SealUnit,
+{
+    let mut compared = 0;
+    for k in 1..=steps {
+        let pedal = pedal_triangle(k as f64 * 1e-4, peak_s);
+        let (sa, sb) = match (a.step(pedal), b.step(pedal)) {
+            (Ok(sa), Ok(sb)) => (sa, sb),
+            (Err(_), Err(_)) => {
+                eprintln!("both loops stopped by the seal solver at step {k}");
+                break;
+            }
+            (ra, rb) => panic!("step {k}: in-process {ra:?} vs other {rb:?}"),
+        };
+        compared += 1;
+        assert_eq!(
+            hyd_key(&sa.hydraulics),
+            hyd_key(&sb.hydraulics),
+            "hydraulics differ at step {k}"
+        );
+        also(&sa, &sb);
+        assert_eq!(
+            seal_key(&sa.seal),
+            seal_key(&sb.seal),
+            "seal differs at step {k}"
+        );
+    }
+    compared
+}
