@@ -14,6 +14,9 @@
 //! - [`conditions`]: driving logs -> typical braking conditions (paper §5.1).
 //! - [`config`]: parameter listing and TOML parameter files.
 //! - [`units`]: numbers with units on the command line, checked against the FMUs' ranges.
+//!
+//! The `sealdrag` command (src/bin/sealdrag/) parses its arguments with clap and calls these
+//! modules; the library itself has no command-line parsing.
 
 // Miri runs on nightly: the fmi2 tests define a C-variadic logger there (src/fmi2/tests.rs).
 #![cfg_attr(miri, feature(c_variadic))]
