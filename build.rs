@@ -1,7 +1,8 @@
 //! Reads `modelDescription/*.xml` (the one declaration of each FMU's variables), checks it
 //! against the FMI 2.0 rules that masters and validators enforce, and generates per model
 //! `$OUT_DIR/<modelIdentifier>_vars.rs`: value-reference constants, the variable table, the
-//! GUID and the log categories. An inconsistent XML fails the build with a message.
+//! input and output names, the GUID and the log categories. An inconsistent XML fails the
+//! build with a message.
 //!
 //! The GUID is derived from the content: the source XML carries the placeholder
 //! `guid="@CONTENT_GUID@"`, the GUID is a SHA-256 of the source text (line ends normalised to
@@ -518,7 +519,8 @@ struct Header<'a> {
 }
 
 /// `<modelIdentifier>_vars.rs`: identity, value-reference constants, the variable table and
-/// the input and output names (declaration order) a master looks up.
+/// the input and output names a master looks up (arrays in declaration order, and modules
+/// `input`/`output` with one constant per name).
 fn vars_code(h: &Header, vars: &[Var], enums: &[EnumType]) -> Result<String, String> {
     let mut c = String::new();
     let _ = writeln!(
@@ -550,6 +552,16 @@ fn vars_code(h: &Header, vars: &[Var], enums: &[EnumType]) -> Result<String, Str
             c,
             "/// Names of the {causality}s, in declaration order.\npub const {what}: &[&str] = &{names:?};"
         );
+        // One constant per name, so code that connects a variable (the FMU adapters of
+        // cosim/fmu.rs) fails to build when the XML renames it or changes its causality.
+        let _ = writeln!(
+            c,
+            "/// The name of each {causality}, as in the modelDescription.\npub mod {causality} {{"
+        );
+        for n in &names {
+            let _ = writeln!(c, "    pub const {}: &str = {n:?};", n.to_uppercase());
+        }
+        let _ = writeln!(c, "}}");
     }
     for v in vars {
         let _ = writeln!(c, "pub const VR_{}: u32 = {};", v.name.to_uppercase(), v.vr);

@@ -6,9 +6,15 @@
 //! (see [`load`]); each adapter resolves the variable names of `modelDescription/*.xml` once
 //! and then only copies numbers, so the FMU loop computes exactly what the in-process loop
 //! computes (the models behind the C ABI are the same library structs).
+//!
+//! The names come from the code build.rs generates from that XML (`vars::input`,
+//! `vars::output`): a renamed variable breaks the build here rather than the lookup at run
+//! time. The value references are still looked up in the loaded FMU, which may be older.
 
 use super::{CosimError, HydraulicsUnit, SealUnit, SealUnitInput};
 use crate::hydraulics::{HydraulicInput, HydraulicOutput};
+use crate::models::brake_hydraulics::vars as hyd;
+use crate::models::seal_drag::vars as seal;
 use crate::seal::StepOutput;
 
 /// The master's view of an instantiated, initialised FMI 2.0 co-simulation slave.
@@ -29,49 +35,65 @@ fn vr<F: RealSlave + ?Sized>(s: &F, model: &str, name: &str) -> Result<u32, Cosi
     })
 }
 
-/// Hydraulic variable names, inputs then outputs, as in `modelDescription/BrakeHydraulics.xml`.
-const HYD_INPUTS: [&str; 2] = ["pedal_travel", "seal_force"];
-const HYD_OUTPUTS: [&str; 8] = [
-    "piston_velocity",
-    "piston_displacement",
-    "caliper_pressure",
-    "brake_clearance",
-    "pad_contact_force",
-    "braking_torque",
-    "drag_torque",
-    "residual_pressure",
+/// Value references of `names`, each of which the FMU must declare.
+fn vrs<F: RealSlave, T, const N: usize>(
+    s: &F,
+    model: &str,
+    names: &[(&str, T); N],
+) -> Result<[u32; N], CosimError> {
+    let mut r = [0; N];
+    for (v, (n, _)) in r.iter_mut().zip(names) {
+        *v = vr(s, model, n)?;
+    }
+    Ok(r)
+}
+
+/// Each table below pairs a variable name with the library field it carries.
+type HydGetter = fn(&HydraulicInput) -> f64;
+type HydSetter = fn(&mut HydraulicOutput, f64);
+type SealGetter = fn(&SealUnitInput) -> f64;
+type SealSetter = fn(&mut StepOutput, f64);
+
+/// The hydraulic inputs the loop sets every step.
+const HYD_INPUTS: [(&str, HydGetter); 2] = [
+    (hyd::input::PEDAL_TRAVEL, |i| i.pedal_travel_m),
+    (hyd::input::SEAL_FORCE, |i| i.seal_force_n),
 ];
 
-/// Seal variable names as in `modelDescription/SealDrag.xml`.
-const SEAL_INPUTS: [&str; 3] = ["piston_velocity", "seal_pressure", "seal_temperature"];
-const SEAL_OUTPUTS: [&str; 8] = [
-    "friction_force",
-    "retraction",
-    "restoring_force",
-    "sliding_resistance",
-    "film_ratio_min",
-    "film_ratio_mean",
-    "asperity_load_share",
-    "wear_depth_max",
+/// The hydraulic outputs every BrakeHydraulics FMU declares (the adapter refuses one without).
+const HYD_OUTPUTS: [(&str, HydSetter); 8] = [
+    (hyd::output::PISTON_VELOCITY, |o, v| {
+        o.piston_velocity_mps = v
+    }),
+    (hyd::output::PISTON_DISPLACEMENT, |o, v| {
+        o.piston_displacement_m = v
+    }),
+    (hyd::output::CALIPER_PRESSURE, |o, v| {
+        o.caliper_pressure_pa = v
+    }),
+    (hyd::output::BRAKE_CLEARANCE, |o, v| o.brake_clearance_m = v),
+    (hyd::output::PAD_CONTACT_FORCE, |o, v| {
+        o.pad_contact_force_n = v
+    }),
+    (hyd::output::BRAKING_TORQUE, |o, v| o.braking_torque_nm = v),
+    (hyd::output::DRAG_TORQUE, |o, v| o.drag_torque_nm = v),
+    (hyd::output::RESIDUAL_PRESSURE, |o, v| {
+        o.residual_pressure_pa = v
+    }),
 ];
 
-/// Outputs of `BrakeHydraulics` the adapter reads when the FMU declares them (newer than the
-/// eight the loop needs); absent ones stay at their default, except the double-sided
+/// Outputs newer than the eight the loop needs, read when the loaded FMU declares them (an
+/// older FMU still loads); absent ones stay at their default, except the double-sided
 /// clearance, which is NaN when neither it nor the outer gap is declared (so a missing
 /// variable cannot pass for a clearance of zero).
-type Setter = fn(&mut HydraulicOutput, f64);
-const HYD_OPTIONAL: [(&str, Setter); 7] = [
-    ("brake_clearance_double", |o, v| {
+const HYD_OPTIONAL: [(&str, HydSetter); 3] = [
+    (hyd::output::BRAKE_CLEARANCE_DOUBLE, |o, v| {
         o.brake_clearance_double_m = v
     }),
-    ("outer_clearance", |o, v| o.outer_clearance_m = v),
-    ("drag_torque_eq2", |o, v| o.drag_torque_eq2_nm = v),
-    ("outer_pad_contact_force", |o, v| {
-        o.outer_pad_contact_force_n = v
+    (hyd::output::OUTER_CLEARANCE, |o, v| o.outer_clearance_m = v),
+    (hyd::output::MASTER_PISTON_TRAVEL, |o, v| {
+        o.master_piston_travel_m = v
     }),
-    ("master_pressure", |o, v| o.master_pressure_pa = v),
-    ("caliper_displacement", |o, v| o.caliper_displacement_m = v),
-    ("master_piston_travel", |o, v| o.master_piston_travel_m = v),
 ];
 
 /// The hydraulics FMU as a [`HydraulicsUnit`].
@@ -80,40 +102,34 @@ pub struct FmuHydraulics<F> {
     inputs: [u32; 2],
     /// `pressure_demand`, where the FMU declares it (pressure drive).
     demand: Option<u32>,
-    /// The eight required outputs, then the optional ones the FMU has.
+    /// The required outputs, then the optional ones the FMU has; `setters` in the same order.
     outputs: Vec<u32>,
-    optional: Vec<Setter>,
+    setters: Vec<HydSetter>,
     has_double: bool,
     has_outer: bool,
 }
 
 impl<F: RealSlave> FmuHydraulics<F> {
     pub fn new(slave: F) -> Result<Self, CosimError> {
-        let mut inputs = [0; 2];
-        for (v, n) in inputs.iter_mut().zip(HYD_INPUTS) {
-            *v = vr(&slave, "BrakeHydraulics", n)?;
-        }
-        let mut outputs = Vec::new();
-        for n in HYD_OUTPUTS {
-            outputs.push(vr(&slave, "BrakeHydraulics", n)?);
-        }
-        let mut optional = Vec::new();
+        let inputs = vrs(&slave, hyd::MODEL_IDENTIFIER, &HYD_INPUTS)?;
+        let mut outputs = vrs(&slave, hyd::MODEL_IDENTIFIER, &HYD_OUTPUTS)?.to_vec();
+        let mut setters: Vec<HydSetter> = HYD_OUTPUTS.iter().map(|(_, s)| *s).collect();
         let (mut has_double, mut has_outer) = (false, false);
         for (n, set) in HYD_OPTIONAL {
             if let Some(r) = slave.real_vr(n) {
                 outputs.push(r);
-                optional.push(set);
-                has_double |= n == "brake_clearance_double";
-                has_outer |= n == "outer_clearance";
+                setters.push(set);
+                has_double |= n == hyd::output::BRAKE_CLEARANCE_DOUBLE;
+                has_outer |= n == hyd::output::OUTER_CLEARANCE;
             }
         }
-        let demand = slave.real_vr("pressure_demand");
+        let demand = slave.real_vr(hyd::input::PRESSURE_DEMAND);
         Ok(Self {
             slave,
             inputs,
             demand,
             outputs,
-            optional,
+            setters,
             has_double,
             has_outer,
         })
@@ -131,13 +147,15 @@ impl<F: RealSlave> HydraulicsUnit for FmuHydraulics<F> {
         input: &HydraulicInput,
     ) -> Result<HydraulicOutput, CosimError> {
         self.slave
-            .set_reals(&self.inputs, &[input.pedal_travel_m, input.seal_force_n])?;
+            .set_reals(&self.inputs, &HYD_INPUTS.map(|(_, get)| get(input)))?;
         match self.demand {
             Some(vr) => self.slave.set_reals(&[vr], &[input.pressure_demand_pa])?,
             None if input.pressure_demand_pa != 0.0 => {
-                return Err(CosimError::Fmu(
-                    "BrakeHydraulics: this FMU declares no pressure_demand input".into(),
-                ));
+                return Err(CosimError::Fmu(format!(
+                    "{}: this FMU declares no {} input",
+                    hyd::MODEL_IDENTIFIER,
+                    hyd::input::PRESSURE_DEMAND
+                )));
             }
             None => {}
         }
@@ -147,23 +165,15 @@ impl<F: RealSlave> HydraulicsUnit for FmuHydraulics<F> {
                 t_s,
                 message: e.to_string(),
             })?;
-        // On the stack: no heap allocation per step (8 required + at most 7 optional).
+        // On the stack: no heap allocation per step.
         let mut buf = [0.0; HYD_OUTPUTS.len() + HYD_OPTIONAL.len()];
         let y = &mut buf[..self.outputs.len()];
         self.slave.get_reals(&self.outputs, y)?;
         let mut o = HydraulicOutput {
-            piston_velocity_mps: y[0],
-            piston_displacement_m: y[1],
-            caliper_pressure_pa: y[2],
-            brake_clearance_m: y[3],
-            pad_contact_force_n: y[4],
-            braking_torque_nm: y[5],
-            drag_torque_nm: y[6],
-            residual_pressure_pa: y[7],
             seal_force_n: input.seal_force_n,
             ..HydraulicOutput::default()
         };
-        for (set, v) in self.optional.iter().zip(&y[8..]) {
+        for (set, v) in self.setters.iter().zip(y.iter()) {
             set(&mut o, *v);
         }
         if !self.has_double {
@@ -177,8 +187,33 @@ impl<F: RealSlave> HydraulicsUnit for FmuHydraulics<F> {
     }
 }
 
-/// The seal FMU as a [`SealUnit`]. `stuck` and `solver_iterations` (Boolean and Integer
-/// outputs) are not read: the loop does not need them.
+/// The seal inputs the loop sets every step.
+const SEAL_INPUTS: [(&str, SealGetter); 3] = [
+    (seal::input::PISTON_VELOCITY, |i| i.velocity_mps),
+    (seal::input::SEAL_PRESSURE, |i| i.pressure_pa),
+    (seal::input::SEAL_TEMPERATURE, |i| i.temperature_k),
+];
+
+/// The seal outputs the loop reads. `stuck` and `solver_iterations` (Boolean and Integer)
+/// are not read: the loop does not need them.
+const SEAL_OUTPUTS: [(&str, SealSetter); 8] = [
+    (seal::output::FRICTION_FORCE, |o, v| o.friction_force_n = v),
+    (seal::output::RETRACTION, |o, v| o.retraction_m = v),
+    (seal::output::RESTORING_FORCE, |o, v| {
+        o.restoring_force_n = v
+    }),
+    (seal::output::SLIDING_RESISTANCE, |o, v| {
+        o.sliding_resistance_n = v
+    }),
+    (seal::output::FILM_RATIO_MIN, |o, v| o.film_ratio_min = v),
+    (seal::output::FILM_RATIO_MEAN, |o, v| o.film_ratio_mean = v),
+    (seal::output::ASPERITY_LOAD_SHARE, |o, v| {
+        o.asperity_load_share = v
+    }),
+    (seal::output::WEAR_DEPTH_MAX, |o, v| o.wear_depth_max_m = v),
+];
+
+/// The seal FMU as a [`SealUnit`].
 pub struct FmuSeal<F> {
     slave: F,
     inputs: [u32; 3],
@@ -187,18 +222,10 @@ pub struct FmuSeal<F> {
 
 impl<F: RealSlave> FmuSeal<F> {
     pub fn new(slave: F) -> Result<Self, CosimError> {
-        let mut inputs = [0; 3];
-        for (v, n) in inputs.iter_mut().zip(SEAL_INPUTS) {
-            *v = vr(&slave, "SealDrag", n)?;
-        }
-        let mut outputs = [0; 8];
-        for (v, n) in outputs.iter_mut().zip(SEAL_OUTPUTS) {
-            *v = vr(&slave, "SealDrag", n)?;
-        }
         Ok(Self {
+            inputs: vrs(&slave, seal::MODEL_IDENTIFIER, &SEAL_INPUTS)?,
+            outputs: vrs(&slave, seal::MODEL_IDENTIFIER, &SEAL_OUTPUTS)?,
             slave,
-            inputs,
-            outputs,
         })
     }
     pub fn into_inner(self) -> F {
@@ -213,27 +240,19 @@ impl<F: RealSlave> SealUnit for FmuSeal<F> {
         h_s: f64,
         input: &SealUnitInput,
     ) -> Result<StepOutput, CosimError> {
-        self.slave.set_reals(
-            &self.inputs,
-            &[input.velocity_mps, input.pressure_pa, input.temperature_k],
-        )?;
+        self.slave
+            .set_reals(&self.inputs, &SEAL_INPUTS.map(|(_, get)| get(input)))?;
         self.slave.do_step(t_s, h_s).map_err(|e| CosimError::Seal {
             t_s,
             message: e.to_string(),
         })?;
-        let mut y = [0.0; 8];
+        let mut y = [0.0; SEAL_OUTPUTS.len()];
         self.slave.get_reals(&self.outputs, &mut y)?;
-        Ok(StepOutput {
-            friction_force_n: y[0],
-            retraction_m: y[1],
-            restoring_force_n: y[2],
-            sliding_resistance_n: y[3],
-            film_ratio_min: y[4],
-            film_ratio_mean: y[5],
-            asperity_load_share: y[6],
-            wear_depth_max_m: y[7],
-            ..StepOutput::default()
-        })
+        let mut o = StepOutput::default();
+        for ((_, set), v) in SEAL_OUTPUTS.iter().zip(y) {
+            set(&mut o, v);
+        }
+        Ok(o)
     }
 }
 
