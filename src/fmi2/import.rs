@@ -8,7 +8,9 @@
 //! [`Fmu2Slave::take_messages`].
 
 use std::collections::HashMap;
-use std::ffi::{CStr, CString, c_void};
+#[cfg(unix)]
+use std::ffi::CStr;
+use std::ffi::{CString, c_void};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -295,6 +297,10 @@ type LogSink = Mutex<Vec<LogMessage>>;
 /// named arguments are passed identically to variadic and non-variadic functions, and FMUs
 /// that format their messages themselves (ours do) pass no variadic arguments. The text
 /// arrives FMI-escaped (`%%`, `##`) and is unescaped here.
+#[cfg(all(
+    target_os = "linux",
+    any(target_arch = "x86_64", target_arch = "aarch64")
+))]
 unsafe extern "C" fn collect_log(
     env: fmi2ComponentEnvironment,
     _instance: fmi2String,

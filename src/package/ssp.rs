@@ -102,9 +102,12 @@ fn component_xml(element: &str, desc: &ModelDescriptor) -> String {
                 v.name
             ));
         }
-        // Enumerations stay at their start value and out of the set: libcosim 0.0.6's SSP
-        // parser aborts the process on ssv:Enumeration (ssp_parser.cpp: "Internal error"),
-        // and ssv:Integer for an Enumeration would misstate its type.
+        // Enumerations stay at their start value and out of the set: neither libcosim 0.0.6
+        // nor ecos 0.7.2 can set an FMI 2.0 Enumeration at all. On ssv:Enumeration (inline or
+        // in a second .ssv) libcosim aborts the process ("ssp_parser.cpp:69: Internal error")
+        // and ecos throws ("Unknown XML node in ssv:Parameter"); given as ssv:Integer both
+        // drop the variable ("Enumeration variable type not supported", "No variable named
+        // 'solver' of type int"); a system-level binding loads everywhere and is applied by none.
         let in_set = v.ty != VarType::Enumeration;
         if let (Causality::Parameter, Some(s), true) = (v.causality, &v.start, in_set) {
             params.push_str(&format!(
