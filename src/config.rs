@@ -1,9 +1,11 @@
-//! Parameter files (issue 15): `sealdrag params [--toml]` lists every FMU parameter with its
-//! default, unit and range; `sealdrag solve --config FILE.toml` reads the `[seal]` table of
-//! such a file. Names, units and ranges come from `SealParams::infos()` and
-//! `HydraulicParams::infos()` (the tables the FMUs' modelDescription files are checked
-//! against, tests/fmi_params.rs), defaults from the parameter structs' `Default`.
+//! Parameter files (issue 15): `sealdrag params [--toml]` lists every parameter of both FMUs
+//! and of the assessment with its default, unit and range; `sealdrag solve --config FILE.toml`
+//! reads the `[seal]` table of such a file, `sealdrag assess --config FILE.toml` all three.
+//! Names, units and ranges come from `SealParams::infos()` and `HydraulicParams::infos()` (the
+//! tables the FMUs' modelDescription files are checked against, tests/fmi_params.rs) and
+//! `VehicleParams::infos()`, defaults from the parameter structs' `Default`.
 
+use crate::assess::vehicle::VehicleParams;
 use crate::hydraulics::HydraulicParams;
 use crate::seal::{ParamInfo, ParamKind, SealParams};
 use anyhow::Context;
@@ -17,7 +19,7 @@ struct Group {
     default: fn(&str) -> Option<f64>,
 }
 
-fn groups() -> [Group; 2] {
+fn groups() -> [Group; 3] {
     [
         Group {
             table: "seal",
@@ -31,6 +33,12 @@ fn groups() -> [Group; 2] {
             infos: HydraulicParams::infos(),
             default: |n| HydraulicParams::default().get(n),
         },
+        Group {
+            table: "vehicle",
+            fmu: "the assessment, sealdrag assess",
+            infos: VehicleParams::infos(),
+            default: |n| VehicleParams::default().get(n),
+        },
     ]
 }
 
@@ -41,7 +49,8 @@ pub fn params_text(toml: bool) -> String {
     if toml {
         out.push_str(
             "# sealdrag parameters at their defaults (`sealdrag params --toml`).\n\
-             # Edit and pass with `sealdrag solve --config FILE.toml`; `--set` overrides it.\n\
+             # Edit and pass with `sealdrag assess --config FILE.toml` (all tables) or\n\
+             # `sealdrag solve --config FILE.toml` ([seal]); `--set` overrides it.\n\
              # A value is a number in the unit shown, or a string with a unit (\"4mm\").\n",
         );
     }
@@ -187,64 +196,87 @@ pub fn value_in(v: &toml::Value, info: &ParamInfo) -> Result<f64, String> {
     }
 }
 
-/// Applies one `name=value` override to `p` (value: a number or a number with a unit).
-fn apply(p: &mut SealParams, name: &str, value: &toml::Value) -> anyhow::Result<()> {
-    let infos = SealParams::infos();
-    let info = infos
-        .iter()
-        .find(|i| i.name == name)
-        .ok_or_else(|| unknown(name, "seal", infos))?;
-    let x = value_in(value, info).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
-    p.set(name, x).map_err(|e| anyhow::anyhow!("{e}"))
+/// Every parameter a run takes, one struct per table of a parameter file.
+#[derive(Debug, Clone, Default)]
+pub struct ParamSet {
+    pub seal: SealParams,
+    pub hydraulics: HydraulicParams,
+    pub vehicle: VehicleParams,
+}
+
+impl ParamSet {
+    /// Applies one value to the parameter `name` of `table`: the name must be in that table,
+    /// the value is read by [`value_in`] and range-checked by the table's `set`.
+    fn apply(&mut self, table: &str, name: &str, value: &toml::Value) -> anyhow::Result<()> {
+        let g = groups().into_iter().find(|g| g.table == table);
+        let Some(g) = g else {
+            anyhow::bail!(
+                "unexpected `{table}`: the file has tables [seal], [hydraulics] and [vehicle]"
+            )
+        };
+        let info = g
+            .infos
+            .iter()
+            .find(|i| i.name == name)
+            .ok_or_else(|| unknown(name, table, g.infos))?;
+        let x = value_in(value, info).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+        let set = match table {
+            "seal" => self.seal.set(name, x).map_err(|e| e.to_string()),
+            "hydraulics" => self.hydraulics.set(name, x).map_err(|e| e.to_string()),
+            _ => self.vehicle.set(name, x).map_err(|e| e.to_string()),
+        };
+        set.map_err(|e| anyhow::anyhow!("{e}"))
+    }
+
+    /// The tables of a parameter file applied over `self` (a table may be missing; any key
+    /// outside the three tables is an error naming the line and column for a syntax error).
+    pub fn apply_file(&mut self, path: &Path) -> anyhow::Result<()> {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("--config {}", path.display()))?;
+        self.apply_toml(&text)
+            .with_context(|| format!("--config {}", path.display()))
+    }
+
+    fn apply_toml(&mut self, text: &str) -> anyhow::Result<()> {
+        let doc: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+            let at = e.span().map_or(0, |s| s.start).min(text.len());
+            let line = text[..at].matches('\n').count() + 1;
+            let col = at - text[..at].rfind('\n').map_or(0, |i| i + 1) + 1;
+            anyhow::anyhow!("line {line}, column {col}: {}", e.message())
+        })?;
+        for (key, v) in &doc {
+            let known = groups().iter().any(|g| g.table == key);
+            let (toml::Value::Table(t), true) = (v, known) else {
+                anyhow::bail!(
+                    "unexpected `{key}`: the file has tables [seal], [hydraulics] and [vehicle]"
+                )
+            };
+            for (name, value) in t {
+                self.apply(key, name, value)
+                    .with_context(|| format!("[{key}]"))?;
+            }
+        }
+        Ok(())
+    }
 }
 
 /// The seal parameters of `sealdrag solve`: the defaults, then the `[seal]` table of `config`
-/// (if given), then each `--set name=value`. A `[hydraulics]` table is allowed (the file of
-/// `sealdrag params --toml` has one) and not used by a point solve; any other key is an error.
+/// (if given), then each `--set name=value`. The file's other tables (the file of
+/// `sealdrag params --toml` has them) are checked and not used by a point solve.
 pub fn seal_params(config: Option<&Path>, sets: &[String]) -> anyhow::Result<SealParams> {
-    let mut p = SealParams::default();
+    let mut all = ParamSet::default();
     if let Some(path) = config {
-        let text = std::fs::read_to_string(path)
-            .with_context(|| format!("--config {}", path.display()))?;
-        apply_toml(&mut p, &text).with_context(|| format!("--config {}", path.display()))?;
+        all.apply_file(path)?;
     }
     for s in sets {
         let Some((name, value)) = s.split_once('=') else {
             anyhow::bail!("--set expects name=value, got `{s}`");
         };
         let value = toml::Value::String(value.trim().to_string());
-        apply(&mut p, name.trim(), &value).context("--set")?;
+        all.apply("seal", name.trim(), &value).context("--set")?;
     }
-    p.validate().map_err(|e| anyhow::anyhow!("{e}"))?;
-    Ok(p)
-}
-
-fn apply_toml(p: &mut SealParams, text: &str) -> anyhow::Result<()> {
-    let doc: toml::Table = text.parse().map_err(|e: toml::de::Error| {
-        let at = e.span().map_or(0, |s| s.start).min(text.len());
-        let line = text[..at].matches('\n').count() + 1;
-        let col = at - text[..at].rfind('\n').map_or(0, |i| i + 1) + 1;
-        anyhow::anyhow!("line {line}, column {col}: {}", e.message())
-    })?;
-    for (key, v) in &doc {
-        match (key.as_str(), v) {
-            ("seal", toml::Value::Table(t)) => {
-                for (name, value) in t {
-                    apply(p, name, value).with_context(|| "[seal]".to_string())?;
-                }
-            }
-            ("hydraulics", toml::Value::Table(t)) => {
-                let infos = HydraulicParams::infos();
-                if let Some(n) = t.keys().find(|n| !infos.iter().any(|i| i.name == *n)) {
-                    return Err(unknown(n, "hydraulics", infos));
-                }
-            }
-            (k, _) => {
-                anyhow::bail!("unexpected `{k}`: the file has tables [seal] and [hydraulics]")
-            }
-        }
-    }
-    Ok(())
+    all.seal.validate().map_err(|e| anyhow::anyhow!("{e}"))?;
+    Ok(all.seal)
 }
 
 #[cfg(test)]
@@ -255,40 +287,54 @@ mod tests {
     #[test]
     fn toml_round_trip() {
         let text = params_text(true);
-        let mut p = SealParams::default();
-        apply_toml(&mut p, &text).unwrap();
+        let mut p = ParamSet::default();
+        p.apply_toml(&text).unwrap();
+        let d = ParamSet::default();
         for i in SealParams::infos() {
+            assert_eq!(p.seal.get(i.name), d.seal.get(i.name), "{}", i.name);
+        }
+        for i in HydraulicParams::infos() {
             assert_eq!(
-                p.get(i.name),
-                SealParams::default().get(i.name),
+                p.hydraulics.get(i.name),
+                d.hydraulics.get(i.name),
                 "{}",
                 i.name
             );
         }
-        let mut q = SealParams::default();
-        apply_toml(&mut q, "[seal]\ngrid_nx = 8\nseal_width_m = \"4mm\"\n").unwrap();
-        assert_eq!(q.get("grid_nx"), Some(8.0));
-        assert_eq!(q.get("seal_width_m"), Some(0.004));
+        for i in VehicleParams::infos() {
+            assert_eq!(p.vehicle.get(i.name), d.vehicle.get(i.name), "{}", i.name);
+        }
+        let mut q = ParamSet::default();
+        q.apply_toml(
+            "[seal]\ngrid_nx = 8\nseal_width_m = \"4mm\"\n[vehicle]\nvehicle_mass_kg = 2000\n\
+             [hydraulics]\npedal_ratio = 5\n",
+        )
+        .unwrap();
+        assert_eq!(q.seal.get("grid_nx"), Some(8.0));
+        assert_eq!(q.seal.get("seal_width_m"), Some(0.004));
+        assert_eq!(q.vehicle.get("vehicle_mass_kg"), Some(2000.0));
+        assert_eq!(q.hydraulics.get("pedal_ratio"), Some(5.0));
     }
 
     #[test]
     fn unknown_names_get_close_matches() {
-        let e = apply_toml(&mut SealParams::default(), "[seal]\nseal_widht_m = 1\n").unwrap_err();
+        let apply_toml = |p: &mut ParamSet, t: &str| p.apply_toml(t);
+        let e = apply_toml(&mut ParamSet::default(), "[seal]\nseal_widht_m = 1\n").unwrap_err();
         assert!(
             format!("{e:#}").contains("did you mean seal_width_m"),
             "{e:#}"
         );
-        let e = apply_toml(&mut SealParams::default(), "[hydraulic]\n").unwrap_err();
+        let e = apply_toml(&mut ParamSet::default(), "[hydraulic]\n").unwrap_err();
         assert!(
-            format!("{e:#}").contains("[seal] and [hydraulics]"),
+            format!("{e:#}").contains("[seal], [hydraulics] and [vehicle]"),
             "{e:#}"
         );
-        let e = apply_toml(&mut SealParams::default(), "[seal]\nfrction = 1\n").unwrap_err();
+        let e = apply_toml(&mut ParamSet::default(), "[seal]\nfrction = 1\n").unwrap_err();
         assert!(
             format!("{e:#}").contains("did you mean dry_friction_coefficient"),
             "{e:#}"
         );
-        let e = apply_toml(&mut SealParams::default(), "[seal]\ngrid_nx = [\n").unwrap_err();
+        let e = apply_toml(&mut ParamSet::default(), "[seal]\ngrid_nx = [\n").unwrap_err();
         assert!(format!("{e:#}").starts_with("line 2, column "), "{e:#}");
         assert_eq!(distance("kitten", "sitting"), 3);
     }

@@ -1,5 +1,7 @@
-//! `sealdrag params [--toml]` and `sealdrag solve --config FILE.toml` (issue 15).
+//! `sealdrag params [--toml]`, `sealdrag solve --config FILE.toml` and
+//! `sealdrag assess --config FILE.toml` (issue 15).
 
+use sealdrag::assess::vehicle::VehicleParams;
 use sealdrag::hydraulics::HydraulicParams;
 use sealdrag::seal::{ParamKind, SealParams};
 use std::process::{Command, Output};
@@ -16,11 +18,13 @@ fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).to_string()
 }
 
-// Every parameter of both FMUs is listed once, with its unit and range from the same tables.
+// Every parameter of both FMUs and of the assessment is listed, with its unit and range from
+// the same tables.
 #[test]
 fn params_lists_every_parameter() {
     let text = stdout(&sealdrag(&["params"]));
-    for i in SealParams::infos().iter().chain(HydraulicParams::infos()) {
+    let all = SealParams::infos().iter().chain(HydraulicParams::infos());
+    for i in all.chain(VehicleParams::infos()) {
         let line = text
             .lines()
             .find(|l| l.split_whitespace().next() == Some(i.name))
@@ -125,5 +129,39 @@ fn config_file_sets_and_set_overrides() {
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("did you mean grid_ny"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+// `assess --config` reads all three tables: a misspelt [vehicle] name and an out-of-range
+// [hydraulics] value are refused before any loop runs, each naming the file, the table and the
+// close match or the range.
+#[test]
+fn assess_config_checks_every_table() {
+    let dir = std::env::temp_dir().join(format!("sealdrag_assess_cfg_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("p.toml");
+    let f = file.to_str().unwrap();
+    let assess = |text: &str| {
+        std::fs::write(&file, text).unwrap();
+        let o = sealdrag(&[
+            "assess",
+            "--no-map",
+            "--config",
+            f,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(!o.status.success());
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    let e = assess("[vehicle]\nvehicle_mass = 2000\n");
+    assert!(
+        e.contains("[vehicle]") && e.contains("did you mean vehicle_mass_kg"),
+        "{e}"
+    );
+    let e = assess("[vehicle]\nvehicle_mass_kg = 20\n");
+    assert!(e.contains("vehicle_mass_kg") && e.contains("100"), "{e}");
+    let e = assess("[brakes]\nx = 1\n");
+    assert!(e.contains("[seal], [hydraulics] and [vehicle]"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -426,6 +426,11 @@ pub struct AssessArgs {
     /// `pressure_mpa` (the master-cylinder pressure drives the hydraulics); named by its stem.
     #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["conditions", "sensitivity", "map"])]
     pub trace: Option<PathBuf>,
+    /// Parameters of the seal, the hydraulics and the vehicle from the `[seal]`, `[hydraulics]`
+    /// and `[vehicle]` tables of a TOML file (`sealdrag params --toml` writes one with every
+    /// default); `--set` overrides it.
+    #[arg(long, value_name = "FILE.toml")]
+    pub config: Option<PathBuf>,
     /// Set a seal or hydraulic parameter by name (repeatable), e.g. `--set dry_friction_coefficient=0.07`.
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
@@ -914,6 +919,15 @@ fn setup_of(args: &AssessArgs) -> anyhow::Result<Setup> {
     let mut setup = point::setup_of(&o);
     setup.cosim.seal_failure = args.seal_failure;
     setup.jobs = args.jobs;
+    if let Some(path) = &args.config {
+        let mut file = crate::config::ParamSet {
+            seal: setup.seal.clone(),
+            hydraulics: setup.hydraulics.clone(),
+            vehicle: setup.vehicle.clone(),
+        };
+        file.apply_file(path)?;
+        (setup.seal, setup.hydraulics, setup.vehicle) = (file.seal, file.hydraulics, file.vehicle);
+    }
     apply_sets(
         &args.set,
         &mut setup.seal,
