@@ -423,6 +423,8 @@ pub struct AssessOptions {
     pub conditions: Option<PathBuf>,
     /// A measured trace (CSV) replayed instead of conditions.
     pub trace: Option<PathBuf>,
+    /// A TOML parameter file (`[seal]`, `[hydraulics]`, `[vehicle]`); `set` overrides it.
+    pub config: Option<PathBuf>,
     /// `NAME=VALUE` parameter settings.
     pub set: Vec<String>,
     /// Also run the ±20 % sensitivity study.
@@ -893,6 +895,15 @@ fn setup_of(args: &AssessOptions) -> anyhow::Result<Setup> {
     let mut setup = point::setup_of(&o);
     setup.cosim.seal_failure = args.seal_failure;
     setup.jobs = args.jobs;
+    if let Some(path) = &args.config {
+        let mut file = crate::config::ParamSet {
+            seal: setup.seal.clone(),
+            hydraulics: setup.hydraulics.clone(),
+            vehicle: setup.vehicle.clone(),
+        };
+        file.apply_file(path)?;
+        (setup.seal, setup.hydraulics, setup.vehicle) = (file.seal, file.hydraulics, file.vehicle);
+    }
     apply_sets(
         &args.set,
         &mut setup.seal,

@@ -17,6 +17,11 @@ pub struct AssessArgs {
     /// `pressure_mpa` (the master-cylinder pressure drives the hydraulics); named by its stem.
     #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["conditions", "sensitivity", "map"])]
     pub trace: Option<PathBuf>,
+    /// Parameters of the seal, the hydraulics and the vehicle from the `[seal]`, `[hydraulics]`
+    /// and `[vehicle]` tables of a TOML file (`sealdrag params --toml` writes one with every
+    /// default); `--set` overrides it.
+    #[arg(long, value_name = "FILE.toml")]
+    pub config: Option<PathBuf>,
     /// Set a seal or hydraulic parameter by name (repeatable), e.g. `--set dry_friction_coefficient=0.07`.
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
@@ -65,6 +70,7 @@ impl From<AssessArgs> for AssessOptions {
             json: a.json,
             conditions: a.conditions,
             trace: a.trace,
+            config: a.config,
             set: a.set,
             sensitivity: a.sensitivity,
             map: a.map,
