@@ -77,6 +77,84 @@ pub fn max_steps(profile: &PedalProfile, settle: &SettleParams, step_s: f64) -> 
     ((profile.braking_end_s + settle.max_settle_s) / step_s).ceil() as u64
 }
 
+/// What a run remembers of its strokes: restoring force and sliding resistance of the last
+/// stroke, read from the seal's own outputs (the breakaway at the start of the last extension
+/// as the seal reports it when the last release begins, and the largest sliding resistance
+/// the seal reports from then on: a late tiny re-extension while settling would reset the
+/// seal's bookkeeping), the first stroke's restoring force, and the peaks.
+struct StrokeTracker {
+    h: f64,
+    t_first_release: f64,
+    t_last_release: f64,
+    restoring: Option<f64>,
+    restoring_first: Option<f64>,
+    sliding: f64,
+    peak_pressure_pa: f64,
+    peak_pedal_m: f64,
+}
+
+impl StrokeTracker {
+    fn new(profile: &PedalProfile, h: f64) -> Self {
+        StrokeTracker {
+            h,
+            t_first_release: profile.first_release_start_s(),
+            t_last_release: profile.last_release_start_s(),
+            restoring: None,
+            restoring_first: None,
+            sliding: 0.0,
+            peak_pressure_pa: f64::NEG_INFINITY,
+            peak_pedal_m: 0.0,
+        }
+    }
+
+    fn track(&mut self, s: &Sample) {
+        self.peak_pressure_pa = self.peak_pressure_pa.max(s.hydraulics.caliper_pressure_pa);
+        self.peak_pedal_m = self.peak_pedal_m.max(s.pedal_travel_m);
+        if self.restoring_first.is_none() && s.t_s >= self.t_first_release - 0.5 * self.h {
+            self.restoring_first = Some(s.seal.restoring_force_n);
+        }
+        if s.t_s >= self.t_last_release - 0.5 * self.h {
+            if self.restoring.is_none() {
+                self.restoring = Some(s.seal.restoring_force_n);
+            }
+            self.sliding = self.sliding.max(s.seal.sliding_resistance_n);
+        }
+    }
+
+    /// The indices of the end state `last`, with `(piston displacement, inner pad gap)` at the
+    /// start of the first apply as the reference.
+    fn indices_at(
+        &self,
+        last: &Sample,
+        (reference, reference_gap): (f64, f64),
+        opts: &RunOptions,
+    ) -> Result<Indices, AssessError> {
+        let hy = &last.hydraulics;
+        let piston_displacement_m = hy.piston_displacement_m - reference;
+        let piston_advance_m = reference_gap - hy.brake_clearance_m;
+        let restoring = self.restoring.unwrap_or(last.seal.restoring_force_n);
+        // The braking torque at the end: equal to the hydraulics' drag torque once the pedal
+        // is released, and the torque of a pedal still held at standstill otherwise.
+        let torque = hy.braking_torque_nm;
+        let inner = hy.pad_contact_force_n;
+        Ok(Indices {
+            drag_torque_nm: torque,
+            drag_torque_paper_nm: opts.paper_torque.torque_nm(inner, hy.outer_clearance_m),
+            residual_pressure_pa: hy.caliper_pressure_pa,
+            clearance_double_m: hy.brake_clearance_double_m,
+            piston_displacement_m,
+            piston_advance_m,
+            inner_pad_force_n: inner,
+            peak_pressure_pa: self.peak_pressure_pa,
+            restoring_force_first_n: self.restoring_first.unwrap_or(restoring),
+            restoring_force_n: restoring,
+            sliding_resistance_n: self.sliding,
+            restoring_below_sliding: restoring < self.sliding,
+            verdict: verdict(piston_advance_m, inner, torque, &opts.limits)?,
+        })
+    }
+}
+
 /// Run `profile` through `sim` (a fresh loop at t = 0), settle, and compute the indices.
 /// `on_steps(n)` is called with the number of steps done since its last call.
 pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
@@ -118,30 +196,7 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
         *steps += 1;
         Ok(s)
     };
-    // Restoring force and sliding resistance of the last stroke, read from the seal's own
-    // outputs: the breakaway at the start of the last extension as the seal reports it when
-    // the last release begins, and the largest sliding resistance the seal reports from then
-    // on (a late tiny re-extension while settling would reset the seal's bookkeeping).
-    let t_last_release = profile.last_release_start_s();
-    let t_first_release = profile.first_release_start_s();
-    let mut restoring: Option<f64> = None;
-    let mut restoring_first: Option<f64> = None;
-    let mut sliding = 0.0_f64;
-    let mut peak_pressure = f64::NEG_INFINITY;
-    let mut peak_pedal = 0.0_f64;
-    let mut track = |s: &Sample| {
-        peak_pressure = peak_pressure.max(s.hydraulics.caliper_pressure_pa);
-        peak_pedal = peak_pedal.max(s.pedal_travel_m);
-        if restoring_first.is_none() && s.t_s >= t_first_release - 0.5 * h {
-            restoring_first = Some(s.seal.restoring_force_n);
-        }
-        if s.t_s >= t_last_release - 0.5 * h {
-            if restoring.is_none() {
-                restoring = Some(s.seal.restoring_force_n);
-            }
-            sliding = sliding.max(s.seal.sliding_resistance_n);
-        }
-    };
+    let mut stroke = StrokeTracker::new(profile, h);
     // Apply/hold/release phase.
     let n_profile = (profile.braking_end_s / h).ceil() as u64;
     let mut last = *sim.last();
@@ -157,7 +212,7 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
     }
     while steps < n_profile {
         last = take(sim, &mut steps)?;
-        track(&last);
+        stroke.track(&last);
         if reference.is_none() && last.t_s >= profile.braking_start_s - 0.5 * h {
             reference = Some(refs(&last));
         }
@@ -186,7 +241,7 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
     let max_settle_steps = (opts.settle.max_settle_s / h).ceil() as u64;
     while settle_steps < max_settle_steps {
         last = take(sim, &mut steps)?;
-        track(&last);
+        stroke.track(&last);
         settle_steps += 1;
         if steps % opts.record_every == 0 {
             history.push(last);
@@ -209,36 +264,14 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
     if history.last().map(|s| s.t_s) != Some(last.t_s) {
         history.push(last);
     }
-    let hy = &last.hydraulics;
-    let piston_displacement_m = hy.piston_displacement_m - reference;
-    let piston_advance_m = reference_gap - hy.brake_clearance_m;
-    let restoring = restoring.unwrap_or(last.seal.restoring_force_n);
-    // The braking torque at the end: equal to the hydraulics' drag torque once the pedal is
-    // released, and the torque of a pedal still held at standstill otherwise.
-    let torque = hy.braking_torque_nm;
-    let inner = hy.pad_contact_force_n;
-    let indices = Indices {
-        drag_torque_nm: torque,
-        drag_torque_paper_nm: opts.paper_torque.torque_nm(inner, hy.outer_clearance_m),
-        residual_pressure_pa: hy.caliper_pressure_pa,
-        clearance_double_m: hy.brake_clearance_double_m,
-        piston_displacement_m,
-        piston_advance_m,
-        inner_pad_force_n: inner,
-        peak_pressure_pa: peak_pressure,
-        restoring_force_first_n: restoring_first.unwrap_or(restoring),
-        restoring_force_n: restoring,
-        sliding_resistance_n: sliding,
-        restoring_below_sliding: restoring < sliding,
-        verdict: verdict(piston_advance_m, inner, torque, &opts.limits)?,
-    };
+    let indices = stroke.indices_at(&last, (reference, reference_gap), opts)?;
     Ok(ConditionRun {
         name: profile.name.clone(),
         indices,
         steady,
         t_end_s: last.t_s,
         reference_displacement_m: reference,
-        peak_pedal_m: peak_pedal,
+        peak_pedal_m: stroke.peak_pedal_m,
         target_pressure_pa: None,
         history,
         steps,
