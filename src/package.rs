@@ -16,6 +16,7 @@ pub mod binaries;
 pub mod cross_check;
 pub mod docs;
 pub mod ssp;
+mod xml;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -150,14 +150,6 @@ fn round_sig(x: f64) -> f64 {
     (x * scale).round() / scale
 }
 
-/// The variable `name` of the SealDrag FMU's generated table.
-pub fn seal_var(name: &str) -> &'static VarInfo {
-    crate::models::seal_drag::vars::VARIABLES
-        .iter()
-        .find(|v| v.name == name)
-        .unwrap_or_else(|| panic!("SealDrag.xml declares no variable `{name}`"))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -192,25 +184,5 @@ mod tests {
         assert!(parse_in("abc", "m").is_err());
         assert!(parse_in("inf", "m").is_err());
         assert!(parse_in("", "m").is_err());
-    }
-
-    // SealDrag.xml: piston_velocity in [-10, 10] m/s, seal_temperature in [233.15, 473.15] K
-    // = [-40, 200] °C.
-    #[test]
-    fn ranges_from_the_model_description() {
-        let velocity_mps = |s| parse_checked(s, "m/s", seal_var("piston_velocity"));
-        let pressure_pa = |s| parse_checked(s, "Pa", seal_var("seal_pressure"));
-        let temperature_c = |s| parse_checked(s, "degC", seal_var("seal_temperature"));
-        assert_eq!(velocity_mps("10m/s"), Ok(10.0));
-        let e = velocity_mps("11").unwrap_err();
-        assert!(
-            e.contains("[-10, 10] m/s") && e.contains("piston_velocity"),
-            "{e}"
-        );
-        assert!(temperature_c("200degC").is_ok() && temperature_c("233.15K").is_ok());
-        assert_eq!(temperature_c("-40degC"), Ok(-40.0));
-        let e = temperature_c("-41").unwrap_err();
-        assert!(e.contains("[-40, 200] degC = [233.15, 473.15] K"), "{e}");
-        assert!(pressure_pa("30MPa").is_ok() && pressure_pa("31MPa").is_err());
     }
 }

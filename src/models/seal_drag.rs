@@ -19,6 +19,15 @@ pub mod vars {
 }
 use vars::*;
 
+/// The variable `name` of this FMU's generated table (the CLI checks its inputs against the
+/// ranges declared there).
+pub fn var(name: &str) -> &'static crate::fmi2::VarInfo {
+    VARIABLES
+        .iter()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| panic!("SealDrag.xml declares no variable `{name}`"))
+}
+
 pub static DESCRIPTOR: ModelDescriptor = ModelDescriptor {
     guid: GUID,
     model_identifier: MODEL_IDENTIFIER,

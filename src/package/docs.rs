@@ -8,6 +8,7 @@ use crate::cosim::CosimParams;
 use crate::fmi2::{ModelDescriptor, Start, VarType};
 
 use super::ssp::CONNECTIONS;
+use super::xml::esc;
 
 /// The fmpy closed-loop example, shipped as `documentation/closed_loop_example.py` and shown
 /// in index.html. python_tests/test_ssp.py runs it as extracted from the FMU.
@@ -28,13 +29,6 @@ pub fn extra_files(_desc: &ModelDescriptor) -> Vec<(String, String)> {
         "documentation/closed_loop_example.py".into(),
         CLOSED_LOOP_EXAMPLE.into(),
     )]
-}
-
-pub(crate) fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
 }
 
 fn opt_num(x: Option<f64>) -> String {

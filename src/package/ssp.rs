@@ -13,7 +13,7 @@ use anyhow::Context;
 use crate::cosim::CosimParams;
 use crate::fmi2::{Causality, ModelDescriptor, Start, VarType};
 
-use super::docs::esc;
+use super::xml::esc;
 
 /// One connection of the loop: (model identifier, variable) to (model identifier, variable).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

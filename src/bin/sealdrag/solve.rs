@@ -2,10 +2,11 @@
 //! time-dependent contact, marched from rest (docs/physics.md, "Time terms"), or with
 //! `--direct` the steady equations solved directly (with their continuation fallbacks).
 
+use sealdrag::models::seal_drag::var as seal_var;
 use sealdrag::seal::static_pressure::{E_FIT_MAX_C, E_FIT_MIN_C};
 use sealdrag::seal::transient::{MarchInfo, MarchParams, march_to_steady};
 use sealdrag::seal::{ContactSolution, SealInput, SealParams, fields, solve_point};
-use sealdrag::units::{parse_checked, seal_var};
+use sealdrag::units::parse_checked;
 
 /// Command-line arguments of `sealdrag solve`.
 #[derive(Debug, clap::Args)]
@@ -185,4 +186,26 @@ pub fn run(args: SolveArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    // SealDrag.xml: piston_velocity in [-10, 10] m/s, seal_temperature in [233.15, 473.15] K
+    // = [-40, 200] °C.
+    #[test]
+    fn ranges_from_the_model_description() {
+        assert_eq!(velocity_mps("10m/s"), Ok(10.0));
+        let e = velocity_mps("11").unwrap_err();
+        assert!(
+            e.contains("[-10, 10] m/s") && e.contains("piston_velocity"),
+            "{e}"
+        );
+        assert!(temperature_c("200degC").is_ok() && temperature_c("233.15K").is_ok());
+        assert_eq!(temperature_c("-40degC"), Ok(-40.0));
+        let e = temperature_c("-41").unwrap_err();
+        assert!(e.contains("[-40, 200] degC = [233.15, 473.15] K"), "{e}");
+        assert!(pressure_pa("30MPa").is_ok() && pressure_pa("31MPa").is_err());
+    }
 }
