@@ -80,6 +80,12 @@
         <Item name="reference_sor" value="1" description="The paper's point-SOR scheme for the Reynolds pressure inside the same Newton iteration (the reference)"/>
       </Enumeration>
     </SimpleType>
+    <SimpleType name="FlowModel" description="How the Reynolds flow gap follows from the rough gap">
+      <Enumeration>
+        <Item name="expected_gap" value="0" description="The expected gap E[(h - z)+] wherever any cell is open, blended into the floor (default)"/>
+        <Item name="percolation" value="1" description="Bruggeman effective-medium conductance of the rough gap: zero below the percolation threshold h = 0 (open fraction 1/2), plus the floor"/>
+      </Enumeration>
+    </SimpleType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Warnings: inputs outside the physics' validity range (clamped)"/>
@@ -271,6 +277,9 @@
     </ScalarVariable>
     <!-- 60 --><ScalarVariable name="groove_chamfer_angle_deg" valueReference="144" causality="parameter" variability="fixed" initial="exact" description="angle of the groove roll-back chamfer to the bore axis (assumed 20 deg, SAE 2002-01-0927)">
       <Real unit="deg" start="20" min="1" max="89"/>
+    </ScalarVariable>
+    <!-- 61 --><ScalarVariable name="flow_model" valueReference="145" causality="parameter" variability="fixed" initial="exact" description="Reynolds flow gap: expected gap, or percolation (effective-medium conductance, sealed below the threshold)">
+      <Enumeration declaredType="FlowModel" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

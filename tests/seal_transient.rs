@@ -43,16 +43,28 @@ fn marching_reaches_the_steady_friction() {
 /// no solution on the branch connected to rest — at 23 and 80 °C.
 #[test]
 fn steady_limit_exists_on_the_envelope_grid() {
-    let p = SealParams::default();
+    envelope_grid(&SealParams::default(), &[23.0, 80.0]);
+}
+
+/// The same at 23 °C with the percolation flow model (`flow_model = percolation`: the rough
+/// gap's effective-medium conductance, zero below the threshold, plus the floor).
+#[test]
+fn steady_limit_exists_on_the_envelope_grid_with_percolation() {
+    let mut p = SealParams::default();
+    p.set("flow_model", 1.0).unwrap();
+    envelope_grid(&p, &[23.0]);
+}
+
+fn envelope_grid(p: &SealParams, temperatures_c: &[f64]) {
     let vs = [
         -10.0, -5.0, -3.0, -2.0, -1.0, -0.5, -0.2, 0.2, 0.5, 1.0, 2.0, 3.0, 5.0, 10.0,
     ];
     let ps = [0.1, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 7.0, 10.0];
-    for t in [23.0, 80.0] {
+    for &t in temperatures_c {
         for &v in &vs {
             for &pr in &ps {
                 let inp = input(v * 1e-3, pr * 1e6, t);
-                let (sol, _) = march_to_steady(&p, &inp, None, None, &MarchParams::default())
+                let (sol, _) = march_to_steady(p, &inp, None, None, &MarchParams::default())
                     .unwrap_or_else(|e| panic!("no steady limit at {inp:?}: {e:?}"));
                 assert!(sol.friction_n.is_finite());
                 // On retraction (velocity < 0) the seal's force on the piston points to the disc.
@@ -63,6 +75,28 @@ fn steady_limit_exists_on_the_envelope_grid() {
                 );
             }
         }
+    }
+}
+
+/// With the percolation model a cell whose open area does not connect (t = h/σ ≤ 0, open
+/// fraction ≤ 1/2) conducts through the floor alone, where the expected-gap model still
+/// conducts through (E[gap])³ (0.0833σ at t = −1, far above the 0.01σ floor); far from
+/// contact both tend to the smooth film h.
+#[test]
+fn percolation_seals_a_gap_whose_open_area_does_not_connect() {
+    use sealdrag::seal::FlowModel;
+    use sealdrag::seal::solver::flow_gap;
+    let (sigma, floor) = (1.7e-6, 1.7e-8);
+    for t in [-3.0, -1.0, -0.1, 0.0] {
+        let (g, dg) = flow_gap(sigma, t, floor, FlowModel::Percolation);
+        assert!((g / floor - 1.0).abs() < 1e-12 && dg == 0.0, "t {t}: {g}");
+    }
+    let (g, _) = flow_gap(sigma, -1.0, floor, FlowModel::ExpectedGap);
+    assert!(g > 8.0 * floor, "{g}");
+    // E[gap] = t + O(e^(−t²/2)) and c_e^{1/3} = t·(1 + O(t⁻²)): within 2 % at t = 10.
+    for model in [FlowModel::Percolation, FlowModel::ExpectedGap] {
+        let (g, _) = flow_gap(sigma, 10.0, floor, model);
+        assert!((g / (10.0 * sigma) - 1.0).abs() < 0.02, "{model:?}: {g}");
     }
 }
 

@@ -75,7 +75,7 @@ fn read_checked(path: &Path, magic: &[u8], what: &str) -> anyhow::Result<Vec<u8>
     for desc in crate::models::DESCRIPTORS {
         if !contains(&bytes, desc.guid.as_bytes()) {
             bail!(
-                "{} does not serve {} with GUID {}: it was built from another modelDescription; rebuild it",
+                "{} does not serve {} with GUID {}: it was built from another modelDescription; rebuild it (`sealdrag package` builds both platforms)",
                 path.display(),
                 desc.model_identifier,
                 desc.guid

@@ -37,6 +37,7 @@ pub mod friction;
 pub mod groove;
 pub mod linenewton;
 pub mod params;
+pub mod percolation;
 pub mod reynolds;
 pub mod solver;
 pub mod static_pressure;
@@ -70,6 +71,16 @@ pub enum SolverKind {
     /// The default: the Newton iteration alone, on one column when the seal is axisymmetric.
     #[default]
     Fast,
+}
+
+/// How the Reynolds flow gap follows from the rough gap (`flow_model`; docs/physics.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FlowModel {
+    /// The expected gap E[(h − z)⁺], blended into the floor (the default).
+    ExpectedGap,
+    /// The effective-medium conductance of the rough gap ([`percolation`]): zero below the
+    /// percolation threshold, plus the floor.
+    Percolation,
 }
 
 /// Inputs of one point solve / time step.

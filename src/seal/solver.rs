@@ -49,7 +49,7 @@ use super::friction::{self, FrictionFields};
 use super::linenewton::{self, LineBuffers, LineNewton};
 use super::reynolds::ReynoldsSystem;
 use super::static_pressure::{self, StaticContact, T_ACCEPT_MAX_C, T_ACCEPT_MIN_C};
-use super::{SealInput, SealParams, SolveError, SolverKind, film, fluid};
+use super::{FlowModel, SealInput, SealParams, SolveError, SolverKind, film, fluid, percolation};
 
 /// The paper's V from the API velocity (the single conversion of velocities).
 pub fn paper_velocity(velocity_mps: f64) -> f64 {
@@ -236,11 +236,24 @@ pub struct TimeStep<'a> {
     pub separation_old_m: &'a [f64],
 }
 
-/// The Reynolds flow gap [m] and its derivative d/dh: the expected gap g = σ·F_1(−t) joined
-/// smoothly to the floor f (`film_gap_floor_ratio`·σ) as (g⁴ + f⁴)^{1/4}. A hard max(g, f)
-/// has a kink that the Newton iteration of the coupled system cannot cross when many cells
-/// sit near it (no descent direction); the blend equals g for g ≫ f and f for g ≪ f.
-pub fn flow_gap(sigma: f64, t: f64, floor: f64) -> (f64, f64) {
+/// The Reynolds flow gap [m] and its derivative d/dh.
+///
+/// `ExpectedGap`: the expected gap g = σ·F_1(−t) joined smoothly to the floor f
+/// (`film_gap_floor_ratio`·σ) as (g⁴ + f⁴)^{1/4}. A hard max(g, f) has a kink that the Newton
+/// iteration of the coupled system cannot cross when many cells sit near it (no descent
+/// direction); the blend equals g for g ≫ f and f for g ≪ f.
+///
+/// `Percolation`: the gap whose cube is the effective-medium conductance of the rough gap plus
+/// the floor's, g³ = σ³·c_e(t) + f³ (conductances of parallel paths add): f alone below the
+/// percolation threshold t = 0, where the open area does not connect.
+pub fn flow_gap(sigma: f64, t: f64, floor: f64, model: FlowModel) -> (f64, f64) {
+    if model == FlowModel::Percolation {
+        let (c, dc) = percolation::conductance(t);
+        let g3 = sigma * sigma * sigma * c + floor * floor * floor;
+        let g = g3.cbrt();
+        // d g/dh = σ²·c_e'(t) / (3 g²) (t = h/σ)
+        return (g, sigma * sigma * dc / (3.0 * g * g));
+    }
     let g = contact::expected_gap_m(sigma, t);
     if floor <= 0.0 {
         return (g, contact::open_fraction(t));
@@ -563,6 +576,8 @@ struct Setup {
     eta0: f64,
     k_layer: f64,
     floor: f64,
+    /// How the flow gap follows from the rough gap (`flow_model`).
+    flow_model: FlowModel,
     p_cav: f64,
     /// Pressure scale of the convergence test (relative pressure change).
     pscale: f64,
@@ -731,6 +746,7 @@ fn setup(
         // Eq. 20's layer thickness b + ū_rod − u − S − h: the µm terms are dropped against b.
         k_layer: g_seal * (params.radial_section_m() + u_rod),
         floor: params.film_gap_floor_ratio * sigma,
+        flow_model: params.flow_model(),
         p_cav: params.cavitation_pressure_pa,
         pscale: p_cyl.abs().max(p_sc_max).max(1.0),
         coupled: matches!(film_mode, Film::Coupled),
@@ -942,7 +958,7 @@ impl CoupledFilm<'_> {
             ws.t[k] = t;
             ws.pc[k] = su.asp.pressure(t);
             ws.c[k] = su.asp.stiffness(t);
-            (ws.gap[k], ws.dgap[k]) = flow_gap(su.sigma, t, su.floor);
+            (ws.gap[k], ws.dgap[k]) = flow_gap(su.sigma, t, su.floor, su.flow_model);
             ws.drho[k] = fluid::density_derivative(self.params, ws.pf[k]);
             if su.inv_dt > 0.0 {
                 ws.gs[k] = contact::expected_gap_m(su.sigma, t);
@@ -1207,7 +1223,7 @@ fn solve_prescribed_film(
         for k in 0..su.n {
             let t = su.film_ratio(ws, k);
             ws.t[k] = t;
-            (ws.gap[k], ws.dgap[k]) = flow_gap(su.sigma, t, su.floor);
+            (ws.gap[k], ws.dgap[k]) = flow_gap(su.sigma, t, su.floor, su.flow_model);
         }
         // Reynolds (eqs. 3–5, 29) coefficients at the current film and pressure.
         ws.reyn
@@ -1257,7 +1273,7 @@ fn write_solution(
         let t = su.film_ratio(ws, k);
         ws.t[k] = t;
         ws.pc[k] = su.asp.pressure(t);
-        ws.gap[k] = flow_gap(sigma, t, su.floor).0;
+        ws.gap[k] = flow_gap(sigma, t, su.floor, su.flow_model).0;
         ws.eta[k] = fluid::viscosity_pas(params, su.eta0, ws.pf[k]);
     }
     let fr = friction::integrate(
