@@ -59,7 +59,7 @@ pub fn params_text(toml: bool) -> String {
             out.push_str(&format!("\n[{}]  # parameters of {}\n", g.table, g.fmu));
         } else {
             out.push_str(&format!(
-                "{} ({}):\n{:<40} {:>12} {:<8} {:<24} description\n",
+                "{} ({}):\n{:<40} {:>12} {:<8} {:<24} description (source)\n",
                 g.table, g.fmu, "name", "default", "unit", "range"
             ));
         }

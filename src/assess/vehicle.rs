@@ -63,35 +63,47 @@ const fn info(n: &'static str, u: &'static str, min: f64, max: f64, d: &'static 
 }
 
 static INFOS: &[ParamInfo] = &[
-    info("vehicle_mass_kg", "kg", 100.0, 50000.0, "vehicle mass"),
+    info(
+        "vehicle_mass_kg",
+        "kg",
+        100.0,
+        50000.0,
+        "vehicle mass (the N1 maximum, Regulation (EU) 2018/858; the paper's light commercial vehicles)",
+    ),
     info(
         "front_brake_share",
         "1",
         0.0,
         1.0,
-        "share of the braking force on the front axle",
+        "share of the braking force on the front axle (assumed, no source)",
     ),
-    info("tyre_radius_m", "m", 0.1, 1.0, "loaded tyre rolling radius"),
+    info(
+        "tyre_radius_m",
+        "m",
+        0.1,
+        1.0,
+        "loaded tyre rolling radius (215/75 R16C, a common N1 van size, ~4 % below unloaded)",
+    ),
     info(
         "pressure_from_vehicle",
         "1",
         0.0,
         1.0,
-        "1 = pressure from deceleration and vehicle, 0 = Table 5 pedal travel",
+        "1 = pressure from deceleration and vehicle (the paper gives no pedal map), 0 = Table 5 pedal travel",
     ),
     info(
         "caliper_heat_share",
         "1",
         0.0,
         1.0,
-        "share of one front brake's energy heating the caliper fluid",
+        "share of one front brake's energy heating the caliper fluid (assumed: most heat goes into the disc)",
     ),
     info(
         "standstill_pedal_hold_mm",
         "mm",
         0.0,
         200.0,
-        "pedal travel held after a condition ending at standstill",
+        "pedal travel held after a condition ending at standstill (Table 4's idling; 0 = off)",
     ),
 ];
 
