@@ -159,18 +159,11 @@ impl FmuModel for BrakeHydraulicsModel {
     }
 
     fn get_integer(&self, vr: u32) -> Result<i32, String> {
-        let name = super::parameter_name(VARIABLES, vr, VarType::Integer)
-            .ok_or(format!("no Integer variable with value reference {vr}"))?;
-        super::whole(name, self.params.get(name))
+        super::get_integer_parameter(VARIABLES, vr, |n| self.params.get(n))
     }
 
     fn set_integer(&mut self, vr: u32, value: i32, _diag: &mut Diagnostics) -> Result<(), String> {
-        let name = super::parameter_name(VARIABLES, vr, VarType::Integer).ok_or(format!(
-            "no settable Integer variable with value reference {vr}"
-        ))?;
-        self.params
-            .set(name, f64::from(value))
-            .map_err(|e| e.to_string())
+        super::set_integer_parameter(VARIABLES, vr, value, |n, x| self.params.set(n, x))
     }
 
     fn set_real(&mut self, vr: u32, value: f64, _diag: &mut Diagnostics) -> Result<(), String> {

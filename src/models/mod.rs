@@ -40,3 +40,28 @@ pub(crate) fn whole(name: &str, x: Option<f64>) -> Result<i32, String> {
         None => Err(format!("parameter '{name}' is not in the parameter table")),
     }
 }
+
+/// fmi2GetInteger of a table parameter (an Integer or an Enumeration): its value, which the
+/// table stores as a whole `f64`.
+pub(crate) fn get_integer_parameter(
+    vars: &'static [crate::fmi2::VarInfo],
+    vr: u32,
+    get: impl Fn(&str) -> Option<f64>,
+) -> Result<i32, String> {
+    let name = parameter_name(vars, vr, crate::fmi2::VarType::Integer)
+        .ok_or(format!("no Integer variable with value reference {vr}"))?;
+    whole(name, get(name))
+}
+
+/// fmi2SetInteger of a table parameter, range-checked by the table's `set`.
+pub(crate) fn set_integer_parameter<E: std::fmt::Display>(
+    vars: &'static [crate::fmi2::VarInfo],
+    vr: u32,
+    value: i32,
+    set: impl FnOnce(&str, f64) -> Result<(), E>,
+) -> Result<(), String> {
+    let name = parameter_name(vars, vr, crate::fmi2::VarType::Integer).ok_or(format!(
+        "no settable Integer variable with value reference {vr}"
+    ))?;
+    set(name, f64::from(value)).map_err(|e| e.to_string())
+}

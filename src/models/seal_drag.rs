@@ -205,11 +205,7 @@ impl FmuModel for SealDragModel {
             VR_SOLVER_ITERATIONS => {
                 Ok(i32::try_from(self.out.solver_iterations).unwrap_or(i32::MAX))
             }
-            _ => {
-                let name = super::parameter_name(VARIABLES, vr, VarType::Integer)
-                    .ok_or(format!("no Integer variable with value reference {vr}"))?;
-                super::whole(name, self.params.get(name))
-            }
+            _ => super::get_integer_parameter(VARIABLES, vr, |n| self.params.get(n)),
         }
     }
 
@@ -251,12 +247,7 @@ impl FmuModel for SealDragModel {
     }
 
     fn set_integer(&mut self, vr: u32, value: i32, _diag: &mut Diagnostics) -> Result<(), String> {
-        let name = super::parameter_name(VARIABLES, vr, VarType::Integer).ok_or(format!(
-            "no settable Integer variable with value reference {vr}"
-        ))?;
-        self.params
-            .set(name, f64::from(value))
-            .map_err(|e| e.to_string())
+        super::set_integer_parameter(VARIABLES, vr, value, |n, x| self.params.set(n, x))
     }
 
     fn exit_initialization(&mut self, _diag: &mut Diagnostics) -> Result<(), ModelError> {
