@@ -68,6 +68,10 @@
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
     </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+      <DisplayUnit name="ms" factor="1000"/>
+    </Unit>
     <Unit name="Pa">
       <BaseUnit kg="1" m="-1" s="-2"/>
       <DisplayUnit name="MPa" factor="1e-06"/>
@@ -280,6 +284,12 @@
     </ScalarVariable>
     <!-- 61 --><ScalarVariable name="flow_model" valueReference="145" causality="parameter" variability="fixed" initial="exact" description="Reynolds flow gap: expected gap, or percolation (effective-medium conductance, sealed below the threshold)">
       <Enumeration declaredType="FlowModel" start="0"/>
+    </ScalarVariable>
+    <!-- 62 --><ScalarVariable name="film_lag_max_s" valueReference="146" causality="parameter" variability="fixed" initial="exact" description="longest time between two film solves (multi-rate stepping: the film's friction extrapolated in between under an error control); 0 = solve the film in every step">
+      <Real unit="s" start="0.005" min="0" max="0.1"/>
+    </ScalarVariable>
+    <!-- 63 --><ScalarVariable name="film_lag_tolerance" valueReference="147" causality="parameter" variability="fixed" initial="exact" description="relative tolerance of the multi-rate film stepping on the extrapolated friction (plus 0.01 N)">
+      <Real unit="1" start="0.001" min="1e-06" max="0.1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

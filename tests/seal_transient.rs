@@ -318,9 +318,10 @@ fn time_step_convergence_is_first_order() {
     };
     let sample = [0.1, 0.15, 0.2, 0.25];
     let run_h = |h: f64| -> Vec<f64> {
-        let mut seal = SealDrag::new(p.clone()).unwrap();
         // The film solved in every step: the discretisation in time is what is measured.
-        seal.film_defer_max_s = 0.0;
+        let mut p = p.clone();
+        p.set("film_lag_max_s", 0.0).unwrap();
+        let mut seal = SealDrag::new(p).unwrap();
         let n = (0.55 / h).round() as usize;
         let mut f = vec![0.0; sample.len()];
         for k in 0..n {
@@ -350,22 +351,20 @@ fn time_step_convergence_is_first_order() {
     assert!((0.6..1.6).contains(&o2), "order {o2}");
 }
 
-/// Deferring the film solve of stuck steps (`SealDrag::film_defer_max_s` = 2 ms, off by
-/// default) against solving it every step, over a brake-like stroke (apply at 2 mm/s under a
-/// 0 → 5 MPa ramp, hold, release). A slip is found at most 2 ms late (an overshoot of at most
-/// k_t·|v|·2 ms = 1.01 N), but the film's own implicit steps are then up to 20× longer: the
-/// measured difference is 5.1 N of 74 N (7 %). The test keeps it within 10 % of the largest
-/// force and checks that the deferral does skip solves; the default stays off until the
-/// film's rate controls the deferral.
+/// The multi-rate film stepping (`seal::multirate`, default `film_lag_max_s` = 5 ms) on two
+/// histories at h = 0.1 ms: a brake-like stroke (apply at 2 mm/s under a 0 → 5 MPa ramp, hold,
+/// release) and the bench's sliding strokes (±10 mm/s under a 0.5 ↔ 2 MPa ramp, 60 °C).
+/// The reference is the film solved in every step with the Newton tolerance at 1e-8 (the
+/// time-discretisation error alone, ~3e-3 N at 0.1 ms by `time_step_convergence_is_first_order`).
+/// Measured (2026-12-17): the multi-rate default is 0.25 N / 1.11 N off it (the film's
+/// longer implicit steps; on the strokes most of it where the seal "slips" under a held
+/// shear at rest, whose film speed (e − F_b/k_t)/Δt depends on the step); the film solved in
+/// every step at the default tolerance 1e-4 is 1.11 N / 0.16 N off (its iteration error).
+/// The test allows 2 % of the largest force and asserts that most steps skip the solve.
 #[test]
-fn deferred_stuck_film_solves_change_the_forces_little() {
-    let p = SealParams::default();
-    let mut every = SealDrag::new(p.clone()).unwrap();
-    assert_eq!(every.film_defer_max_s, 0.0, "deferral is off by default");
-    let mut deferred = SealDrag::new(p).unwrap();
-    deferred.film_defer_max_s = 2e-3;
+fn multirate_film_stepping_follows_the_every_step_film() {
     let dt = 1e-4;
-    let at = |t: f64| {
+    let brake = |t: f64| {
         if t < 1.0 {
             input(2e-3, 5e6 * t, 23.0)
         } else if t < 2.0 {
@@ -374,20 +373,54 @@ fn deferred_stuck_film_solves_change_the_forces_little() {
             input(-2e-3, 5e6 * (3.0 - t).max(0.0), 23.0)
         }
     };
-    let (mut worst, mut fmax, mut skipped) = (0.0f64, 0.0f64, 0);
-    for k in 0..30_000 {
-        let inp = at(k as f64 * dt);
-        let a = every.step(&inp, dt).unwrap();
-        let b = deferred.step(&inp, dt).unwrap();
-        worst = worst.max((a.friction_force_n - b.friction_force_n).abs());
-        fmax = fmax.max(a.friction_force_n.abs());
-        if b.stuck && b.solver_iterations == 0 {
-            skipped += 1;
+    let strokes = |t: f64| {
+        let k = ((t / 1e-4).round() as usize) % 2400;
+        let (v, p) = match k {
+            0..1000 => (1e-2, 0.5e6 + 1.5e6 * k as f64 / 1000.0),
+            1000..1200 => (0.0, 2e6),
+            1200..2200 => (-1e-2, 2e6 - 1.5e6 * (k - 1200) as f64 / 1000.0),
+            _ => (0.0, 0.5e6),
+        };
+        input(v, p, 60.0)
+    };
+    type History<'a> = (&'a str, &'a dyn Fn(f64) -> SealInput, usize);
+    let histories: [History; 2] = [
+        ("brake stroke", &brake, 30_000),
+        ("sliding strokes", &strokes, 7_200),
+    ];
+    let p = SealParams::default();
+    assert_eq!(p.film_lag_max_s, 5e-3, "multi-rate stepping is the default");
+    let mut every_p = p.clone();
+    every_p.set("film_lag_max_s", 0.0).unwrap();
+    let mut tight_p = every_p.clone();
+    tight_p.set("tolerance", 1e-8).unwrap();
+    for (name, at, n) in histories {
+        let mut reference = SealDrag::new(tight_p.clone()).unwrap();
+        let mut every = SealDrag::new(every_p.clone()).unwrap();
+        let mut multi = SealDrag::new(p.clone()).unwrap();
+        let (mut worst, mut worst_every, mut fmax, mut skipped) = (0.0f64, 0.0f64, 0.0f64, 0);
+        for k in 0..n {
+            let inp = at(k as f64 * dt);
+            let r = reference.step(&inp, dt).unwrap();
+            let a = every.step(&inp, dt).unwrap();
+            let b = multi.step(&inp, dt).unwrap();
+            assert!(
+                a.solver_iterations > 0,
+                "{name}: with a lag of 0 every step solves"
+            );
+            worst = worst.max((r.friction_force_n - b.friction_force_n).abs());
+            worst_every = worst_every.max((r.friction_force_n - a.friction_force_n).abs());
+            fmax = fmax.max(r.friction_force_n.abs());
+            if b.solver_iterations == 0 {
+                skipped += 1;
+            }
         }
+        eprintln!(
+            "{name}: largest force difference to the reference {worst:.3e} N (every step at the default tolerance {worst_every:.3e} N) of {fmax:.2} N; {skipped} of {n} steps skipped the solve"
+        );
+        assert!(worst <= 0.02 * fmax, "{name}: {worst} N of {fmax} N");
+        assert!(skipped > n / 2, "{name}: {skipped} of {n}");
     }
-    eprintln!("worst force difference {worst:.3e} N of {fmax:.2} N; {skipped} deferred steps");
-    assert!(worst <= 0.1 * fmax, "{worst} N of {fmax} N");
-    assert!(skipped > 5_000, "{skipped}");
 }
 
 /// A film sliding at constant inputs in `SealDrag`'s own steps reaches the marched steady

@@ -36,6 +36,7 @@ pub mod fluid;
 pub mod friction;
 pub mod groove;
 pub mod linenewton;
+pub mod multirate;
 pub mod params;
 pub mod percolation;
 pub mod reynolds;

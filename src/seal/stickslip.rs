@@ -26,6 +26,10 @@
 //! * The predictor first tests d_trial against the breakaway of the *previous* film state
 //!   (the film cannot change much in one step: that is what the time terms say); a step
 //!   that predicts slip solves the film once, at the slip speed.
+//! * The film is not solved in every step (`multirate.rs`, `film_lag_max_s`): between two
+//!   solves the breakaway and the kinetic friction are extrapolated from the last ones under
+//!   an error control, the next solve integrates the time since the last one, and a step
+//!   that leaves the film's trend first solves the lag at the inputs it had (a catch-up).
 //! * A film step that does not converge is retried as 2, 4, … 2^[`MAX_HALVINGS`] sub-steps
 //!   from the same state (for a short enough step the storage terms make the Jacobian
 //!   regular: docs/physics.md, "Time terms").
@@ -39,6 +43,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::multirate::{Sample, Trend, Verdict};
 use super::solver::{self, ContactSolution, Film, Start, Workspace};
 use super::transient::{self, FilmLevel};
 
@@ -49,23 +54,6 @@ use super::{groove, static_pressure};
 pub const VELOCITY_EPS_MPS: f64 = 1e-9;
 /// A film step that does not converge is retried with up to 2^MAX_HALVINGS sub-steps.
 pub const MAX_HALVINGS: u32 = 12;
-/// Deferred film steps while stuck (performance): the film solve of a stuck step is put off
-/// — its time added to the next solve's implicit step — while the predicted elastic force
-/// stays below this fraction of the last breakaway, the film is at most
-/// [`SealDrag::film_defer_max_s`] behind, and the pressure and temperature have moved less
-/// than the two limits below since the last solve. The force while stuck is −k_t·d whatever
-/// the film does; only the breakaway that decides the slip (so a slip is found at most
-/// `film_defer_max_s` late) and the film diagnostics lag.
-pub const DEFER_FORCE_MARGIN: f64 = 1.0;
-pub const DEFER_PRESSURE_PA: f64 = 2e4;
-pub const DEFER_TEMPERATURE_K: f64 = 0.1;
-/// Default of [`SealDrag::film_defer_max_s`] [s]: off. Measured at the 20 % squeeze default,
-/// deferring by 2 ms changed the force by up to 7 % of its largest value (5.1 of 74 N) on a
-/// brake-like stroke: the film's implicit step then is 20× longer in phases where the film
-/// relaxes fast, not only the slip found later. It needs an error control on the film's rate
-/// before it can be the default (tests/seal_transient.rs).
-pub const DEFAULT_FILM_DEFER_MAX_S: f64 = 0.0;
-
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 enum Phase {
     #[default]
@@ -95,17 +83,53 @@ struct SlipState {
 }
 
 /// The film at the last time level: what the next implicit step starts from.
-#[derive(Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub struct FilmState {
     /// Fluid content, separation (full nx·ny grid) and Newton start; empty before the first
     /// step.
     level: FilmLevel,
     /// Breakaway friction f_c·∫p_c of this state [N]: tested by the next step's predictor.
     breakaway_n: f64,
-    /// Time by which the film lags the seal [s]: deferred stuck steps, integrated by the next
-    /// film solve.
+    /// Time by which the film lags the seal [s]: the steps since the last film solve
+    /// (`multirate.rs`), integrated by the next one.
     #[serde(default)]
     lag_s: f64,
+    /// The inputs (piston velocity, pressure, temperature) and the film's sliding speed
+    /// [m/s] of the last step since the last solve: what a catch-up solves the lag at
+    /// (`multirate.rs`); meaningless at zero lag.
+    #[serde(default = "no_input")]
+    lag_input: SealInput,
+    #[serde(default)]
+    lag_film_speed_mps: f64,
+    /// What the last solves say about the film's rate (`multirate.rs`).
+    #[serde(default)]
+    trend: Trend,
+    /// Wear per metre of slip of each cell [m/m] (eq. 25) at the film of the last solve,
+    /// when the seal slipped there (empty otherwise): steps between solves wear by it.
+    #[serde(default)]
+    wear_per_m: Vec<f64>,
+}
+
+fn no_input() -> SealInput {
+    SealInput {
+        velocity_mps: 0.0,
+        pressure_pa: 0.0,
+        temperature_c: 0.0,
+    }
+}
+
+impl Default for FilmState {
+    fn default() -> Self {
+        Self {
+            level: FilmLevel::default(),
+            breakaway_n: 0.0,
+            lag_s: 0.0,
+            lag_input: no_input(),
+            lag_film_speed_mps: 0.0,
+            trend: Trend::default(),
+            wear_per_m: Vec::new(),
+        }
+    }
 }
 
 impl Clone for FilmState {
@@ -120,10 +144,18 @@ impl Clone for FilmState {
             level,
             breakaway_n,
             lag_s,
+            lag_input,
+            lag_film_speed_mps,
+            trend,
+            wear_per_m,
         } = src;
+        self.lag_input = *lag_input;
+        self.lag_film_speed_mps = *lag_film_speed_mps;
         self.level.clone_from(level);
         self.breakaway_n = *breakaway_n;
         self.lag_s = *lag_s;
+        self.trend = *trend;
+        self.wear_per_m.clone_from(wear_per_m);
     }
 }
 
@@ -143,6 +175,51 @@ impl FilmState {
         self.level.set_from(params, input, sol, ws);
         self.breakaway_n = sol.breakaway_friction_n;
         self.lag_s = 0.0;
+    }
+
+    /// This state := the film `sol` that a solve over `dt_film` s at `input` with the film
+    /// sliding at `film_speed_mps` reached in `mode` (0 stuck, ±1 slipping that way) with
+    /// `q_n` (`multirate.rs`): the time level, the trend, and the wear per metre of slip
+    /// (eq. 25) when it slipped.
+    #[allow(clippy::too_many_arguments)]
+    fn advance(
+        &mut self,
+        params: &SealParams,
+        input: &SealInput,
+        film_speed_mps: f64,
+        sol: &ContactSolution,
+        ws: &Workspace,
+        dt_film: f64,
+        mode: i8,
+        q_n: f64,
+    ) {
+        let sample = Sample {
+            mode,
+            q_n,
+            breakaway_n: sol.breakaway_friction_n,
+            pressure_pa: input.pressure_pa,
+            temperature_c: input.temperature_c,
+            velocity_mps: film_speed_mps,
+        };
+        self.trend = self
+            .trend
+            .after_solve(&sample, dt_film, &params.lag_params());
+        self.set_from(params, input, sol, ws);
+        self.wear_per_m.clear();
+        if mode != 0 {
+            let sigma = params.composite_roughness_m();
+            let rate = |(h, pc): (&f64, &f64)| {
+                wear::wear_increment_m(
+                    params.wear_coefficient,
+                    h / sigma,
+                    *pc,
+                    params.seal_hardness_pa,
+                    1.0,
+                )
+            };
+            let cells = sol.film_m.iter().zip(&sol.asperity_pressure_pa);
+            self.wear_per_m.extend(cells.map(rate));
+        }
     }
 
     /// Sizes and values a restored state must have (a restored state is host input).
@@ -178,10 +255,23 @@ impl FilmState {
         if !(self.lag_s.is_finite() && (0.0..=1.0).contains(&self.lag_s)) {
             return Err("film state: lag must be in [0, 1] s".into());
         }
+        let li = &self.lag_input;
+        if !(li.velocity_mps.is_finite()
+            && li.pressure_pa.is_finite()
+            && li.temperature_c.is_finite())
+        {
+            return Err("film state: inputs of the lag must be finite".into());
+        }
         if !(self.breakaway_n.is_finite() && self.breakaway_n >= 0.0) {
             return Err("film state: breakaway must be finite and >= 0".into());
         }
-        Ok(())
+        let w = &self.wear_per_m;
+        if !(w.is_empty() || w.len() == n) || !w.iter().all(|x| x.is_finite() && *x >= 0.0) {
+            return Err(format!(
+                "film state: wear per metre of slip: none or {n} finite values >= 0 expected"
+            ));
+        }
+        self.trend.check()
     }
 }
 
@@ -194,10 +284,6 @@ pub struct SealDrag {
     state: SlipState,
     wear_m: Vec<f64>,
     film: FilmState,
-    /// Longest deferral of the film solve while stuck [s] (see [`DEFER_FORCE_MARGIN`]);
-    /// 0 = solve the film in every step.
-    #[serde(default = "default_defer")]
-    pub film_defer_max_s: f64,
     #[serde(skip)]
     ws: Workspace,
     /// Solutions of the step in progress: the stuck hypothesis and the slip (scratch).
@@ -210,6 +296,9 @@ pub struct SealDrag {
     film_tmp: FilmLevel,
     #[serde(skip)]
     film_rest: FilmState,
+    /// The film before a catch-up of the step in progress (`multirate.rs`; scratch).
+    #[serde(skip)]
+    film_caught: FilmState,
     /// Sub-steps of the film solves of the last step (1 per solve when none was split).
     #[serde(skip)]
     substeps: u32,
@@ -217,10 +306,6 @@ pub struct SealDrag {
     /// every step; None = to be recomputed (after a restore).
     #[serde(skip)]
     wear_max_m: Option<f64>,
-}
-
-fn default_defer() -> f64 {
-    DEFAULT_FILM_DEFER_MAX_S
 }
 
 impl Clone for SealDrag {
@@ -242,13 +327,13 @@ impl Clone for SealDrag {
             state,
             wear_m,
             film,
-            film_defer_max_s,
             wear_max_m,
             ws: _,
             sol_stick: _,
             sol_slip: _,
             film_tmp: _,
             film_rest: _,
+            film_caught: _,
             substeps: _,
         } = src;
         self.params.clone_from(params);
@@ -256,7 +341,6 @@ impl Clone for SealDrag {
         self.state = *state;
         self.wear_m.clone_from(wear_m);
         self.film.clone_from(film);
-        self.film_defer_max_s = *film_defer_max_s;
         self.wear_max_m = *wear_max_m;
     }
 }
@@ -308,16 +392,119 @@ fn march(
     })
 }
 
+/// The elastic predictor of a step (module docs).
+struct Trial {
+    /// d + v·Δt [m].
+    d_trial: f64,
+    /// The neutral shift s(p) at this step's pressure [m].
+    shift: f64,
+    /// The body's shear d_trial − s: the yield test and the force are on it, not on d.
+    e_trial: f64,
+}
+
+impl Trial {
+    fn new(params: &SealParams, s: &SlipState, input: &SealInput, dt: f64) -> Self {
+        let d_trial = s.deflection_m + input.velocity_mps * dt;
+        let shift = groove::neutral_shift_at_m(params, input.pressure_pa, input.temperature_c);
+        Self {
+            d_trial,
+            shift,
+            e_trial: d_trial - shift,
+        }
+    }
+}
+
+/// A slipping step: its direction and slip speed.
+struct Slip {
+    /// The sign of the trial shear.
+    dir: f64,
+    /// The seal was already slipping this way and the piston still moves that way relative
+    /// to the neutral position.
+    continuing: bool,
+    /// [m/s]
+    v_slip: f64,
+}
+
+impl Slip {
+    /// The shear the slip returns to: the last one when continuing (the slip rate is then
+    /// v − ṡ − ė with ė ≈ 0), else the breakaway shear `fb`/k_t (a first slip, or a breakaway
+    /// that fell under a held shear: only the excess of the trial slips).
+    fn new(s: &SlipState, tr: &Trial, input: &SealInput, dt: f64, fb: f64, kt: f64) -> Self {
+        let dir = tr.e_trial.signum();
+        let relative_motion = input.velocity_mps * dt - (tr.shift - s.shift_m);
+        let continuing = s.slip_dir as f64 == dir && relative_motion * dir > 0.0;
+        let limit = if continuing {
+            (s.deflection_m - s.shift_m).abs()
+        } else {
+            fb / kt
+        };
+        Self {
+            dir,
+            continuing,
+            v_slip: (tr.e_trial - dir * limit) / dt,
+        }
+    }
+}
+
+/// What the film's trend lets a step do (`multirate.rs`).
+enum Between {
+    /// No solve: the step's mapping with the film extrapolated.
+    Skip(Mapped),
+    /// Solve over the whole lag; the extrapolated breakaway [N] decides the stick test.
+    Due(f64),
+    /// Solve the step on its own (after a catch-up of any lag).
+    Break,
+}
+
 /// The outcome of one return mapping (not yet committed).
 struct Mapped {
     s: SlipState,
     slipped: bool,
-    /// The film was solved this step (false: deferred, see [`DEFER_FORCE_MARGIN`]).
+    /// The film was solved this step (false: extrapolated, `multirate.rs`).
     solved: bool,
+    /// The film's `q` of this step [N] (`multirate.rs`): the breakaway when stuck, the
+    /// kinetic friction (before the cap at the trial shear) when slipping.
+    q_n: f64,
     /// Slip speed [m/s] (0 when stuck).
     v_slip: f64,
     /// Force of the seal on the piston [N].
     friction: f64,
+}
+
+impl Mapped {
+    /// Stuck: the seal tip moves with the piston, the force is the elastic one.
+    fn stuck(s0: &SlipState, tr: &Trial, kt: f64, solved: bool, fb: f64) -> Self {
+        let mut s = *s0;
+        s.deflection_m = tr.d_trial;
+        s.shift_m = tr.shift;
+        s.slip_dir = 0;
+        Self {
+            s,
+            slipped: false,
+            solved,
+            q_n: fb,
+            v_slip: 0.0,
+            friction: -kt * tr.e_trial,
+        }
+    }
+
+    /// Slipping with the kinetic friction `q_n` of the film, capped at k_t·|e_trial| (a slip
+    /// only relaxes the shear).
+    fn slip(s0: &SlipState, tr: &Trial, sl: &Slip, kt: f64, q_n: f64, solved: bool) -> Self {
+        let fk = q_n.min(kt * tr.e_trial.abs());
+        let mut s = *s0;
+        s.deflection_m = tr.shift + sl.dir * fk / kt;
+        s.shift_m = tr.shift;
+        s.slip_dir = sl.dir as i8;
+        Self {
+            s,
+            slipped: true,
+            solved,
+            q_n,
+            v_slip: sl.v_slip,
+            friction: -sl.dir * fk,
+        }
+    }
 }
 
 impl SealDrag {
@@ -328,12 +515,12 @@ impl SealDrag {
             state: SlipState::default(),
             wear_m: Vec::new(),
             film: FilmState::default(),
-            film_defer_max_s: DEFAULT_FILM_DEFER_MAX_S,
             ws: Workspace::default(),
             sol_stick: ContactSolution::default(),
             sol_slip: ContactSolution::default(),
             film_tmp: FilmLevel::default(),
             film_rest: FilmState::default(),
+            film_caught: FilmState::default(),
             substeps: 0,
             wear_max_m: None,
         }
@@ -360,7 +547,7 @@ impl SealDrag {
     }
     /// The contact solution of the last solved film step (read-only, for plots of the
     /// fields: film and asperity pressure, film thickness). After a stuck step whose film
-    /// solve was deferred it is the last solved film (at most `film_defer_max_s` behind);
+    /// solve was skipped (`multirate.rs`) it is the last solved film (at most `film_lag_max_s` behind);
     /// before the first step, an empty solution.
     pub fn last_contact(&self) -> &ContactSolution {
         if self.last.stuck {
@@ -476,20 +663,129 @@ impl SealDrag {
     }
 
     /// The return mapping of one step (module docs): the new slip state, whether the seal
-    /// slipped, the slip speed [m/s] and the force on the piston [N]. The film solution of
-    /// the step is left in `sol_slip` (slipped) or `sol_stick`; nothing is committed.
+    /// slipped, the slip speed [m/s] and the force on the piston [N]. A step between film
+    /// solves (`multirate.rs`) extrapolates the film; one that leaves the film's trend first
+    /// brings the film up to the start of the step ([`Self::catch_up`]). The film solution of
+    /// a solved step is left in `sol_slip` (slipped) or `sol_stick`; only the catch-up is
+    /// committed, and undone if the step fails.
     fn return_mapping(
         &mut self,
         input: &SealInput,
         dt: f64,
         kt: f64,
     ) -> Result<Mapped, SolveError> {
+        let tr = Trial::new(&self.params, &self.state, input, dt);
+        let (fb_pred, catch_up) = match self.between_solves(input, dt, kt, &tr) {
+            Between::Skip(m) => return Ok(m),
+            Between::Due(fb_hat) => (Some(fb_hat), false),
+            Between::Break => (None, self.film.lag_s > 0.0),
+        };
+        if catch_up {
+            self.catch_up()?;
+        }
+        let r = self.solved_mapping(input, dt, kt, &tr, fb_pred);
+        if r.is_err() && catch_up {
+            std::mem::swap(&mut self.film, &mut self.film_caught);
+        }
+        r
+    }
+
+    /// A step between film solves (`multirate.rs`): skip the solve when the film's trend
+    /// allows it, else say whether the step follows the trend (the lag is due) or breaks it.
+    fn between_solves(&self, input: &SealInput, dt: f64, kt: f64, tr: &Trial) -> Between {
+        let film = &self.film;
+        let dt_film = dt + film.lag_s;
+        let Some(fb_hat) = film.trend.breakaway_ahead(dt_film) else {
+            return Between::Break;
+        };
+        let par = self.params.lag_params();
+        let (p, t_c) = (input.pressure_pa, input.temperature_c);
+        if (kt * tr.e_trial).abs() <= fb_hat {
+            return match film.trend.classify(0, dt_film, p, t_c, 0.0, &par) {
+                Verdict::Extrapolate(_) => {
+                    Between::Skip(Mapped::stuck(&self.state, tr, kt, false, fb_hat))
+                }
+                Verdict::Due => Between::Due(fb_hat),
+                Verdict::Break => Between::Break,
+            };
+        }
+        let sl = Slip::new(&self.state, tr, input, dt, fb_hat, kt);
+        if !sl.continuing {
+            return Between::Break;
+        }
+        match film
+            .trend
+            .classify(sl.dir as i8, dt_film, p, t_c, sl.v_slip, &par)
+        {
+            Verdict::Extrapolate(q) => {
+                Between::Skip(Mapped::slip(&self.state, tr, &sl, kt, q, false))
+            }
+            Verdict::Due => Between::Due(fb_hat),
+            Verdict::Break => Between::Break,
+        }
+    }
+
+    /// Bring the film up to the start of the step: one solve over the time it lags, at the
+    /// sliding speed, pressure and temperature of the steps it skipped, in their mode. The
+    /// film before is kept in `film_caught` (swapped back if the step then fails).
+    fn catch_up(&mut self) -> Result<(), SolveError> {
+        let Self {
+            params,
+            wear_m,
+            film,
+            ws,
+            sol_stick,
+            sol_slip,
+            film_tmp,
+            film_caught,
+            substeps,
+            ..
+        } = self;
+        let mode = film.trend.mode();
+        let sol = if mode == 0 { sol_stick } else { sol_slip };
+        let (input, film_speed) = (film.lag_input, film.lag_film_speed_mps);
+        let at = SealInput {
+            velocity_mps: film_speed,
+            ..input
+        };
+        *substeps += march(
+            params,
+            &at,
+            wear_m,
+            ws,
+            &film.level,
+            film.lag_s,
+            film_tmp,
+            sol,
+        )?;
+        let q_n = if mode == 0 {
+            sol.breakaway_friction_n
+        } else {
+            sol.friction_n.abs()
+        };
+        film_caught.clone_from(film);
+        film_caught.advance(params, &input, film_speed, sol, ws, film.lag_s, mode, q_n);
+        std::mem::swap(film, film_caught);
+        Ok(())
+    }
+
+    /// The return mapping with the film solved: stuck if the trial is within `fb_pred` (the
+    /// extrapolated breakaway; None: that of the last film) and within the breakaway of the
+    /// film solved at zero sliding speed, else slipping with the film solved at the slip
+    /// speed.
+    fn solved_mapping(
+        &mut self,
+        input: &SealInput,
+        dt: f64,
+        kt: f64,
+        tr: &Trial,
+        fb_pred: Option<f64>,
+    ) -> Result<Mapped, SolveError> {
         let Self {
             params,
             state,
             wear_m,
             film,
-            film_defer_max_s,
             ws,
             sol_stick,
             sol_slip,
@@ -499,104 +795,50 @@ impl SealDrag {
             ..
         } = self;
         let from: &FilmState = if film.is_empty() { film_rest } else { film };
-        let level = &from.level;
         let at = |v: f64| SealInput {
             velocity_mps: v,
             ..*input
         };
-        let mut s = *state;
-        let d_trial = s.deflection_m + input.velocity_mps * dt;
-        let shift = groove::neutral_shift_at_m(params, input.pressure_pa, input.temperature_c);
-        // The body's shear: the yield test and the force are on it, not on d.
-        let e_trial = d_trial - shift;
-        let mut fb = from.breakaway_n;
-        let mut slip = (kt * e_trial).abs() > fb;
-        // The film's step: this one and any deferred before it.
+        // The film's step: this one and the ones since the last solve.
         let dt_film = dt + from.lag_s;
-        let defer = !film.is_empty()
-            && level.velocity_mps == 0.0
-            && (kt * e_trial).abs() <= DEFER_FORCE_MARGIN * fb
-            && dt_film <= *film_defer_max_s
-            && (input.pressure_pa - level.pressure_pa).abs() <= DEFER_PRESSURE_PA
-            && (input.temperature_c - level.temperature_c).abs() <= DEFER_TEMPERATURE_K;
-        if defer {
-            s.deflection_m = d_trial;
-            s.shift_m = shift;
-            s.slip_dir = 0;
-            return Ok(Mapped {
-                s,
-                slipped: false,
-                solved: false,
-                v_slip: 0.0,
-                friction: -kt * e_trial,
-            });
-        }
+        let mut fb = fb_pred.unwrap_or(from.breakaway_n);
+        let mut slip = (kt * tr.e_trial).abs() > fb;
         if !slip {
             *substeps += march(
                 params,
                 &at(0.0),
                 wear_m,
                 ws,
-                level,
+                &from.level,
                 dt_film,
                 film_tmp,
                 sol_stick,
             )?;
             fb = sol_stick.breakaway_friction_n;
-            slip = (kt * e_trial).abs() > fb;
+            slip = (kt * tr.e_trial).abs() > fb;
         }
         if !slip {
-            s.deflection_m = d_trial;
-            s.shift_m = shift;
-            s.slip_dir = 0;
-            return Ok(Mapped {
-                s,
-                slipped: false,
-                solved: true,
-                v_slip: 0.0,
-                friction: -kt * e_trial,
-            });
+            return Ok(Mapped::stuck(state, tr, kt, true, fb));
         }
-        let dir = e_trial.signum();
-        // The shear the slip returns to: the last one when the seal was already slipping
-        // this way and the piston still moves that way relative to the neutral position (the
-        // slip rate is then v − ṡ − ė with ė ≈ 0), else the breakaway shear (a first slip, or
-        // a breakaway that fell under a held shear: only the excess of the trial slips).
-        let relative_motion = input.velocity_mps * dt - (shift - s.shift_m);
-        let continuing = s.slip_dir as f64 == dir && relative_motion * dir > 0.0;
-        let limit = if continuing {
-            (s.deflection_m - s.shift_m).abs()
-        } else {
-            fb / kt
-        };
-        let v_slip = (e_trial - dir * limit) / dt;
+        let sl = Slip::new(state, tr, input, dt, fb, kt);
         *substeps += march(
             params,
-            &at(v_slip),
+            &at(sl.v_slip),
             wear_m,
             ws,
-            level,
+            &from.level,
             dt_film,
             film_tmp,
             sol_slip,
         )?;
-        let fk = sol_slip.friction_n.abs().min(kt * e_trial.abs());
-        if !fk.is_finite() {
+        let q_n = sol_slip.friction_n.abs();
+        if !q_n.is_finite() {
             return Err(SolveError::NotConverged {
                 iterations: sol_slip.iterations,
                 residual: f64::INFINITY,
             });
         }
-        s.deflection_m = shift + dir * fk / kt;
-        s.shift_m = shift;
-        s.slip_dir = dir as i8;
-        Ok(Mapped {
-            s,
-            slipped: true,
-            solved: true,
-            v_slip,
-            friction: -dir * fk,
-        })
+        Ok(Mapped::slip(state, tr, &sl, kt, q_n, true))
     }
 
     /// Commit a step: film state, wear (while slipping, over the slip distance), stroke
@@ -606,17 +848,21 @@ impl SealDrag {
             mut s,
             slipped,
             solved,
+            q_n,
             v_slip,
             friction,
         } = m;
-        let sol = if slipped {
-            &self.sol_slip
-        } else {
-            &self.sol_stick
-        };
         // (film ratio min, mean, asperity share, iterations) of this step's film.
         let film_out = if solved {
-            self.film.set_from(&self.params, input, sol, &self.ws);
+            let sol = if slipped {
+                &self.sol_slip
+            } else {
+                &self.sol_stick
+            };
+            let dt_film = dt + self.film.lag_s;
+            let p = &self.params;
+            self.film
+                .advance(p, input, v_slip, sol, &self.ws, dt_film, s.slip_dir, q_n);
             (
                 sol.film_ratio_min,
                 sol.film_ratio_mean,
@@ -625,6 +871,8 @@ impl SealDrag {
             )
         } else {
             self.film.lag_s += dt;
+            self.film.lag_input = *input;
+            self.film.lag_film_speed_mps = v_slip;
             let l = &self.last;
             (
                 l.film_ratio_min,
@@ -633,19 +881,18 @@ impl SealDrag {
                 0,
             )
         };
-        let fb = self.film.breakaway_n;
+        // The breakaway of this step: of its film, or extrapolated while stuck between solves.
+        let fb = if solved || slipped {
+            self.film.breakaway_n
+        } else {
+            q_n
+        };
         if slipped {
-            // Wear (eqs. 25–27) over the slip distance |v_slip|·Δt.
-            let sigma = self.params.composite_roughness_m();
+            // Wear (eqs. 25–27) over the slip distance |v_slip|·Δt, at the last solved film.
+            let dist = (v_slip * dt).abs();
             let mut wmax = self.wear_max_m.unwrap_or(0.0);
-            for (k, w) in self.wear_m.iter_mut().enumerate() {
-                *w += wear::wear_increment_m(
-                    self.params.wear_coefficient,
-                    sol.film_m[k] / sigma,
-                    sol.asperity_pressure_pa[k],
-                    self.params.seal_hardness_pa,
-                    v_slip * dt,
-                );
+            for (w, rate) in self.wear_m.iter_mut().zip(&self.film.wear_per_m) {
+                *w += rate * dist;
                 wmax = wmax.max(*w);
             }
             if self.wear_max_m.is_some() {

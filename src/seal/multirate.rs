@@ -1,0 +1,342 @@
+//! Multi-rate film stepping (issue 11, item 5): the film is not solved in every step of the
+//! seal, only when its last solves say that it must be.
+//!
+//! The seal's stick/slip needs one number from the film per step, `q`: the breakaway friction
+//! f_c·∫p_c while the seal sticks, the kinetic friction while it slips. The film changes on
+//! its own time scale (relaxation times of 0.01–100 s, docs/physics.md), usually far longer
+//! than a communication step. So between two film solves `q` is extrapolated linearly from the
+//! last two, and the next solve integrates the whole time since the last one as one implicit
+//! (backward-Euler) step. Both errors are of the same order, ½·|q̈|·Δ² for a lag Δ; one
+//! controller bounds them:
+//! * after each solve, the error of the extrapolation that the previous two solves would have
+//!   made (|q − q_pred|, measured, not modelled) sets the next lag by the usual step-size rule
+//!   Δ_next = Δ·safety·√(tol/err), grown by at most `growth` per solve and capped at
+//!   `max_lag_s`, with tol = `rel_tol`·|q| + `abs_tol_n`;
+//! * a step may skip the solve only in the mode of the last three solves (stuck, or slipping
+//!   the same way), and only while the inputs stay within their tolerances of their own linear
+//!   extrapolations: a jump of pressure, temperature or sliding speed that `q`'s history cannot
+//!   know of forces a solve ([`Verdict::Break`]). The film is then first brought up to the
+//!   start of the step at the inputs the skipped steps had (`SealDrag`'s catch-up), so that no
+//!   implicit step integrates a stretch of time at inputs that did not hold during it.
+//!
+//! The first steps, every change of mode and every input jump solve the film in every step, so
+//! a fast transient is resolved at the step of the host; a slow one is stepped at up to
+//! `max_lag_s`. The physics is untouched: a skipped step is the film of the last solve,
+//! extrapolated. The breakaway is extrapolated beside `q` in either mode: the stick test of a
+//! step between solves needs it.
+
+use serde::{Deserialize, Serialize};
+
+/// Controls of the multi-rate stepping.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LagParams {
+    /// Longest time between two film solves [s]; 0 = solve the film in every step.
+    pub max_lag_s: f64,
+    /// Tolerance on the extrapolated `q`: `rel_tol`·|q| + `abs_tol_n` [N].
+    pub rel_tol: f64,
+    pub abs_tol_n: f64,
+    /// Deviations of the inputs from their linear extrapolations that force a solve.
+    pub pressure_tol_pa: f64,
+    pub temperature_tol_k: f64,
+    /// Of the sliding speed: `velocity_rel_tol`·|v| + `velocity_abs_tol_mps`.
+    pub velocity_rel_tol: f64,
+    pub velocity_abs_tol_mps: f64,
+    /// Step-size rule: safety factor and largest growth of the lag from one solve to the next.
+    pub safety: f64,
+    pub growth: f64,
+}
+
+impl Default for LagParams {
+    fn default() -> Self {
+        Self {
+            max_lag_s: 0.0,
+            rel_tol: 1e-3,
+            abs_tol_n: 1e-2,
+            pressure_tol_pa: 5e3,
+            temperature_tol_k: 0.05,
+            velocity_rel_tol: 1e-2,
+            velocity_abs_tol_mps: 1e-5,
+            safety: 0.8,
+            growth: 2.0,
+        }
+    }
+}
+
+/// One film solve as the controller sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// 0 stuck (`q` = breakaway), ±1 slipping that way (`q` = |kinetic friction|).
+    pub mode: i8,
+    /// [N]
+    pub q_n: f64,
+    /// The film's breakaway f_c·∫p_c [N] (= `q_n` when stuck).
+    pub breakaway_n: f64,
+    /// Inputs of the solve: pressure [Pa], temperature [°C], sliding speed [m/s].
+    pub pressure_pa: f64,
+    pub temperature_c: f64,
+    pub velocity_mps: f64,
+}
+
+/// What a step may do with the film ([`Trend::classify`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Verdict {
+    /// Skip the solve: `q` extrapolated [N].
+    Extrapolate(f64),
+    /// The step follows the trend, but the lag has reached what the controller allows: solve
+    /// the film over the whole lag.
+    Due,
+    /// The step leaves the trend (mode or inputs, or no history yet): solve it on its own.
+    Break,
+}
+
+/// A value at the last solve and its rate over the interval before it.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Linear {
+    pub at: f64,
+    pub rate_per_s: f64,
+}
+
+impl Linear {
+    fn after(self, x: f64, dt_s: f64) -> Self {
+        Self {
+            at: x,
+            rate_per_s: (x - self.at) / dt_s,
+        }
+    }
+    /// The extrapolation `dt_s` after the last solve.
+    pub fn ahead(self, dt_s: f64) -> f64 {
+        self.at + self.rate_per_s * dt_s
+    }
+    fn is_finite(self) -> bool {
+        self.at.is_finite() && self.rate_per_s.is_finite()
+    }
+}
+
+/// What the last film solves say about the film's rate: the controller's state (part of the
+/// seal's state, so a restored copy continues bit-for-bit).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Trend {
+    mode: i8,
+    /// Consecutive solves in `mode` (saturates at 3; 0 = no history).
+    solves: u8,
+    q: Linear,
+    breakaway: Linear,
+    pressure: Linear,
+    temperature: Linear,
+    velocity: Linear,
+    /// The lag the controller allows before the next solve [s].
+    allowed_s: f64,
+}
+
+impl Trend {
+    /// The trend after a solve `s` that integrated `dt_s` since the last one.
+    pub fn after_solve(&self, s: &Sample, dt_s: f64, par: &LagParams) -> Trend {
+        let fresh = |x: f64| Linear {
+            at: x,
+            rate_per_s: 0.0,
+        };
+        if self.solves == 0 || s.mode != self.mode || dt_s.is_nan() || dt_s <= 0.0 {
+            return Trend {
+                mode: s.mode,
+                solves: 1,
+                q: fresh(s.q_n),
+                breakaway: fresh(s.breakaway_n),
+                pressure: fresh(s.pressure_pa),
+                temperature: fresh(s.temperature_c),
+                velocity: fresh(s.velocity_mps),
+                allowed_s: 0.0,
+            };
+        }
+        let mut allowed_s = 0.0;
+        if self.solves >= 2 && par.max_lag_s > 0.0 {
+            let err = (s.q_n - self.q.ahead(dt_s)).abs();
+            let tol = par.rel_tol * s.q_n.abs() + par.abs_tol_n;
+            let factor = if err > 0.0 {
+                (par.safety * (tol / err).sqrt()).min(par.growth)
+            } else {
+                par.growth
+            };
+            allowed_s = (dt_s * factor).min(par.max_lag_s);
+        }
+        Trend {
+            mode: s.mode,
+            solves: (self.solves + 1).min(3),
+            q: self.q.after(s.q_n, dt_s),
+            breakaway: self.breakaway.after(s.breakaway_n, dt_s),
+            pressure: self.pressure.after(s.pressure_pa, dt_s),
+            temperature: self.temperature.after(s.temperature_c, dt_s),
+            velocity: self.velocity.after(s.velocity_mps, dt_s),
+            allowed_s,
+        }
+    }
+
+    /// The mode of the last solves: 0 stuck, ±1 slipping that way.
+    pub fn mode(&self) -> i8 {
+        self.mode
+    }
+
+    /// The breakaway extrapolated to `lag_s` after the last solve (None before three solves
+    /// in one mode).
+    pub fn breakaway_ahead(&self, lag_s: f64) -> Option<f64> {
+        (self.solves >= 3).then(|| self.breakaway.ahead(lag_s).max(0.0))
+    }
+
+    /// What a step ending `lag_s` after the last solve, in `mode` at these inputs, may do
+    /// (module docs).
+    pub fn classify(
+        &self,
+        mode: i8,
+        lag_s: f64,
+        pressure_pa: f64,
+        temperature_c: f64,
+        velocity_mps: f64,
+        par: &LagParams,
+    ) -> Verdict {
+        let v_tol = par.velocity_rel_tol * self.velocity.at.abs() + par.velocity_abs_tol_mps;
+        let follows = self.solves >= 3
+            && par.max_lag_s > 0.0
+            && mode == self.mode
+            && (pressure_pa - self.pressure.ahead(lag_s)).abs() <= par.pressure_tol_pa
+            && (temperature_c - self.temperature.ahead(lag_s)).abs() <= par.temperature_tol_k
+            && (velocity_mps - self.velocity.ahead(lag_s)).abs() <= v_tol;
+        if !follows {
+            Verdict::Break
+        } else if lag_s < self.allowed_s {
+            Verdict::Extrapolate(self.q.ahead(lag_s).max(0.0))
+        } else {
+            Verdict::Due
+        }
+    }
+
+    /// Forget the history: the next steps solve until three solves are in one mode again.
+    pub fn reset(&mut self) {
+        *self = Trend::default();
+    }
+
+    /// A restored trend must hold finite values, a mode of −1/0/1 and a lag within [0, 1] s.
+    pub fn check(&self) -> Result<(), String> {
+        let lin = [
+            self.q,
+            self.breakaway,
+            self.pressure,
+            self.temperature,
+            self.velocity,
+        ];
+        if !(lin.iter().all(|l| l.is_finite())
+            && self.mode.abs() <= 1
+            && self.solves <= 3
+            && (0.0..=1.0).contains(&self.allowed_s))
+        {
+            return Err(
+                "film trend: non-finite value, mode not -1/0/1, or allowed lag outside [0, 1] s"
+                    .into(),
+            );
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(q: f64, p: f64) -> Sample {
+        Sample {
+            mode: 1,
+            q_n: q,
+            breakaway_n: q,
+            pressure_pa: p,
+            temperature_c: 23.0,
+            velocity_mps: 1e-2,
+        }
+    }
+
+    /// Run the controller on a manufactured q(t) with the host step h: at each step either
+    /// extrapolate or "solve" (take the exact q). Returns (largest extrapolation error over
+    /// the tolerance at that q, solves).
+    fn run(q: impl Fn(f64) -> f64, p: impl Fn(f64) -> f64, par: &LagParams) -> (f64, usize) {
+        let h = 1e-4;
+        let mut trend = Trend::default();
+        let (mut lag, mut worst, mut solves) = (0.0, 0.0f64, 0);
+        for k in 1..=20_000 {
+            let t = k as f64 * h;
+            match trend.classify(1, lag + h, p(t), 23.0, 1e-2, par) {
+                Verdict::Extrapolate(qe) => {
+                    let tol = par.rel_tol * q(t).abs() + par.abs_tol_n;
+                    worst = worst.max((qe - q(t)).abs() / tol);
+                    lag += h;
+                }
+                Verdict::Due | Verdict::Break => {
+                    trend = trend.after_solve(&sample(q(t), p(t)), lag + h, par);
+                    lag = 0.0;
+                    solves += 1;
+                }
+            }
+        }
+        (worst, solves)
+    }
+
+    /// A straight line is extrapolated exactly: after the three solves that start the
+    /// history, the lag grows by `growth` per solve up to `max_lag_s`, so 2 s at a 5 ms cap
+    /// take about 400 solves, not 20,000.
+    #[test]
+    fn a_linear_q_runs_at_the_longest_lag() {
+        let par = LagParams {
+            max_lag_s: 5e-3,
+            ..Default::default()
+        };
+        let (worst, solves) = run(|t| 40.0 + 15.0 * t, |t| 1e6 + 1e6 * t, &par);
+        assert!(worst < 1e-6, "{worst}");
+        assert!((390..=420).contains(&solves), "{solves}");
+    }
+
+    /// A manufactured q with curvature, q = 40 + 30·sin(2π·t/0.5 s) N (|q̈| up to 4.7e3 N/s²):
+    /// the error of every extrapolation stays within the tolerance 1e-3·|q| + 1e-2 N, and the
+    /// lag follows the curvature (≈ √(2·tol/|q̈|) ≈ 2–3 ms at the bends, the 5 ms cap between).
+    #[test]
+    fn a_curved_q_stays_within_the_tolerance() {
+        let par = LagParams {
+            max_lag_s: 5e-3,
+            ..Default::default()
+        };
+        let q = |t: f64| 40.0 + 30.0 * (2.0 * std::f64::consts::PI * t / 0.5).sin();
+        let (worst, solves) = run(q, |_| 1e6, &par);
+        eprintln!("worst error / tolerance {worst:.3}, {solves} solves");
+        assert!(worst <= 1.0, "{worst}");
+        assert!(solves < 20_000 / 15, "{solves}");
+    }
+
+    /// An input jump that q's history cannot know of, or a change of mode, breaks the trend at
+    /// once; a step past the allowed lag is due; with `max_lag_s` = 0 every step breaks.
+    #[test]
+    fn a_pressure_jump_forces_a_solve() {
+        let par = LagParams {
+            max_lag_s: 5e-3,
+            ..Default::default()
+        };
+        let mut trend = Trend::default();
+        for _ in 0..6 {
+            trend = trend.after_solve(&sample(40.0, 1e6), 1e-4, &par);
+        }
+        let at = |mode, p, v| trend.classify(mode, 1e-4, p, 23.0, v, &par);
+        assert_eq!(at(1, 1e6, 1e-2), Verdict::Extrapolate(40.0));
+        assert_eq!(at(1, 1e6 + 1e4, 1e-2), Verdict::Break);
+        assert_eq!(at(1, 1e6, 1.1e-2), Verdict::Break);
+        assert_eq!(at(-1, 1e6, 1e-2), Verdict::Break);
+        assert_eq!(
+            trend.classify(1, 1.0, 1e6, 23.0, 1e-2, &par),
+            Verdict::Due,
+            "past the allowed lag"
+        );
+        let off = LagParams::default();
+        let mut t2 = Trend::default();
+        for _ in 0..6 {
+            t2 = t2.after_solve(&sample(40.0, 1e6), 1e-4, &off);
+        }
+        assert_eq!(
+            t2.classify(1, 1e-4, 1e6, 23.0, 1e-2, &off),
+            Verdict::Break,
+            "off"
+        );
+    }
+}
