@@ -118,6 +118,35 @@ fn inconsistent_film_state_is_refused_and_does_not_panic() {
             "a step on a state with a bad film.level.{field} panics"
         );
     }
+    // The multi-rate stepping's part of the film state (seal::multirate): the lag, the wear
+    // per metre of slip, the trend.
+    let bad_film = [
+        (&["wear_per_m"][..], serde_json::json!([1.0, 2.0])),
+        (&["lag_s"][..], serde_json::json!(5.0)),
+        (&["trend", "mode"][..], serde_json::json!(7)),
+        (&["trend", "allowed_s"][..], serde_json::json!(-1.0)),
+        (&["trend", "solves"][..], serde_json::json!(9)),
+    ];
+    for (path, value) in bad_film {
+        let mut v = serde_json::to_value(&seal).unwrap();
+        let mut at = &mut v["film"];
+        for key in path {
+            at = &mut at[*key];
+        }
+        assert!(!at.is_null(), "film.{path:?} is not in the state");
+        *at = value;
+        let Ok(mut bad) = serde_json::from_value::<SealDrag>(v) else {
+            continue; // refused at load: fine
+        };
+        assert!(bad.check_state().is_err(), "film.{path:?} accepted");
+        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            bad.step(&ramp(k), 1e-4).map(|_| ())
+        }));
+        assert!(
+            r.is_ok(),
+            "a step on a state with a bad film.{path:?} panics"
+        );
+    }
     let mut v = serde_json::to_value(&seal).unwrap();
     v["state"]["deflection_m"] = serde_json::json!(1.0);
     let bad: SealDrag = serde_json::from_value(v).unwrap();

@@ -418,15 +418,13 @@ impl Trial {
 struct Slip {
     /// The sign of the trial shear.
     dir: f64,
-    /// The seal was already slipping this way and the piston still moves that way relative
-    /// to the neutral position.
-    continuing: bool,
     /// [m/s]
     v_slip: f64,
 }
 
 impl Slip {
-    /// The shear the slip returns to: the last one when continuing (the slip rate is then
+    /// The shear the slip returns to: the last one when the seal was already slipping this way
+    /// and the piston still moves that way relative to the neutral position (the slip rate is then
     /// v − ṡ − ė with ė ≈ 0), else the breakaway shear `fb`/k_t (a first slip, or a breakaway
     /// that fell under a held shear: only the excess of the trial slips).
     fn new(s: &SlipState, tr: &Trial, input: &SealInput, dt: f64, fb: f64, kt: f64) -> Self {
@@ -440,7 +438,6 @@ impl Slip {
         };
         Self {
             dir,
-            continuing,
             v_slip: (tr.e_trial - dir * limit) / dt,
         }
     }
@@ -709,10 +706,10 @@ impl SealDrag {
                 Verdict::Break => Between::Break,
             };
         }
+        // Any slip in the mode of the last three solves: one that goes on, and the creep of a
+        // seal at rest whose breakaway fell under its shear (its speed checked against its
+        // trend like any input).
         let sl = Slip::new(&self.state, tr, input, dt, fb_hat, kt);
-        if !sl.continuing {
-            return Between::Break;
-        }
         match film
             .trend
             .classify(sl.dir as i8, dt_film, p, t_c, sl.v_slip, &par)
