@@ -27,6 +27,13 @@
 
 use serde::{Deserialize, Serialize};
 
+/// Relative margin of the test lag < allowed. A master's steps are often equal, so the lag
+/// lands on multiples of h, and so does the allowed lag (doubled, or at the cap). Without a
+/// margin, the last bits decide the test. They differ between masters: libcosim's step is
+/// 1e6 ns converted to seconds, fmpy's a difference of floats. So the same history would
+/// solve at different steps in different masters.
+pub const LATTICE_SLACK: f64 = 1e-6;
+
 /// Controls of the multi-rate stepping.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LagParams {
@@ -201,7 +208,7 @@ impl Trend {
             && (velocity_mps - self.velocity.ahead(lag_s)).abs() <= v_tol;
         if !follows {
             Verdict::Break
-        } else if lag_s < self.allowed_s {
+        } else if lag_s < self.allowed_s * (1.0 - LATTICE_SLACK) {
             Verdict::Extrapolate(self.q.ahead(lag_s).max(0.0))
         } else {
             Verdict::Due
@@ -304,6 +311,40 @@ mod tests {
         eprintln!("worst error / tolerance {worst:.3}, {solves} solves");
         assert!(worst <= 1.0, "{worst}");
         assert!(solves < 20_000 / 15, "{solves}");
+    }
+
+    /// Two masters whose steps differ in the last bits (libcosim's integer nanoseconds, fmpy's
+    /// float differences) make the same decision at a lag on the lattice of the steps: 50 steps
+    /// of 0.1 ms reach the 5 ms cap as Due whether the lag is a sum, a product or 5 ms itself
+    /// a few ulps off; 49 steps extrapolate.
+    #[test]
+    fn the_lag_decision_does_not_hang_on_the_last_bits() {
+        let par = LagParams {
+            max_lag_s: 5e-3,
+            ..Default::default()
+        };
+        let mut trend = Trend::default();
+        for _ in 0..3 {
+            trend = trend.after_solve(&sample(40.0, 1e6), 4e-3, &par);
+        }
+        assert_eq!(trend.allowed_s, 5e-3, "at the cap");
+        let summed: f64 = (0..50).map(|_| 1e-4).sum();
+        let h_ns = 1e5 * 1e-9; // 100,000 ns in seconds, as libcosim converts
+        for lag in [
+            summed,
+            50.0 * 1e-4,
+            50.0 * h_ns,
+            5e-3 * (1.0 + 4e-16),
+            5e-3 * (1.0 - 4e-16),
+        ] {
+            let v = trend.classify(1, lag, 1e6, 23.0, 1e-2, &par);
+            assert_eq!(v, Verdict::Due, "lag {lag:e}");
+        }
+        let summed49: f64 = (0..49).map(|_| 1e-4).sum();
+        assert!(matches!(
+            trend.classify(1, summed49, 1e6, 23.0, 1e-2, &par),
+            Verdict::Extrapolate(_)
+        ));
     }
 
     /// An input jump that q's history cannot know of, or a change of mode, breaks the trend at
