@@ -11,7 +11,8 @@
 //! elasto-plastic return mapping of the seal deflection (stick while |k_t·d_trial| ≤ F_b, else
 //! slip in the direction of the deflection) around one implicit film step
 //! ([`solver::solve_transient_into`] with a [`solver::TimeStep`]) from the film state of the
-//! last step ([`transient::FilmLevel`]: fluid content and separation per cell). The steady
+//! last step ([`transient::FilmLevel`]: fluid content and separation per cell), or, between
+//! film solves, around the film's extrapolated friction ([`multirate`]). The steady
 //! contact (`sealdrag solve`) is the limit of those steps at constant inputs
 //! ([`transient::march_to_steady`]), or with `--direct` the steady equations themselves
 //! ([`solve_point`]).
@@ -22,7 +23,8 @@
 //! [`linenewton`] (the Newton step of the coupled system, eqs. 4–5, 20, 28), [`solver`] (one
 //! coupled solve, steady or one time step; §4.1, eqs. 28, 36), [`transient`] (film levels and
 //! the steady limit), [`wear`] (eqs. 25–27), [`friction`] (eqs. 31–35), [`stickslip`] (§5.2),
-//! [`groove`] (roll-back chamfer, flank load) and [`params`]; `sealdrag solve` (src/bin/) prints
+//! [`groove`] (roll-back chamfer, flank load), [`multirate`] (when the film is solved) and
+//! [`params`]; `sealdrag solve` (src/bin/) prints
 //! one point. The iteration is generic: [`crate::numerics::newton`]. The physics and every
 //! parameter choice are documented in `docs/physics.md`.
 
