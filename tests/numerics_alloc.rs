@@ -48,23 +48,7 @@ fn counter_sees_allocations() {
     drop(v);
 }
 
-/// A stroke of the seal at 0.1 ms steps: extension at 10 mm/s under a pressure ramp 0.5→2 MPa
-/// (stuck, then sliding), a hold, retraction at 10 mm/s with the pressure falling, a rest.
-/// (Speeds well above the condition-2 ones so the stroke slides within a few hundred steps.)
-fn stroke(k: usize) -> sealdrag::seal::SealInput {
-    let (v, p) = match k {
-        0..1000 => (1e-2, 0.5e6 + 1.5e6 * k as f64 / 1000.0),
-        1000..1200 => (0.0, 2e6),
-        1200..2200 => (-1e-2, 2e6 - 1.5e6 * (k - 1200) as f64 / 1000.0),
-        _ => (0.0, 0.5e6),
-    };
-    sealdrag::seal::SealInput {
-        velocity_mps: v,
-        pressure_pa: p,
-        temperature_c: 60.0,
-    }
-}
-const STROKE_STEPS: usize = 2400;
+use common::{STROKE_STEPS, sliding_stroke as stroke};
 
 /// Issues 4 and 11: no heap allocation in a communication step once the instance is
 /// initialised. The first stroke sizes every buffer (the stuck and the slip film solves, the

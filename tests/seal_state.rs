@@ -98,29 +98,12 @@ fn sliding_state_round_trips_through_json() {
 #[test]
 fn inconsistent_film_state_is_refused_and_does_not_panic() {
     let (seal, k) = sliding_seal();
-    let bad_values = [
-        ("mass_kg_m2", serde_json::json!([])),
-        ("separation_m", serde_json::json!([1.0])),
-        ("warm", serde_json::json!([])),
-    ];
-    for (field, value) in bad_values {
-        let mut v = serde_json::to_value(&seal).unwrap();
-        v["film"]["level"][field] = value;
-        let Ok(mut bad) = serde_json::from_value::<SealDrag>(v) else {
-            continue; // refused at load: fine
-        };
-        assert!(bad.check_state().is_err(), "film.level.{field} accepted");
-        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            bad.step(&ramp(k), 1e-4).map(|_| ())
-        }));
-        assert!(
-            r.is_ok(),
-            "a step on a state with a bad film.level.{field} panics"
-        );
-    }
-    // The multi-rate stepping's part of the film state (seal::multirate): the lag, the wear
-    // per metre of slip, the trend.
+    // The film state's fields: its time level, and the multi-rate stepping's part
+    // (seal::multirate): the lag, the wear per metre of slip, the trend.
     let bad_film = [
+        (&["level", "mass_kg_m2"][..], serde_json::json!([])),
+        (&["level", "separation_m"][..], serde_json::json!([1.0])),
+        (&["level", "warm"][..], serde_json::json!([])),
         (&["wear_per_m"][..], serde_json::json!([1.0, 2.0])),
         (&["lag_s"][..], serde_json::json!(5.0)),
         (&["trend", "mode"][..], serde_json::json!(7)),

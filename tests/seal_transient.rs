@@ -356,7 +356,7 @@ fn time_step_convergence_is_first_order() {
 /// release) and the bench's sliding strokes (±10 mm/s under a 0.5 ↔ 2 MPa ramp, 60 °C).
 /// The reference is the film solved in every step with the Newton tolerance at 1e-8 (the
 /// time-discretisation error alone, ~3e-3 N at 0.1 ms by `time_step_convergence_is_first_order`).
-/// Measured (2026-12-17): the multi-rate default is 0.25 N / 1.11 N off it (the film's
+/// Measured (2026-12-17): the multi-rate default is 0.25 N / 1.09 N off it (the film's
 /// longer implicit steps; on the strokes most of it where the seal "slips" under a held
 /// shear at rest, whose film speed (e − F_b/k_t)/Δt depends on the step); the film solved in
 /// every step at the default tolerance 1e-4 is 1.11 N / 0.16 N off (its iteration error).
@@ -373,16 +373,7 @@ fn multirate_film_stepping_follows_the_every_step_film() {
             input(-2e-3, 5e6 * (3.0 - t).max(0.0), 23.0)
         }
     };
-    let strokes = |t: f64| {
-        let k = ((t / 1e-4).round() as usize) % 2400;
-        let (v, p) = match k {
-            0..1000 => (1e-2, 0.5e6 + 1.5e6 * k as f64 / 1000.0),
-            1000..1200 => (0.0, 2e6),
-            1200..2200 => (-1e-2, 2e6 - 1.5e6 * (k - 1200) as f64 / 1000.0),
-            _ => (0.0, 0.5e6),
-        };
-        input(v, p, 60.0)
-    };
+    let strokes = |t: f64| crate::common::sliding_stroke((t / 1e-4).round() as usize);
     type History<'a> = (&'a str, &'a dyn Fn(f64) -> SealInput, usize);
     let histories: [History; 2] = [
         ("brake stroke", &brake, 30_000),

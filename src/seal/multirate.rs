@@ -215,11 +215,6 @@ impl Trend {
         }
     }
 
-    /// Forget the history: the next steps solve until three solves are in one mode again.
-    pub fn reset(&mut self) {
-        *self = Trend::default();
-    }
-
     /// A restored trend must hold finite values, a mode of −1/0/1 and a lag within [0, 1] s.
     pub fn check(&self) -> Result<(), String> {
         let lin = [

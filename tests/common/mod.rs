@@ -9,6 +9,25 @@ use sealdrag::cosim::{CoSimulation, HydraulicsUnit, Sample, SealUnit};
 use sealdrag::hydraulics::HydraulicOutput;
 use sealdrag::seal::{SealInput, SealParams, StepOutput};
 
+/// Steps of [`sliding_stroke`]'s cycle (0.24 s at 0.1 ms).
+pub const STROKE_STEPS: usize = 2400;
+
+/// Step `k` (0.1 ms steps) of the bench's sliding strokes (`sealdrag bench` item 4, its
+/// `sliding_strokes`), repeating every [`STROKE_STEPS`]: extension at 10 mm/s under a pressure
+/// ramp 0.5→2 MPa (stuck, then sliding), a hold, retraction at 10 mm/s with the pressure
+/// falling, a rest, at 60 °C. (Speeds well above the condition-2 ones so the stroke slides
+/// within a few hundred steps.)
+pub fn sliding_stroke(k: usize) -> SealInput {
+    let k = k % STROKE_STEPS;
+    let (v, p) = match k {
+        0..1000 => (1e-2, 0.5e6 + 1.5e6 * k as f64 / 1000.0),
+        1000..1200 => (0.0, 2e6),
+        1200..2200 => (-1e-2, 2e6 - 1.5e6 * (k - 1200) as f64 / 1000.0),
+        _ => (0.0, 0.5e6),
+    };
+    input(v, p, 60.0)
+}
+
 pub fn input(v: f64, p: f64, t: f64) -> SealInput {
     SealInput {
         velocity_mps: v,

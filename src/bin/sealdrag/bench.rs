@@ -549,7 +549,7 @@ fn closed_input_run(duration_s: f64) -> anyhow::Result<LoopFigures> {
 /// A sliding-heavy history (the condition-2-like one never leaves the stuck phase: 0.12 mm
 /// of travel is below the breakaway deflection): strokes of 0.24 s, extension at 10 mm/s
 /// under a pressure ramp 0.5→2 MPa, hold, retraction at 10 mm/s, rest, at 60 °C (as in
-/// tests/numerics_alloc.rs).
+/// tests/common's `sliding_stroke`, which the tests use).
 fn sliding_strokes(t: f64) -> SealInput {
     let k = ((t / 1e-4).round() as usize) % 2400;
     let (v, p) = match k {
