@@ -190,10 +190,18 @@ fn reversal_under_falling_pressure_keeps_the_stored_rollback() {
     );
     assert!(end_ext.seal_deflection_m > 0.0 && end_ext.friction_force_n < 0.0);
     // Just after the reversal the seal still pulls the piston back (force < 0, towards the
-    // air side) with its stored deflection, instead of flipping to +F_k.
+    // air side) with its stored deflection, instead of flipping to +F_k. It may creep back
+    // by the excess of its kinetic friction over its breakaway (0.04 N of 71 N here: the
+    // shear it held while sliding is just above what the film holds at rest), so its
+    // deflection never grows and stays within 1 % of the stored one.
     let after = &h[10_001].1;
+    let stored = end_ext.seal_deflection_m;
     assert!(after.friction_force_n < 0.0, "{after:?}");
-    assert!((after.seal_deflection_m - end_ext.seal_deflection_m + 2e-4 * 2.0 * dt).abs() < 1e-9);
+    assert!(
+        after.seal_deflection_m <= stored - 2e-4 * 2.0 * dt + 1e-15,
+        "{after:?}"
+    );
+    assert!(after.seal_deflection_m >= 0.99 * stored, "{after:?}");
     assert_no_flip_without_motion(kt, &h);
 }
 
@@ -251,6 +259,41 @@ fn alternating_velocity_sticks_and_never_flips_without_motion() {
     let h = run(&mut seal, &inputs);
     assert!(h.iter().any(|(_, o)| !o.stuck));
     assert!(assert_no_flip_without_motion(kt, &h) >= 2);
+}
+
+/// Issue 11 (2): a slip with the piston at rest is consistent. In the holds of the bench's
+/// strokes (v = 0, constant pressure, so ṡ = 0) the seal creeps where the film's breakaway
+/// has fallen under the shear it holds. Whatever the seal slips over a step, it sheds that
+/// much shear: the force falls by k_t·|v_slip|·Δt (hand identity of the return mapping,
+/// F = k_t·e and Δe = −v_slip·Δt), within the root's tolerance 1e-4·|F| + 1e-3 N. The first
+/// mapping of issue 11 reported 2–8 mm/s of slip there while the seal did not move.
+#[test]
+fn a_creep_at_rest_sheds_the_shear_it_slips() {
+    let mut seal = SealDrag::new(SealParams::default()).unwrap();
+    let kt = seal.shear_stiffness_n_per_m(60.0);
+    let dt = 1e-4;
+    let (mut creeps, mut last) = (0, seal.output());
+    for k in 0..2 * crate::common::STROKE_STEPS {
+        let inp = crate::common::sliding_stroke(k);
+        let o = seal.step(&inp, dt).unwrap();
+        let steady =
+            k > 0 && inp == crate::common::sliding_stroke(k - 1) && inp.velocity_mps == 0.0;
+        if steady && !o.stuck {
+            creeps += 1;
+            let shed = last.friction_force_n.abs() - o.friction_force_n.abs();
+            let slipped = kt * o.slip_speed_mps.abs() * dt;
+            let tol = 1e-4 * o.friction_force_n.abs() + 1e-3;
+            assert!(
+                (shed - slipped).abs() <= tol,
+                "step {k}: force {} -> {} N, slip {} m/s ({slipped} N of shear)",
+                last.friction_force_n,
+                o.friction_force_n,
+                o.slip_speed_mps
+            );
+        }
+        last = o;
+    }
+    assert!(creeps > 100, "the holds creep: {creeps} steps");
 }
 
 /// Issue 11 (3c): 1,000 random input histories within the FMU's declared ranges (velocity

@@ -6,4 +6,5 @@ pub mod banded;
 pub mod diffusion;
 pub mod newton;
 pub mod quadrature;
+pub mod root;
 pub mod sor;

@@ -14,8 +14,10 @@
 //!   `max_lag_s`, with tol = `rel_tol`·|q| + `abs_tol_n`;
 //! * a step may skip the solve only in the mode of the last three solves (stuck, or slipping
 //!   the same way), and only while the inputs stay within their tolerances of their own linear
-//!   extrapolations: a jump of pressure, temperature or sliding speed that `q`'s history cannot
-//!   know of forces a solve ([`Verdict::Break`]). The film is then first brought up to the
+//!   extrapolations: a jump of pressure, temperature or of the speed that drives a slip
+//!   (the piston's speed relative to the seal's neutral position, v − ṡ) that `q`'s history
+//!   cannot know of forces a solve ([`Verdict::Break`]). A creep's own slip speed is not an
+//!   input: it follows from `q`'s trend (k_t·(|e| − v·Δt) = q), which the controller checks. The film is then first brought up to the
 //!   start of the step at the inputs the skipped steps had (`SealDrag`'s catch-up), so that no
 //!   implicit step integrates a stretch of time at inputs that did not hold during it.
 //!
@@ -45,7 +47,7 @@ pub struct LagParams {
     /// Deviations of the inputs from their linear extrapolations that force a solve.
     pub pressure_tol_pa: f64,
     pub temperature_tol_k: f64,
-    /// Of the sliding speed: `velocity_rel_tol`·|v| + `velocity_abs_tol_mps`.
+    /// Of the drive v − ṡ: `velocity_rel_tol`·|v| + `velocity_abs_tol_mps`.
     pub velocity_rel_tol: f64,
     pub velocity_abs_tol_mps: f64,
     /// Step-size rule: safety factor and largest growth of the lag from one solve to the next.
@@ -78,7 +80,8 @@ pub struct Sample {
     pub q_n: f64,
     /// The film's breakaway f_c·∫p_c [N] (= `q_n` when stuck).
     pub breakaway_n: f64,
-    /// Inputs of the solve: pressure [Pa], temperature [°C], sliding speed [m/s].
+    /// Inputs of the solve: pressure [Pa], temperature [°C], and the drive of a slip v − ṡ
+    /// [m/s] (0 stuck).
     pub pressure_pa: f64,
     pub temperature_c: f64,
     pub velocity_mps: f64,
@@ -186,6 +189,17 @@ impl Trend {
     /// in one mode).
     pub fn breakaway_ahead(&self, lag_s: f64) -> Option<f64> {
         (self.solves >= 3).then(|| self.breakaway.ahead(lag_s).max(0.0))
+    }
+
+    /// The drive of a slip (v − ṡ; 0 stuck) extrapolated to `lag_s` after the last solve.
+    pub fn drive_ahead(&self, lag_s: f64) -> f64 {
+        self.velocity.ahead(lag_s)
+    }
+
+    /// `q` extrapolated to `lag_s` after the last solve, if the last three solves were in
+    /// `mode`.
+    pub fn q_ahead(&self, mode: i8, lag_s: f64) -> Option<f64> {
+        (self.solves >= 3 && mode == self.mode).then(|| self.q.ahead(lag_s).max(0.0))
     }
 
     /// What a step ending `lag_s` after the last solve, in `mode` at these inputs, may do

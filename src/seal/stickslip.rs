@@ -14,18 +14,22 @@
 //!   neutral position moves with the pressure, e_trial = d_trial − s(p);
 //! * if |k_t·e_trial| ≤ F_b (the breakaway of the film at zero sliding speed, from a time
 //!   step of the film at V = 0) the seal sticks: d = d_trial, force on the piston −k_t·e;
-//! * else it slips **in the direction of its shear**, never of the piston velocity: the
-//!   slip over the step is e_trial − sign(e_trial)·F_b/k_t on the first slipping step and
-//!   the motion of the piston relative to the neutral position, v·Δt − Δs, while it goes on
-//!   in the same direction, the slip speed that over Δt; the film is advanced at that
-//!   sliding speed, and the force is the kinetic friction F_k of that step, opposing the
+//! * else it slips **in the direction of its shear**, never of the piston velocity, and
+//!   the force is the kinetic friction F_k of the film step at the slip speed, opposing the
 //!   slip: e = sign(e_trial)·F_k/k_t (F_k capped at k_t·|e_trial|: a slip only relaxes the
-//!   shear). So the force changes sign only after the piston has moved 2·F_b/k_t relative
-//!   to the seal's neutral position, whatever the pressure does; what the chamfer stored
-//!   during the apply (s at the peak pressure) comes back as rollback on release.
+//!   shear). While the slip goes on in the same direction and the piston drives it
+//!   (v − ṡ that way), the slip speed is that motion, v − ṡ. A first slip, or the creep of a
+//!   seal whose breakaway fell under its held shear, slips at the **consistent** speed: the
+//!   root v of F_k(v) = k_t·(|e_trial| − v·Δt), the film's kinetic friction at the slip
+//!   speed equal to the shear the slip leaves ([`consistent_slip_speed`], a bracketed root
+//!   over film solves, `numerics/root.rs`). So the force changes sign only after the piston
+//!   has moved 2·F_b/k_t relative to the seal's neutral position, whatever the pressure
+//!   does; what the chamfer stored during the apply (s at the peak pressure) comes back as
+//!   rollback on release.
 //! * The predictor first tests d_trial against the breakaway of the *previous* film state
 //!   (the film cannot change much in one step: that is what the time terms say); a step
-//!   that predicts slip solves the film once, at the slip speed.
+//!   that predicts slip solves the film at the slip speed (once while the piston drives the
+//!   slip, a few times for the root of a first slip or a creep).
 //! * The film is not solved in every step (`multirate.rs`, `film_lag_max_s`): between two
 //!   solves the breakaway and the kinetic friction are extrapolated from the last ones under
 //!   an error control, the next solve integrates the time since the last one, and a step
@@ -46,6 +50,7 @@ use serde::{Deserialize, Serialize};
 use super::multirate::{Sample, Trend, Verdict};
 use super::solver::{self, ContactSolution, Film, Start, Workspace};
 use super::transient::{self, FilmLevel};
+use crate::numerics::root;
 
 use super::{ParamError, SealInput, SealParams, SolveError, StepOutput, wear};
 use super::{groove, static_pressure};
@@ -54,6 +59,12 @@ use super::{groove, static_pressure};
 pub const VELOCITY_EPS_MPS: f64 = 1e-9;
 /// A film step that does not converge is retried with up to 2^MAX_HALVINGS sub-steps.
 pub const MAX_HALVINGS: u32 = 12;
+/// The consistent slip speed of a first slip or a creep ([`consistent_slip_speed`]): the
+/// kinetic friction within this share of the shear plus [`SLIP_FORCE_ABS_TOL_N`] of it, after
+/// at most [`SLIP_MAX_SOLVES`] film solves (then the best of them).
+pub const SLIP_FORCE_REL_TOL: f64 = 1e-4;
+pub const SLIP_FORCE_ABS_TOL_N: f64 = 1e-3;
+pub const SLIP_MAX_SOLVES: u32 = 6;
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 enum Phase {
     #[default]
@@ -177,16 +188,16 @@ impl FilmState {
         self.lag_s = 0.0;
     }
 
-    /// This state := the film `sol` that a solve over `dt_film` s at `input` with the film
-    /// sliding at `film_speed_mps` reached in `mode` (0 stuck, ±1 slipping that way) with
-    /// `q_n` (`multirate.rs`): the time level, the trend, and the wear per metre of slip
-    /// (eq. 25) when it slipped.
+    /// This state := the film `sol` that a solve over `dt_film` s at `input` reached in `mode`
+    /// (0 stuck, ±1 slipping that way, driven at `drive_mps` = v − ṡ) with `q_n`
+    /// (`multirate.rs`): the time level, the trend, and the wear per metre of slip (eq. 25)
+    /// when it slipped.
     #[allow(clippy::too_many_arguments)]
     fn advance(
         &mut self,
         params: &SealParams,
         input: &SealInput,
-        film_speed_mps: f64,
+        drive_mps: f64,
         sol: &ContactSolution,
         ws: &Workspace,
         dt_film: f64,
@@ -199,7 +210,7 @@ impl FilmState {
             breakaway_n: sol.breakaway_friction_n,
             pressure_pa: input.pressure_pa,
             temperature_c: input.temperature_c,
-            velocity_mps: film_speed_mps,
+            velocity_mps: drive_mps,
         };
         self.trend = self
             .trend
@@ -392,6 +403,42 @@ fn march(
     })
 }
 
+/// The consistent slip speed of a first slip or a creep [m/s, ≥ 0]: the root v of
+/// F_k(v) = k_t·(|e_trial| − v·Δt), the film's kinetic friction at the slip speed equal to the
+/// shear the slip leaves (numerics/root.rs, from `guess`). F_k(0) is taken as the breakaway
+/// `fb_n` that made the step slip, and at v = |e_trial|/Δt the shear is gone, so a root lies
+/// between. `kinetic(v)` solves the film at the slip speed v ≥ 0 (into the slip solution) and
+/// returns |F_k| [N]; after this returns, the slip solution is the film at the returned speed.
+fn consistent_slip_speed(
+    kinetic: &mut impl FnMut(f64) -> Result<f64, SolveError>,
+    e_abs_m: f64,
+    kt: f64,
+    dt: f64,
+    fb_n: f64,
+    guess: f64,
+) -> Result<f64, SolveError> {
+    let shear_n = kt * e_abs_m;
+    let par = root::Params {
+        tolerance: SLIP_FORCE_REL_TOL * shear_n + SLIP_FORCE_ABS_TOL_N,
+        x_tolerance: 0.0,
+        max_evaluations: SLIP_MAX_SOLVES,
+    };
+    let lo = root::Point {
+        x: 0.0,
+        g: fb_n - shear_n,
+    };
+    let last = std::cell::Cell::new(f64::NAN);
+    let mut g = |v: f64| -> Result<f64, SolveError> {
+        last.set(v);
+        Ok(kinetic(v)? - kt * (e_abs_m - v * dt))
+    };
+    let info = root::solve(&mut g, lo, e_abs_m / dt, guess, &par)?;
+    if info.best.x != last.get() {
+        g(info.best.x)?;
+    }
+    Ok(info.best.x)
+}
+
 /// The elastic predictor of a step (module docs).
 struct Trial {
     /// d + v·Δt [m].
@@ -400,6 +447,9 @@ struct Trial {
     shift: f64,
     /// The body's shear d_trial − s: the yield test and the force are on it, not on d.
     e_trial: f64,
+    /// The piston's speed relative to the neutral position over the step, v − ṡ [m/s]: what
+    /// drives a slip from outside (the multi-rate trend checks it, not the slip speed).
+    relative_speed_mps: f64,
 }
 
 impl Trial {
@@ -410,6 +460,7 @@ impl Trial {
             d_trial,
             shift,
             e_trial: d_trial - shift,
+            relative_speed_mps: input.velocity_mps - (shift - s.shift_m) / dt,
         }
     }
 }
@@ -423,22 +474,27 @@ struct Slip {
 }
 
 impl Slip {
-    /// The shear the slip returns to: the last one when the seal was already slipping this way
-    /// and the piston still moves that way relative to the neutral position (the slip rate is then
-    /// v − ṡ − ė with ė ≈ 0), else the breakaway shear `fb`/k_t (a first slip, or a breakaway
-    /// that fell under a held shear: only the excess of the trial slips).
-    fn new(s: &SlipState, tr: &Trial, input: &SealInput, dt: f64, fb: f64, kt: f64) -> Self {
+    /// The seal was already slipping this way and the piston still moves that way relative to
+    /// the neutral position: the slip rate is then v − ṡ − ė with ė ≈ 0.
+    fn continuing(s: &SlipState, tr: &Trial) -> bool {
         let dir = tr.e_trial.signum();
-        let relative_motion = input.velocity_mps * dt - (tr.shift - s.shift_m);
-        let continuing = s.slip_dir as f64 == dir && relative_motion * dir > 0.0;
-        let limit = if continuing {
+        s.slip_dir as f64 == dir && tr.relative_speed_mps * dir > 0.0
+    }
+
+    /// The slip that returns the shear to the last one when the slip goes on
+    /// ([`Self::continuing`]), else to `q_ref`/k_t, where `q_ref` [N] is the friction the step
+    /// is expected to end at (a first slip, or the creep of a seal whose breakaway fell under
+    /// its held shear: only the excess of the trial slips; none if `q_ref` holds it all).
+    fn new(s: &SlipState, tr: &Trial, dt: f64, q_ref: f64, kt: f64) -> Self {
+        let dir = tr.e_trial.signum();
+        let limit = if Self::continuing(s, tr) {
             (s.deflection_m - s.shift_m).abs()
         } else {
-            fb / kt
+            q_ref / kt
         };
         Self {
             dir,
-            v_slip: (tr.e_trial - dir * limit) / dt,
+            v_slip: dir * ((tr.e_trial.abs() - limit) / dt).max(0.0),
         }
     }
 }
@@ -707,13 +763,17 @@ impl SealDrag {
             };
         }
         // Any slip in the mode of the last three solves: one that goes on, and the creep of a
-        // seal at rest whose breakaway fell under its shear (its speed checked against its
-        // trend like any input).
-        let sl = Slip::new(&self.state, tr, input, dt, fb_hat, kt);
-        match film
-            .trend
-            .classify(sl.dir as i8, dt_film, p, t_c, sl.v_slip, &par)
-        {
+        // seal at rest whose breakaway fell under its shear, which ends at the extrapolated
+        // kinetic friction. What drives it from outside, v − ṡ, is checked against its trend
+        // like any input; a creep's own speed follows from q's trend, which the controller
+        // checks at each solve.
+        let dir = tr.e_trial.signum() as i8;
+        let Some(q_hat) = film.trend.q_ahead(dir, dt_film) else {
+            return Between::Break;
+        };
+        let sl = Slip::new(&self.state, tr, dt, q_hat, kt);
+        let drive = tr.relative_speed_mps;
+        match film.trend.classify(dir, dt_film, p, t_c, drive, &par) {
             Verdict::Extrapolate(q) => {
                 Between::Skip(Mapped::slip(&self.state, tr, &sl, kt, q, false))
             }
@@ -760,8 +820,10 @@ impl SealDrag {
         } else {
             sol.friction_n.abs()
         };
+        // The skipped steps followed the trend of their drive (module docs of multirate.rs).
+        let drive = film.trend.drive_ahead(film.lag_s);
         film_caught.clone_from(film);
-        film_caught.advance(params, &input, film_speed, sol, ws, film.lag_s, mode, q_n);
+        film_caught.advance(params, &input, drive, sol, ws, film.lag_s, mode, q_n);
         std::mem::swap(film, film_caught);
         Ok(())
     }
@@ -817,17 +879,40 @@ impl SealDrag {
         if !slip {
             return Ok(Mapped::stuck(state, tr, kt, true, fb));
         }
-        let sl = Slip::new(state, tr, input, dt, fb, kt);
-        *substeps += march(
-            params,
-            &at(sl.v_slip),
-            wear_m,
-            ws,
-            &from.level,
-            dt_film,
-            film_tmp,
-            sol_slip,
-        )?;
+        let mut slip_film = |v: f64| -> Result<f64, SolveError> {
+            *substeps += march(
+                params,
+                &at(v),
+                wear_m,
+                ws,
+                &from.level,
+                dt_film,
+                film_tmp,
+                sol_slip,
+            )?;
+            Ok(sol_slip.friction_n.abs())
+        };
+        let sl = if Slip::continuing(state, tr) {
+            let sl = Slip::new(state, tr, dt, fb, kt);
+            slip_film(sl.v_slip)?;
+            sl
+        } else {
+            // A first slip or a creep: the slip speed at which the film's kinetic friction
+            // is the shear that is left, from the extrapolated friction if the film was
+            // already slipping this way, else from the breakaway.
+            let dir = tr.e_trial.signum();
+            let q_ref = (from.trend.q_ahead(dir as i8, dt_film))
+                .filter(|q| *q < (kt * tr.e_trial).abs())
+                .unwrap_or(fb);
+            let guess = Slip::new(state, tr, dt, q_ref, kt).v_slip.abs();
+            let mut kinetic = |v: f64| slip_film(dir * v);
+            let e_abs = tr.e_trial.abs();
+            let speed = consistent_slip_speed(&mut kinetic, e_abs, kt, dt, fb, guess)?;
+            Slip {
+                dir,
+                v_slip: dir * speed,
+            }
+        };
         let q_n = sol_slip.friction_n.abs();
         if !q_n.is_finite() {
             return Err(SolveError::NotConverged {
@@ -857,9 +942,14 @@ impl SealDrag {
                 &self.sol_stick
             };
             let dt_film = dt + self.film.lag_s;
+            let drive = if slipped {
+                input.velocity_mps - (s.shift_m - s0.shift_m) / dt
+            } else {
+                0.0
+            };
             let p = &self.params;
             self.film
-                .advance(p, input, v_slip, sol, &self.ws, dt_film, s.slip_dir, q_n);
+                .advance(p, input, drive, sol, &self.ws, dt_film, s.slip_dir, q_n);
             (
                 sol.film_ratio_min,
                 sol.film_ratio_mean,

@@ -1,0 +1,191 @@
+//! A scalar root g(x) = 0 on an interval where g changes sign, for a g that is costly to
+//! evaluate (each evaluation may be a whole film solve): the Illinois variant of regula falsi
+//! (Dowell & Jarratt 1971), which keeps a bracket and converges superlinearly.
+//!
+//! The caller knows g at the lower end (g(lo) < 0) and that g ≥ 0 at the upper end without
+//! having evaluated it there, and offers a first guess inside. While no point with g > 0 is
+//! known, the next point is the secant through the last two (clamped into the interval);
+//! once one is, regula falsi on the bracket, halving the weight of an end that stays twice
+//! (Illinois), so that neither end sticks.
+
+/// Controls of the root search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Params {
+    /// |g| at or below this counts as a root (in g's units).
+    pub tolerance: f64,
+    /// A bracket narrower than this counts as a root (in x's units).
+    pub x_tolerance: f64,
+    /// Evaluations of g at most (the guess included).
+    pub max_evaluations: u32,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-9,
+            x_tolerance: 0.0,
+            max_evaluations: 50,
+        }
+    }
+}
+
+/// A point of g.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Point {
+    pub x: f64,
+    pub g: f64,
+}
+
+/// The outcome: the point that met the tolerances (the last one evaluated), or, when the
+/// evaluations ran out (`converged` false), the best one (smallest |g|), and how many
+/// evaluations it took.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Info {
+    pub best: Point,
+    pub evaluations: u32,
+    pub converged: bool,
+}
+
+/// The next point of the search.
+fn next_x(lo: Point, hi: Option<Point>, last: Point, hi_x: f64) -> f64 {
+    match hi {
+        Some(h) => lo.x - lo.g * (h.x - lo.x) / (h.g - lo.g),
+        None => {
+            // The secant through the two points below the root, if it rises.
+            let slope = (last.g - lo.g) / (last.x - lo.x);
+            let x = if last.x != lo.x && slope > 0.0 {
+                last.x - last.g / slope
+            } else {
+                hi_x
+            };
+            x.min(hi_x)
+        }
+    }
+}
+
+/// The root of `g` in [lo.x, hi_x] (module docs): `lo` with lo.g < 0 is known, g(hi_x) ≥ 0
+/// is promised, `guess` is the first point evaluated. An error of `g` ends the search.
+pub fn solve<E>(
+    mut g: impl FnMut(f64) -> Result<f64, E>,
+    lo: Point,
+    hi_x: f64,
+    guess: f64,
+    par: &Params,
+) -> Result<Info, E> {
+    let mut lo = lo;
+    let mut hi: Option<Point> = None;
+    // Which end moved last (−1 lo, +1 hi): an end that stays twice gets its g halved.
+    let mut moved = 0i8;
+    let mut x = guess.clamp(lo.x, hi_x);
+    let mut best = lo;
+    for k in 1..=par.max_evaluations {
+        let p = Point { x, g: g(x)? };
+        if p.g.abs() < best.g.abs() {
+            best = p;
+        }
+        let width = hi.map_or(hi_x, |h| h.x) - lo.x;
+        if p.g.abs() <= par.tolerance || width <= par.x_tolerance {
+            return Ok(Info {
+                best: p,
+                evaluations: k,
+                converged: true,
+            });
+        }
+        if p.g < 0.0 {
+            if moved == -1 {
+                if let Some(h) = hi.as_mut() {
+                    h.g *= 0.5;
+                }
+            }
+            lo = p;
+            moved = -1;
+        } else {
+            if moved == 1 {
+                lo.g *= 0.5;
+            }
+            hi = Some(p);
+            moved = 1;
+        }
+        x = next_x(lo, hi, p, hi_x);
+    }
+    Ok(Info {
+        best,
+        evaluations: par.max_evaluations,
+        converged: false,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn root(g: impl Fn(f64) -> f64, lo: f64, hi: f64, guess: f64, tol: f64) -> Info {
+        let lo = Point { x: lo, g: g(lo) };
+        let par = Params {
+            tolerance: tol,
+            ..Default::default()
+        };
+        solve(|x| Ok::<_, ()>(g(x)), lo, hi, guess, &par).unwrap()
+    }
+
+    /// A straight line is found at the second evaluation at the latest (its secant is exact).
+    #[test]
+    fn a_line_takes_two_evaluations() {
+        let info = root(|x| 3.0 * x - 1.0, 0.0, 10.0, 5.0, 1e-12);
+        assert!(info.converged && info.evaluations <= 2, "{info:?}");
+        assert!((info.best.x - 1.0 / 3.0).abs() < 1e-12);
+    }
+
+    /// Manufactured: g = x³ − 2 (root 2^(1/3)) on [0, 4], guesses on either side of the root;
+    /// from 0.1 the secant is nearly flat and jumps to the upper end, and Illinois still
+    /// converges within 16 evaluations, where plain regula falsi on this convex g would crawl
+    /// from the upper end.
+    #[test]
+    fn a_convex_root_from_either_side() {
+        let exact = 2f64.powf(1.0 / 3.0);
+        for guess in [0.1, 1.0, 1.5, 3.9] {
+            let info = root(|x| x * x * x - 2.0, 0.0, 4.0, guess, 1e-12);
+            assert!(info.converged, "guess {guess}: {info:?}");
+            assert!(
+                (info.best.x - exact).abs() < 1e-10,
+                "guess {guess}: {info:?}"
+            );
+            assert!(info.evaluations <= 16, "guess {guess}: {info:?}");
+        }
+    }
+
+    /// A g that is flat below the root (the secant does not rise) jumps to the upper end,
+    /// and a search that runs out of evaluations returns its best point, not converged.
+    #[test]
+    fn a_flat_start_and_a_short_budget() {
+        let g = |x: f64| if x < 1.0 { -1.0 } else { x - 1.5 };
+        let info = root(g, 0.0, 2.0, 0.5, 1e-12);
+        assert!(
+            info.converged && (info.best.x - 1.5).abs() < 1e-10,
+            "{info:?}"
+        );
+        let lo = Point { x: 0.0, g: -2.0 };
+        let par = Params {
+            tolerance: 1e-12,
+            max_evaluations: 2,
+            ..Default::default()
+        };
+        let short = solve(|x: f64| Ok::<_, ()>(x.exp() - 3.0), lo, 3.0, 2.0, &par).unwrap();
+        assert!(!short.converged && short.evaluations == 2, "{short:?}");
+        assert!(short.best.g.abs() < (2f64.exp() - 3.0).abs(), "{short:?}");
+    }
+
+    /// An error of g ends the search with that error.
+    #[test]
+    fn an_error_of_g_is_returned() {
+        let lo = Point { x: 0.0, g: -1.0 };
+        let r = solve(
+            |_| Err::<f64, _>("no film"),
+            lo,
+            1.0,
+            0.5,
+            &Params::default(),
+        );
+        assert_eq!(r, Err("no film"));
+    }
+}
