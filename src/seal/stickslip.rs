@@ -17,11 +17,13 @@
 //! * else it slips **in the direction of its shear**, never of the piston velocity, and
 //!   the force is the kinetic friction F_k of the film step at the slip speed, opposing the
 //!   slip: e = sign(e_trial)·F_k/k_t (F_k capped at k_t·|e_trial|: a slip only relaxes the
-//!   shear). While the slip goes on in the same direction and the piston drives it
-//!   (v − ṡ that way), the slip speed is that motion, v − ṡ. A first slip, or the creep of a
-//!   seal whose breakaway fell under its held shear, slips at the **consistent** speed: the
-//!   root v of F_k(v) = k_t·(|e_trial| − v·Δt), the film's kinetic friction at the slip
-//!   speed equal to the shear the slip leaves ([`consistent_slip_speed`], a bracketed root
+//!   shear). While the piston drives the slip (v − ṡ the way of the shear), the slip speed
+//!   is that motion while the slip goes on, and the overshoot e_trial − sign(e_trial)·F_b/k_t
+//!   over Δt on its first step. A slip the piston does not drive (the creep of a seal whose
+//!   breakaway fell under its held shear, or the piston moving against the shear) slips at
+//!   the **consistent** speed: the root v of F_k(v) = k_t·(|e_trial| − v·Δt), the film's
+//!   kinetic friction at the slip speed equal to the shear the slip leaves
+//!   ([`consistent_slip_speed`], a bracketed root
 //!   over film solves, `numerics/root.rs`). So the force changes sign only after the piston
 //!   has moved 2·F_b/k_t relative to the seal's neutral position, whatever the pressure
 //!   does; what the chamfer stored during the apply (s at the peak pressure) comes back as
@@ -29,7 +31,7 @@
 //! * The predictor first tests d_trial against the breakaway of the *previous* film state
 //!   (the film cannot change much in one step: that is what the time terms say); a step
 //!   that predicts slip solves the film at the slip speed (once while the piston drives the
-//!   slip, a few times for the root of a first slip or a creep).
+//!   slip, a few times for the root of a creep).
 //! * The film is not solved in every step (`multirate.rs`, `film_lag_max_s`): between two
 //!   solves the breakaway and the kinetic friction are extrapolated from the last ones under
 //!   an error control, the next solve integrates the time since the last one, and a step
@@ -59,7 +61,7 @@ use super::{groove, static_pressure};
 pub const VELOCITY_EPS_MPS: f64 = 1e-9;
 /// A film step that does not converge is retried with up to 2^MAX_HALVINGS sub-steps.
 pub const MAX_HALVINGS: u32 = 12;
-/// The consistent slip speed of a first slip or a creep ([`consistent_slip_speed`]): the
+/// The consistent slip speed of a slip the piston does not drive ([`consistent_slip_speed`]): the
 /// kinetic friction within this share of the shear plus [`SLIP_FORCE_ABS_TOL_N`] of it, after
 /// at most [`SLIP_MAX_SOLVES`] film solves (then the best of them).
 pub const SLIP_FORCE_REL_TOL: f64 = 1e-4;
@@ -403,7 +405,7 @@ fn march(
     })
 }
 
-/// The consistent slip speed of a first slip or a creep [m/s, ≥ 0]: the root v of
+/// The consistent slip speed of a slip the piston does not drive [m/s, ≥ 0]: the root v of
 /// F_k(v) = k_t·(|e_trial| − v·Δt), the film's kinetic friction at the slip speed equal to the
 /// shear the slip leaves (numerics/root.rs, from `guess`). F_k(0) is taken as the breakaway
 /// `fb_n` that made the step slip, and at v = |e_trial|/Δt the shear is gone, so a root lies
@@ -477,8 +479,13 @@ impl Slip {
     /// The seal was already slipping this way and the piston still moves that way relative to
     /// the neutral position: the slip rate is then v − ṡ − ė with ė ≈ 0.
     fn continuing(s: &SlipState, tr: &Trial) -> bool {
-        let dir = tr.e_trial.signum();
-        s.slip_dir as f64 == dir && tr.relative_speed_mps * dir > 0.0
+        s.slip_dir as f64 == tr.e_trial.signum() && Self::driven(tr)
+    }
+
+    /// The piston moves the way of the shear relative to the neutral position: it drives the
+    /// slip (else the slip is a creep under a held shear, or against the piston's motion).
+    fn driven(tr: &Trial) -> bool {
+        tr.relative_speed_mps * tr.e_trial.signum() > 0.0
     }
 
     /// The slip that returns the shear to the last one when the slip goes on
@@ -892,14 +899,14 @@ impl SealDrag {
             )?;
             Ok(sol_slip.friction_n.abs())
         };
-        let sl = if Slip::continuing(state, tr) {
+        let sl = if Slip::driven(tr) {
             let sl = Slip::new(state, tr, dt, fb, kt);
             slip_film(sl.v_slip)?;
             sl
         } else {
-            // A first slip or a creep: the slip speed at which the film's kinetic friction
-            // is the shear that is left, from the extrapolated friction if the film was
-            // already slipping this way, else from the breakaway.
+            // A slip the piston does not drive: the slip speed at which the film's kinetic
+            // friction is the shear that is left, from the extrapolated friction if the film
+            // was already slipping this way, else from the breakaway.
             let dir = tr.e_trial.signum();
             let q_ref = (from.trend.q_ahead(dir as i8, dt_film))
                 .filter(|q| *q < (kt * tr.e_trial).abs())
