@@ -325,6 +325,39 @@ fn a_discarded_step_is_retried_with_half_the_step_after_restoring_state() {
     assert_eq!(h.last_successful_time(), (fmi2OK, dt));
 }
 
+/// A step whose result would deflect the seal beyond its radial section (5 mm) is refused by
+/// the physics before it commits anything, so the FMU keeps no copy of its state and the
+/// instance is still as it was: the same values and the same model state (the layer's own
+/// state moves on to StepFailed, as for any discard). With
+/// k_t = 1e3 N/m the seal sticks up to ~0.05–0.1 m of shear (F_b ≈ 50–100 N), so at 10 mm/s
+/// and h = 0.12 s (1.2 mm per step, hand count) the fifth step would reach 6 mm.
+#[test]
+fn a_step_beyond_the_radial_section_is_refused_before_it_is_committed() {
+    let mut h = Host::seal();
+    h.small_seal();
+    let kt = h.desc.by_name("seal_shear_stiffness_n_per_m").unwrap().vr;
+    assert_eq!(h.set_real(kt, 1e3), fmi2OK);
+    assert_eq!(h.init(0.0), fmi2OK);
+    assert_eq!(h.set_real(sd::VR_PISTON_VELOCITY, 0.01), fmi2OK);
+    let mut t = 0.0;
+    for _ in 0..4 {
+        assert!(h.do_step(t, 0.12) <= fmi2Warning, "{}", h.last_message());
+        t += 0.12;
+    }
+    let before = h.reals();
+    let model = payload(&mut h)["model"].clone();
+    assert_eq!(h.do_step(t, 0.12), fmi2Discard);
+    let m = h.last_message();
+    assert!(
+        m.contains("radial section") && m.contains("so h <= "),
+        "{m}"
+    );
+    assert_eq!(h.terminated(), (fmi2OK, false));
+    assert_eq!(h.reals(), before, "a discarded step changed a value");
+    let after = payload(&mut h)["model"].clone();
+    assert!(after == model, "a discarded step changed the model's state");
+}
+
 #[test]
 fn huge_steps_are_discarded_naming_the_limit() {
     let mut h = Host::seal();

@@ -4,7 +4,8 @@
 //!
 //! The caller knows g at the lower end (g(lo) < 0) and that g ≥ 0 at the upper end without
 //! having evaluated it there, and offers a first guess inside. While no point with g > 0 is
-//! known, the next point is the secant through the last two (clamped into the interval);
+//! known, the next point is the secant through the last two (clamped into the interval), or
+//! twice as far out where the secant does not rise;
 //! once one is, regula falsi on the bracket, halving the weight of an end that stays twice
 //! (Illinois), so that neither end sticks.
 
@@ -36,9 +37,10 @@ pub struct Point {
     pub g: f64,
 }
 
-/// The outcome: the point that met the tolerances (the last one evaluated), or, when the
-/// evaluations ran out (`converged` false), the best one (smallest |g|), and how many
-/// evaluations it took.
+/// The outcome: the point that met the tolerances (the last one evaluated, or the lower end
+/// itself if its |g| is within the tolerance: then no evaluation), or, when the evaluations
+/// ran out (`converged` false), the best one (smallest |g|), and how many evaluations it
+/// took.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Info {
     pub best: Point,
@@ -46,17 +48,19 @@ pub struct Info {
     pub converged: bool,
 }
 
-/// The next point of the search.
-fn next_x(lo: Point, hi: Option<Point>, last: Point, hi_x: f64) -> f64 {
+/// The next point of the search: regula falsi on the bracket [lo, hi] once an upper end is
+/// known, else from the last point `last` and the lower end before it, `below`.
+fn next_x(lo: Point, hi: Option<Point>, below: Point, last: Point, hi_x: f64) -> f64 {
     match hi {
         Some(h) => lo.x - lo.g * (h.x - lo.x) / (h.g - lo.g),
         None => {
-            // The secant through the two points below the root, if it rises.
-            let slope = (last.g - lo.g) / (last.x - lo.x);
-            let x = if last.x != lo.x && slope > 0.0 {
+            // The secant through the two points below the root if it rises, else twice as far
+            // out (not straight to the upper end, where g may be costly or fail to evaluate).
+            let slope = (last.g - below.g) / (last.x - below.x);
+            let x = if last.x != below.x && slope > 0.0 {
                 last.x - last.g / slope
             } else {
-                hi_x
+                last.x + (last.x - below.x).abs().max(f64::MIN_POSITIVE)
             };
             x.min(hi_x)
         }
@@ -76,6 +80,13 @@ pub fn solve<E>(
     let mut hi: Option<Point> = None;
     // Which end moved last (−1 lo, +1 hi): an end that stays twice gets its g halved.
     let mut moved = 0i8;
+    if lo.g.abs() <= par.tolerance {
+        return Ok(Info {
+            best: lo,
+            evaluations: 0,
+            converged: true,
+        });
+    }
     let mut x = guess.clamp(lo.x, hi_x);
     let mut best = lo;
     for k in 1..=par.max_evaluations {
@@ -91,6 +102,7 @@ pub fn solve<E>(
                 converged: true,
             });
         }
+        let below = lo;
         if p.g < 0.0 {
             if moved == -1 {
                 if let Some(h) = hi.as_mut() {
@@ -106,7 +118,7 @@ pub fn solve<E>(
             hi = Some(p);
             moved = 1;
         }
-        x = next_x(lo, hi, p, hi_x);
+        x = next_x(lo, hi, below, p, hi_x);
     }
     Ok(Info {
         best,
@@ -154,8 +166,8 @@ mod tests {
         }
     }
 
-    /// A g that is flat below the root (the secant does not rise) jumps to the upper end,
-    /// and a search that runs out of evaluations returns its best point, not converged.
+    /// A g that is flat below the root (the secant does not rise) doubles its way out, and a
+    /// search that runs out of evaluations returns its best point, not converged.
     #[test]
     fn a_flat_start_and_a_short_budget() {
         let g = |x: f64| if x < 1.0 { -1.0 } else { x - 1.5 };
@@ -173,6 +185,43 @@ mod tests {
         let short = solve(|x: f64| Ok::<_, ()>(x.exp() - 3.0), lo, 3.0, 2.0, &par).unwrap();
         assert!(!short.converged && short.evaluations == 2, "{short:?}");
         assert!(short.best.g.abs() < (2f64.exp() - 3.0).abs(), "{short:?}");
+    }
+
+    /// A lower end already within the tolerance is the root, without an evaluation; a g with a
+    /// jump at the root (no zero) ends once the bracket is narrower than `x_tolerance`.
+    #[test]
+    fn a_root_at_the_lower_end_and_a_jump() {
+        let lo = Point { x: 0.0, g: -1e-4 };
+        let par = Params {
+            tolerance: 1e-3,
+            x_tolerance: 1e-3,
+            max_evaluations: 50,
+        };
+        let mut calls = 0;
+        let at_lo = solve(
+            |x: f64| {
+                calls += 1;
+                Ok::<_, ()>(x)
+            },
+            lo,
+            1.0,
+            0.5,
+            &par,
+        )
+        .unwrap();
+        assert!(
+            at_lo.converged && at_lo.evaluations == 0 && at_lo.best == lo,
+            "{at_lo:?}"
+        );
+        assert_eq!(calls, 0);
+        let jump = |x: f64| Ok::<_, ()>(if x > 0.3 { 1.0 } else { -1.0 });
+        let lo = Point { x: 0.0, g: -1.0 };
+        let info = solve(jump, lo, 1.0, 0.9, &par).unwrap();
+        assert!(
+            info.converged && (info.best.x - 0.3).abs() <= 2e-3,
+            "{info:?}"
+        );
+        assert!(info.evaluations <= 20, "{info:?}");
     }
 
     /// An error of g ends the search with that error.

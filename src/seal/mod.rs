@@ -134,8 +134,14 @@ pub struct StepOutput {
 /// A solve that did not converge, or inputs that cannot be solved.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SolveError {
-    NotConverged { iterations: u32, residual: f64 },
+    NotConverged {
+        iterations: u32,
+        residual: f64,
+    },
     InvalidInput(String),
+    /// The step's result would leave the seal's domain (e.g. a deflection beyond the radial
+    /// section): refused before it is committed, so the state is unchanged.
+    OutOfDomain(String),
 }
 
 impl std::fmt::Display for SolveError {
@@ -150,7 +156,7 @@ impl std::fmt::Display for SolveError {
                     "seal solver did not converge: {iterations} iterations, residual {residual:e}"
                 )
             }
-            SolveError::InvalidInput(m) => f.write_str(m),
+            SolveError::InvalidInput(m) | SolveError::OutOfDomain(m) => f.write_str(m),
         }
     }
 }

@@ -420,9 +420,13 @@ fn consistent_slip_speed(
     guess: f64,
 ) -> Result<f64, SolveError> {
     let shear_n = kt * e_abs_m;
+    let tolerance = SLIP_FORCE_REL_TOL * shear_n + SLIP_FORCE_ABS_TOL_N;
     let par = root::Params {
-        tolerance: SLIP_FORCE_REL_TOL * shear_n + SLIP_FORCE_ABS_TOL_N,
-        x_tolerance: 0.0,
+        tolerance,
+        // A bracket of speeds whose spring terms k_t·v·Δt differ by less than the tolerance:
+        // the kinetic friction may jump at v = 0+ (its viscous part), and then no speed meets
+        // the tolerance.
+        x_tolerance: tolerance / (kt * dt),
         max_evaluations: SLIP_MAX_SOLVES,
     };
     let lo = root::Point {
@@ -546,6 +550,28 @@ impl Mapped {
             v_slip: 0.0,
             friction: -kt * tr.e_trial,
         }
+    }
+
+    /// A slip the piston does not drive, at the consistent slip speed of `sl`: the shear it
+    /// leaves is the trial's less the slip, k_t·(|e_trial| − |v_slip|·Δt), which is the
+    /// kinetic friction `q_n` within the root's tolerance (and the trial's shear itself when
+    /// the seal is held at its limit, v_slip = 0).
+    fn creep(
+        s0: &SlipState,
+        tr: &Trial,
+        sl: &Slip,
+        kt: f64,
+        dt: f64,
+        q_n: f64,
+        solved: bool,
+    ) -> Self {
+        let left = (tr.e_trial.abs() - sl.v_slip.abs() * dt).max(0.0);
+        Self::slip(s0, tr, sl, kt, kt * left, solved).with_q(q_n)
+    }
+
+    fn with_q(mut self, q_n: f64) -> Self {
+        self.q_n = q_n;
+        self
     }
 
     /// Slipping with the kinetic friction `q_n` of the film, capped at k_t·|e_trial| (a slip
@@ -736,18 +762,53 @@ impl SealDrag {
     ) -> Result<Mapped, SolveError> {
         let tr = Trial::new(&self.params, &self.state, input, dt);
         let (fb_pred, catch_up) = match self.between_solves(input, dt, kt, &tr) {
-            Between::Skip(m) => return Ok(m),
+            Between::Skip(m) => return self.admissible(&m).map(|()| m),
             Between::Due(fb_hat) => (Some(fb_hat), false),
             Between::Break => (None, self.film.lag_s > 0.0),
         };
         if catch_up {
             self.catch_up()?;
         }
-        let r = self.solved_mapping(input, dt, kt, &tr, fb_pred);
+        let r = (self.solved_mapping(input, dt, kt, &tr, fb_pred))
+            .and_then(|m| self.admissible(&m).map(|()| m));
         if r.is_err() && catch_up {
             std::mem::swap(&mut self.film, &mut self.film_caught);
         }
         r
+    }
+
+    /// A mapped step inside the seal's domain, checked before it is committed (so a refused
+    /// step leaves the state as it was, and the FMU needs no copy of it): a deflection
+    /// within the radial section (a shear strain of 1 of the seal body, far outside its
+    /// linear shear law), finite forces and slip speed, and a solved film's finite outputs.
+    fn admissible(&self, m: &Mapped) -> Result<(), SolveError> {
+        let dmax = self.params.radial_section_m();
+        let d = m.s.deflection_m;
+        if !(d.is_finite() && d.abs() <= dmax) {
+            return Err(SolveError::OutOfDomain(format!(
+                "seal deflection {d} m is beyond the seal's radial section +-{dmax} m ((cylinder_inner_diameter_m - piston_diameter_m)/2)"
+            )));
+        }
+        let sol = if m.slipped {
+            &self.sol_slip
+        } else {
+            &self.sol_stick
+        };
+        let film = [
+            sol.film_ratio_min,
+            sol.film_ratio_mean,
+            sol.asperity_load_share,
+            sol.breakaway_friction_n,
+        ];
+        let finite = [m.friction, m.q_n, m.v_slip].iter().all(|x| x.is_finite())
+            && (!m.solved || film.iter().all(|x| x.is_finite()));
+        if !finite {
+            return Err(SolveError::OutOfDomain(format!(
+                "the step gives a friction of {} N at a slip speed of {} m/s, or a film output that is not finite",
+                m.friction, m.v_slip
+            )));
+        }
+        Ok(())
     }
 
     /// A step between film solves (`multirate.rs`): skip the solve when the film's trend
@@ -781,8 +842,11 @@ impl SealDrag {
         let sl = Slip::new(&self.state, tr, dt, q_hat, kt);
         let drive = tr.relative_speed_mps;
         match film.trend.classify(dir, dt_film, p, t_c, drive, &par) {
-            Verdict::Extrapolate(q) => {
+            Verdict::Extrapolate(q) if Slip::driven(tr) => {
                 Between::Skip(Mapped::slip(&self.state, tr, &sl, kt, q, false))
+            }
+            Verdict::Extrapolate(q) => {
+                Between::Skip(Mapped::creep(&self.state, tr, &sl, kt, dt, q, false))
             }
             Verdict::Due => Between::Due(fb_hat),
             Verdict::Break => Between::Break,
@@ -899,7 +963,8 @@ impl SealDrag {
             )?;
             Ok(sol_slip.friction_n.abs())
         };
-        let sl = if Slip::driven(tr) {
+        let driven = Slip::driven(tr);
+        let sl = if driven {
             let sl = Slip::new(state, tr, dt, fb, kt);
             slip_film(sl.v_slip)?;
             sl
@@ -927,7 +992,11 @@ impl SealDrag {
                 residual: f64::INFINITY,
             });
         }
-        Ok(Mapped::slip(state, tr, &sl, kt, q_n, true))
+        Ok(if driven {
+            Mapped::slip(state, tr, &sl, kt, q_n, true)
+        } else {
+            Mapped::creep(state, tr, &sl, kt, dt, q_n, true)
+        })
     }
 
     /// Commit a step: film state, wear (while slipping, over the slip distance), stroke
