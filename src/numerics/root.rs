@@ -5,9 +5,9 @@
 //! The caller knows g at the lower end (g(lo) < 0) and that g ≥ 0 at the upper end without
 //! having evaluated it there, and offers a first guess inside. While no point with g > 0 is
 //! known, the next point is the secant through the last two (clamped into the interval), or
-//! twice as far out where the secant does not rise;
-//! once one is, regula falsi on the bracket, halving the weight of an end that stays twice
-//! (Illinois), so that neither end sticks.
+//! twice as far out where the secant does not rise; once one is, regula falsi on the
+//! bracket, halving the weight of an end that stays twice (Illinois), so that neither end
+//! sticks.
 
 /// Controls of the root search.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -17,9 +17,10 @@
 //!   extrapolations: a jump of pressure, temperature or of the speed that drives a slip
 //!   (the piston's speed relative to the seal's neutral position, v − ṡ) that `q`'s history
 //!   cannot know of forces a solve ([`Verdict::Break`]). A creep's own slip speed is not an
-//!   input: it follows from `q`'s trend (k_t·(|e| − v·Δt) = q), which the controller checks. The film is then first brought up to the
-//!   start of the step at the inputs the skipped steps had (`SealDrag`'s catch-up), so that no
-//!   implicit step integrates a stretch of time at inputs that did not hold during it.
+//!   input: it follows from `q`'s trend (k_t·(|e| − v·Δt) = q), which the controller checks.
+//!   The film is then first brought up to the start of the step at the inputs the skipped
+//!   steps had (`SealDrag`'s catch-up), so that no implicit step integrates a stretch of time
+//!   at inputs that did not hold during it.
 //!
 //! The first steps, every change of mode and every input jump solve the film in every step, so
 //! a fast transient is resolved at the step of the host; a slow one is stepped at up to

@@ -23,11 +23,10 @@
 //!   breakaway fell under its held shear, or the piston moving against the shear) slips at
 //!   the **consistent** speed: the root v of F_k(v) = k_t·(|e_trial| − v·Δt), the film's
 //!   kinetic friction at the slip speed equal to the shear the slip leaves
-//!   ([`consistent_slip_speed`], a bracketed root
-//!   over film solves, `numerics/root.rs`). So the force changes sign only after the piston
-//!   has moved 2·F_b/k_t relative to the seal's neutral position, whatever the pressure
-//!   does; what the chamfer stored during the apply (s at the peak pressure) comes back as
-//!   rollback on release.
+//!   ([`consistent_slip_speed`], a bracketed root over film solves, `numerics/root.rs`). So
+//!   the force changes sign only after the piston has moved 2·F_b/k_t relative to the seal's
+//!   neutral position, whatever the pressure does; what the chamfer stored during the apply
+//!   (s at the peak pressure) comes back as rollback on release.
 //! * The predictor first tests d_trial against the breakaway of the *previous* film state
 //!   (the film cannot change much in one step: that is what the time terms say); a step
 //!   that predicts slip solves the film at the slip speed (once while the piston drives the
@@ -61,9 +60,10 @@ use super::{groove, static_pressure};
 pub const VELOCITY_EPS_MPS: f64 = 1e-9;
 /// A film step that does not converge is retried with up to 2^MAX_HALVINGS sub-steps.
 pub const MAX_HALVINGS: u32 = 12;
-/// The consistent slip speed of a slip the piston does not drive ([`consistent_slip_speed`]): the
-/// kinetic friction within this share of the shear plus [`SLIP_FORCE_ABS_TOL_N`] of it, after
-/// at most [`SLIP_MAX_SOLVES`] film solves (then the best of them).
+/// The consistent slip speed of a slip the piston does not drive
+/// ([`consistent_slip_speed`]): the kinetic friction within this share of the shear plus
+/// [`SLIP_FORCE_ABS_TOL_N`] of it, after at most [`SLIP_MAX_SOLVES`] film solves (then the
+/// best of them).
 pub const SLIP_FORCE_REL_TOL: f64 = 1e-4;
 pub const SLIP_FORCE_ABS_TOL_N: f64 = 1e-3;
 pub const SLIP_MAX_SOLVES: u32 = 6;
@@ -531,6 +531,9 @@ struct Mapped {
     q_n: f64,
     /// Slip speed [m/s] (0 when stuck).
     v_slip: f64,
+    /// What drives a slip from outside, v − ṡ [m/s] (`Trial::relative_speed_mps`; 0 when
+    /// stuck): the multi-rate trend's input.
+    drive_mps: f64,
     /// Force of the seal on the piston [N].
     friction: f64,
 }
@@ -548,6 +551,7 @@ impl Mapped {
             solved,
             q_n: fb,
             v_slip: 0.0,
+            drive_mps: 0.0,
             friction: -kt * tr.e_trial,
         }
     }
@@ -566,12 +570,9 @@ impl Mapped {
         solved: bool,
     ) -> Self {
         let left = (tr.e_trial.abs() - sl.v_slip.abs() * dt).max(0.0);
-        Self::slip(s0, tr, sl, kt, kt * left, solved).with_q(q_n)
-    }
-
-    fn with_q(mut self, q_n: f64) -> Self {
-        self.q_n = q_n;
-        self
+        let mut m = Self::slip(s0, tr, sl, kt, kt * left, solved);
+        m.q_n = q_n;
+        m
     }
 
     /// Slipping with the kinetic friction `q_n` of the film, capped at k_t·|e_trial| (a slip
@@ -588,6 +589,7 @@ impl Mapped {
             solved,
             q_n,
             v_slip: sl.v_slip,
+            drive_mps: tr.relative_speed_mps,
             friction: -sl.dir * fk,
         }
     }
@@ -1008,6 +1010,7 @@ impl SealDrag {
             solved,
             q_n,
             v_slip,
+            drive_mps,
             friction,
         } = m;
         // (film ratio min, mean, asperity share, iterations) of this step's film.
@@ -1018,14 +1021,9 @@ impl SealDrag {
                 &self.sol_stick
             };
             let dt_film = dt + self.film.lag_s;
-            let drive = if slipped {
-                input.velocity_mps - (s.shift_m - s0.shift_m) / dt
-            } else {
-                0.0
-            };
             let p = &self.params;
             self.film
-                .advance(p, input, drive, sol, &self.ws, dt_film, s.slip_dir, q_n);
+                .advance(p, input, drive_mps, sol, &self.ws, dt_film, s.slip_dir, q_n);
             (
                 sol.film_ratio_min,
                 sol.film_ratio_mean,
