@@ -262,12 +262,18 @@ enum Search {
     NoDescent,
 }
 
-/// Backtracking (Armijo) line search from the trusted step `s` (module docs, 2).
+/// Backtracking (Armijo) line search from the trusted step `s` (module docs, 2). A trial whose
+/// own undamped step already meets the tolerance is accepted whatever its merit: it is an
+/// iterate that the convergence test accepts. Near a kink of the merit (the flow-gap floor,
+/// the cavitation set) the full step can overshoot a root that lies a fraction of the way
+/// along it; Armijo alone then halves past that root to a point just short of the kink.
 fn line_search<S: System + ?Sized>(sys: &mut S, p: &Params, st: &mut State, mut s: f64) -> Search {
     let merit0 = st.merit;
+    let accepts =
+        |sys: &S, m: f64, s: f64| m <= (1.0 - p.armijo * s) * merit0 || meets_tolerance(sys, p);
     if sys.lagged_trial(s) {
         if let Some(m) = evaluate(sys, st)
-            && m <= (1.0 - p.armijo * s) * merit0
+            && accepts(sys, m, s)
         {
             st.merit = m;
             return Search::LaggedTrial;
@@ -277,13 +283,19 @@ fn line_search<S: System + ?Sized>(sys: &mut S, p: &Params, st: &mut State, mut 
     for _ in 0..p.max_backtracks {
         sys.set_trial(s);
         if let Some(m) = evaluate(sys, st)
-            && m <= (1.0 - p.armijo * s) * merit0
+            && accepts(sys, m, s)
         {
             return Search::Accepted(s);
         }
         s *= p.backtrack;
     }
     Search::NoDescent
+}
+
+/// The undamped step at the iterate just evaluated meets the tolerance in both norms.
+fn meets_tolerance<S: System + ?Sized>(sys: &S, p: &Params) -> bool {
+    sys.step_size()
+        .is_some_and(|t| t.norm < p.tolerance && t.secondary_norm < p.tolerance)
 }
 
 /// One PTC iteration from the saved iterate (module docs, 3): the full trusted step, then ρ
@@ -520,6 +532,37 @@ mod tests {
         assert_eq!(info.lagged_updates, info.iterations - 1, "{info:?}");
         assert!(info.evaluations >= info.iterations, "{info:?}");
         assert_eq!(sys.rho, 0.0);
+    }
+
+    /// A kink just short of the root, as the flow-gap floor makes one: F = x on the shallow
+    /// side (x ≤ −0.52), F = −0.52 + 1000·(x + 0.52) beyond, root at x* = −0.51948. From
+    /// x₀ = −1 the Newton step is +1 (slope 1) and overshoots into the steep part. By hand:
+    /// the trial s = 1 (x = 0) has F = 519.5, s = 0.5 (x = −0.5) has F = 19.48, merit 190
+    /// against 0.5 at the start, so Armijo rejects it; its own step is −19.48/1000 = −0.0195,
+    /// within the tolerance 0.05. It is accepted as an iterate the convergence test accepts:
+    /// four evaluations (start, two trials, the accepted iterate), converged at the second
+    /// check, 0.0195 from x*. Armijo alone would go on to s = 0.25 (x = −0.75, merit 0.28),
+    /// on the shallow side again.
+    #[test]
+    fn a_trial_within_the_tolerance_is_accepted_whatever_its_merit() {
+        let kinked = |v: &[f64; 2]| {
+            let x = v[0];
+            let (f, d) = if x <= -0.52 {
+                (x, 1.0)
+            } else {
+                (-0.52 + 1000.0 * (x + 0.52), 1000.0)
+            };
+            ([f, 0.0], [[d, 0.0], [0.0, 1.0]])
+        };
+        let mut sys = Dense::new(kinked, 1, [-1.0, 0.0], 10.0);
+        let p = Params {
+            tolerance: 0.05,
+            ..Params::default()
+        };
+        let info = solve(&mut sys, &p).expect("converges");
+        assert_eq!(sys.x[0], -0.5, "{info:?}");
+        assert_eq!((info.iterations, info.evaluations), (2, 4), "{info:?}");
+        assert!((sys.x[0] - (-0.52 + 0.52e-3)).abs() < p.tolerance);
     }
 
     /// Near the root the step norm falls quadratically (exact Jacobian): driving [`step`] by
