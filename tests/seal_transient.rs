@@ -399,10 +399,9 @@ fn time_step_convergence_is_first_order() {
 /// release) and the bench's sliding strokes (±10 mm/s under a 0.5 ↔ 2 MPa ramp, 60 °C).
 /// The reference is the film solved in every step with the Newton tolerance at 1e-8 (the
 /// time-discretisation error alone, ~3e-3 N at 0.1 ms by `time_step_convergence_is_first_order`).
-/// Measured (2026-12-17): the multi-rate default is 0.25 N / 1.09 N off it (the film's
-/// longer implicit steps; on the strokes most of it where the seal "slips" under a held
-/// shear at rest, whose film speed (e − F_b/k_t)/Δt depends on the step); the film solved in
-/// every step at the default tolerance 1e-4 is 1.11 N / 0.16 N off (its iteration error).
+/// Measured (2026-12-18): the multi-rate default is 0.22 N / 0.75 N off it (the film's
+/// longer implicit steps), with 29,365 / 6,905 steps skipped; the film solved in every step
+/// at the default tolerance 1e-4 is 1.10 N / 0.17 N off (its iteration error).
 /// The test allows 2 % of the largest force and asserts that most steps skip the solve.
 #[test]
 fn multirate_film_stepping_follows_the_every_step_film() {
@@ -455,6 +454,46 @@ fn multirate_film_stepping_follows_the_every_step_film() {
         assert!(worst <= 0.02 * fmax, "{name}: {worst} N of {fmax} N");
         assert!(skipped > n / 2, "{name}: {skipped} of {n}");
     }
+}
+
+/// At rest a seal sticks, is held at its limit, or creeps, as its breakaway drifts past the
+/// shear it holds. In the holds of the bench's strokes (v = 0 after a slide at 10 mm/s) the
+/// three alternate within hundredths of a newton, every few steps. They are one film trend
+/// (`seal::multirate`, "at rest"): a change among them is no change of the film's mode, and
+/// the film is stepped at the lag its error control allows. By hand, each of the two holds
+/// of 200 steps then costs a restart after the driven slip (3 single-step solves), the climb
+/// of the lag to the 5 ms cap (lags of 2, 4, … 32 steps: 5 solves) and a solve per 50 steps
+/// after it (about 3): some 11 solved steps, 22 for both; the test allows 40. (When each
+/// change restarted the trend, the holds of the third stroke solved 67 steps.)
+#[test]
+fn a_seal_at_rest_keeps_one_film_trend_whether_it_sticks_or_creeps() {
+    let mut seal = SealDrag::new(SealParams::default()).unwrap();
+    let state = |o: &StepOutput| match (o.stuck, o.slip_speed_mps == 0.0) {
+        (true, _) => 0,
+        (false, true) => 1,
+        (false, false) => 2,
+    };
+    let (mut changes, mut solves, mut last) = (0, 0, None);
+    const STROKE: usize = crate::common::STROKE_STEPS;
+    for k in 0..3 * STROKE {
+        let out = seal.step(&crate::common::sliding_stroke(k), 1e-4).unwrap();
+        let at_rest = matches!(k % STROKE, 1000..1200 | 2200..2400);
+        if k < 2 * STROKE || !at_rest {
+            last = None;
+            continue;
+        }
+        let st = state(&out);
+        if last.is_some_and(|l| l != st) {
+            changes += 1;
+        }
+        last = Some(st);
+        solves += usize::from(out.solver_iterations > 0);
+    }
+    eprintln!(
+        "holds of the third stroke: {changes} changes among stuck/held/creeping, {solves} solved steps"
+    );
+    assert!(changes >= 10, "the holds alternate: {changes} changes");
+    assert!(solves <= 40, "{solves} solved steps in the holds");
 }
 
 /// A film sliding at constant inputs in `SealDrag`'s own steps reaches the marched steady

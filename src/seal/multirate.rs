@@ -12,15 +12,22 @@
 //!   made (|q − q_pred|, measured, not modelled) sets the next lag by the usual step-size rule
 //!   Δ_next = Δ·safety·√(tol/err), grown by at most `growth` per solve and capped at
 //!   `max_lag_s`, with tol = `rel_tol`·|q| + `abs_tol_n`;
-//! * a step may skip the solve only in the mode of the last three solves (stuck, or slipping
-//!   the same way), and only while the inputs stay within their tolerances of their own linear
-//!   extrapolations: a jump of pressure, temperature or of the speed that drives a slip
-//!   (the piston's speed relative to the seal's neutral position, v − ṡ) that `q`'s history
-//!   cannot know of forces a solve ([`Verdict::Break`]). A creep's own slip speed is not an
-//!   input: it follows from `q`'s trend (k_t·(|e| − v·Δt) = q), which the controller checks.
-//!   The film is then first brought up to the start of the step at the inputs the skipped
-//!   steps had (`SealDrag`'s catch-up), so that no implicit step integrates a stretch of time
-//!   at inputs that did not hold during it.
+//! * a step may skip the solve only in the mode of the last three solves, and only while the
+//!   inputs stay within their tolerances of their own linear extrapolations: a jump of
+//!   pressure, temperature or of the speed that drives a slip (the piston's speed relative to
+//!   the seal's neutral position, v − ṡ) that `q`'s history cannot know of forces a solve
+//!   ([`Verdict::Break`]). The film is then first brought up to the start of the step at the
+//!   inputs the skipped steps had (`SealDrag`'s catch-up), so that no implicit step
+//!   integrates a stretch of time at inputs that did not hold during it.
+//! * the modes are ±1, a slip the piston drives that way (`q` its kinetic friction), and 0,
+//!   **at rest**: stuck, held at its limit, or creeping under a held shear (`q` the
+//!   breakaway). A seal at rest alternates among these three every few steps as its breakaway
+//!   drifts past the shear it holds, within hundredths of a newton; one trend follows them
+//!   all. A creep between solves ends at the kinetic friction of a vanishing slip speed,
+//!   |viscous − dir·F_b| from the trend's breakaway and viscous friction
+//!   ([`Trend::creep_q_ahead`]), and only while its shear exceeds that by less than the
+//!   tolerance on `q`: a faster creep has a Couette part the trend does not know, and is
+//!   solved for its consistent speed.
 //!
 //! The first steps, every change of mode and every input jump solve the film in every step, so
 //! a fast transient is resolved at the step of the host; a slow one is stepped at up to
@@ -56,6 +63,13 @@ pub struct LagParams {
     pub growth: f64,
 }
 
+impl LagParams {
+    /// The tolerance on an extrapolated `q` of `q_n` [N].
+    pub fn tolerance_n(&self, q_n: f64) -> f64 {
+        self.rel_tol * q_n.abs() + self.abs_tol_n
+    }
+}
+
 impl Default for LagParams {
     fn default() -> Self {
         Self {
@@ -75,17 +89,21 @@ impl Default for LagParams {
 /// One film solve as the controller sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
-    /// 0 stuck (`q` = breakaway), ±1 slipping that way (`q` = |kinetic friction|).
+    /// 0 at rest: stuck, or a slip the piston does not drive (held at its limit, or a creep)
+    /// (`q` = breakaway); ±1 a slip the piston drives that way (`q` = |kinetic friction|).
     pub mode: i8,
     /// [N]
     pub q_n: f64,
-    /// The film's breakaway f_c·∫p_c [N] (= `q_n` when stuck).
+    /// The film's breakaway f_c·∫p_c [N] (= `q_n` at rest).
     pub breakaway_n: f64,
+    /// The film's viscous friction (Couette + Poiseuille, eq. 31) [N, API sign]: at rest its
+    /// Poiseuille part, in a creep with the creep's small Couette part.
+    pub viscous_n: f64,
     /// Inputs of the solve: pressure [Pa], temperature [°C], and the drive of a slip v − ṡ
-    /// [m/s] (0 stuck).
+    /// [m/s] (0 at rest).
     pub pressure_pa: f64,
     pub temperature_c: f64,
-    pub velocity_mps: f64,
+    pub drive_mps: f64,
 }
 
 /// What a step may do with the film ([`Trend::classify`]).
@@ -134,7 +152,8 @@ pub struct Trend {
     breakaway: Linear,
     pressure: Linear,
     temperature: Linear,
-    velocity: Linear,
+    drive: Linear,
+    viscous: Linear,
     /// The lag the controller allows before the next solve [s].
     allowed_s: f64,
 }
@@ -154,14 +173,15 @@ impl Trend {
                 breakaway: fresh(s.breakaway_n),
                 pressure: fresh(s.pressure_pa),
                 temperature: fresh(s.temperature_c),
-                velocity: fresh(s.velocity_mps),
+                drive: fresh(s.drive_mps),
+                viscous: fresh(s.viscous_n),
                 allowed_s: 0.0,
             };
         }
         let mut allowed_s = 0.0;
         if self.solves >= 2 && par.max_lag_s > 0.0 {
             let err = (s.q_n - self.q.ahead(dt_s)).abs();
-            let tol = par.rel_tol * s.q_n.abs() + par.abs_tol_n;
+            let tol = par.tolerance_n(s.q_n);
             let factor = if err > 0.0 {
                 (par.safety * (tol / err).sqrt()).min(par.growth)
             } else {
@@ -176,12 +196,13 @@ impl Trend {
             breakaway: self.breakaway.after(s.breakaway_n, dt_s),
             pressure: self.pressure.after(s.pressure_pa, dt_s),
             temperature: self.temperature.after(s.temperature_c, dt_s),
-            velocity: self.velocity.after(s.velocity_mps, dt_s),
+            drive: self.drive.after(s.drive_mps, dt_s),
+            viscous: self.viscous.after(s.viscous_n, dt_s),
             allowed_s,
         }
     }
 
-    /// The mode of the last solves: 0 stuck, ±1 slipping that way.
+    /// The mode of the last solves: 0 at rest, ±1 a slip the piston drives that way.
     pub fn mode(&self) -> i8 {
         self.mode
     }
@@ -194,7 +215,18 @@ impl Trend {
 
     /// The drive of a slip (v − ṡ; 0 stuck) extrapolated to `lag_s` after the last solve.
     pub fn drive_ahead(&self, lag_s: f64) -> f64 {
-        self.velocity.ahead(lag_s)
+        self.drive.ahead(lag_s)
+    }
+
+    /// The kinetic friction [N] of a slip in direction `dir` (±1) that the piston does not
+    /// drive, extrapolated to `lag_s` after the last solve, if the last three solves were at
+    /// rest: the film's friction at a vanishing slip speed, |viscous − dir·F_b| (the asperity
+    /// part of eq. 32 opposes the slip; the viscous one is the film's at rest).
+    pub fn creep_q_ahead(&self, dir: i8, lag_s: f64) -> Option<f64> {
+        (self.solves >= 3 && self.mode == 0).then(|| {
+            let fb = self.breakaway.ahead(lag_s).max(0.0);
+            (self.viscous.ahead(lag_s) - dir as f64 * fb).abs()
+        })
     }
 
     /// `q` extrapolated to `lag_s` after the last solve, if the last three solves were in
@@ -211,16 +243,16 @@ impl Trend {
         lag_s: f64,
         pressure_pa: f64,
         temperature_c: f64,
-        velocity_mps: f64,
+        drive_mps: f64,
         par: &LagParams,
     ) -> Verdict {
-        let v_tol = par.velocity_rel_tol * self.velocity.at.abs() + par.velocity_abs_tol_mps;
+        let v_tol = par.velocity_rel_tol * self.drive.at.abs() + par.velocity_abs_tol_mps;
         let follows = self.solves >= 3
             && par.max_lag_s > 0.0
             && mode == self.mode
             && (pressure_pa - self.pressure.ahead(lag_s)).abs() <= par.pressure_tol_pa
             && (temperature_c - self.temperature.ahead(lag_s)).abs() <= par.temperature_tol_k
-            && (velocity_mps - self.velocity.ahead(lag_s)).abs() <= v_tol;
+            && (drive_mps - self.drive.ahead(lag_s)).abs() <= v_tol;
         if !follows {
             Verdict::Break
         } else if lag_s < self.allowed_s * (1.0 - LATTICE_SLACK) {
@@ -237,7 +269,8 @@ impl Trend {
             self.breakaway,
             self.pressure,
             self.temperature,
-            self.velocity,
+            self.drive,
+            self.viscous,
         ];
         if !(lin.iter().all(|l| l.is_finite())
             && self.mode.abs() <= 1
@@ -264,7 +297,8 @@ mod tests {
             breakaway_n: q,
             pressure_pa: p,
             temperature_c: 23.0,
-            velocity_mps: 1e-2,
+            drive_mps: 1e-2,
+            viscous_n: 0.0,
         }
     }
 
@@ -279,7 +313,7 @@ mod tests {
             let t = k as f64 * h;
             match trend.classify(1, lag + h, p(t), 23.0, 1e-2, par) {
                 Verdict::Extrapolate(qe) => {
-                    let tol = par.rel_tol * q(t).abs() + par.abs_tol_n;
+                    let tol = par.tolerance_n(q(t));
                     worst = worst.max((qe - q(t)).abs() / tol);
                     lag += h;
                 }
@@ -355,6 +389,40 @@ mod tests {
             trend.classify(1, summed49, 1e6, 23.0, 1e-2, &par),
             Verdict::Extrapolate(_)
         ));
+    }
+
+    /// At rest the trend gives a creep's kinetic friction from the breakaway and the viscous
+    /// friction of the film at rest: by hand, F_b = 70 N and a Poiseuille force of −0.2 N
+    /// (API sign) give |−0.2 − 70| = 70.2 N for a creep towards the disc (dir +1: the
+    /// asperity part −dir·F_b) and |−0.2 + 70| = 69.8 N the other way. A trend of driven
+    /// slips has none; neither has one of fewer than three solves.
+    #[test]
+    fn a_creep_at_rest_ends_at_the_kinetic_friction_of_a_vanishing_speed() {
+        let par = LagParams {
+            max_lag_s: 5e-3,
+            ..Default::default()
+        };
+        let at_rest = Sample {
+            mode: 0,
+            q_n: 70.0,
+            breakaway_n: 70.0,
+            viscous_n: -0.2,
+            drive_mps: 0.0,
+            ..sample(70.0, 1e6)
+        };
+        let mut trend = Trend::default();
+        for k in 0..3 {
+            assert_eq!(trend.creep_q_ahead(1, 1e-4), None, "{k} solves");
+            trend = trend.after_solve(&at_rest, 1e-4, &par);
+        }
+        let q = |dir| trend.creep_q_ahead(dir, 1e-4).unwrap();
+        assert!((q(1) - 70.2).abs() < 1e-12, "{}", q(1));
+        assert!((q(-1) - 69.8).abs() < 1e-12, "{}", q(-1));
+        let mut driven = Trend::default();
+        for _ in 0..3 {
+            driven = driven.after_solve(&sample(70.0, 1e6), 1e-4, &par);
+        }
+        assert_eq!(driven.creep_q_ahead(1, 1e-4), None);
     }
 
     /// An input jump that q's history cannot know of, or a change of mode, breaks the trend at

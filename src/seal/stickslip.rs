@@ -117,8 +117,8 @@ pub struct FilmState {
     /// What the last solves say about the film's rate (`multirate.rs`).
     #[serde(default)]
     trend: Trend,
-    /// Wear per metre of slip of each cell [m/m] (eq. 25) at the film of the last solve,
-    /// when the seal slipped there (empty otherwise): steps between solves wear by it.
+    /// Wear per metre of slip of each cell [m/m] (eq. 25) at the film of the last solve:
+    /// the slipping steps between solves wear by it.
     #[serde(default)]
     wear_per_m: Vec<f64>,
 }
@@ -190,49 +190,44 @@ impl FilmState {
         self.lag_s = 0.0;
     }
 
-    /// This state := the film `sol` that a solve over `dt_film` s at `input` reached in `mode`
-    /// (0 stuck, ±1 slipping that way, driven at `drive_mps` = v − ṡ) with `q_n`
-    /// (`multirate.rs`): the time level, the trend, and the wear per metre of slip (eq. 25)
-    /// when it slipped.
-    #[allow(clippy::too_many_arguments)]
+    /// This state := the film `sol` that a solve over `dt_film` s at `input` reached, as
+    /// the trend sees it (`solved`): the time level, the trend, and the wear per metre of
+    /// slip (eq. 25).
     fn advance(
         &mut self,
         params: &SealParams,
         input: &SealInput,
-        drive_mps: f64,
         sol: &ContactSolution,
         ws: &Workspace,
         dt_film: f64,
-        mode: i8,
-        q_n: f64,
+        solved: Solved,
     ) {
         let sample = Sample {
-            mode,
-            q_n,
+            mode: solved.mode,
+            q_n: solved.q_n,
             breakaway_n: sol.breakaway_friction_n,
+            viscous_n: sol.friction_viscous_n,
             pressure_pa: input.pressure_pa,
             temperature_c: input.temperature_c,
-            velocity_mps: drive_mps,
+            drive_mps: solved.drive_mps,
         };
         self.trend = self
             .trend
             .after_solve(&sample, dt_film, &params.lag_params());
         self.set_from(params, input, sol, ws);
+        let sigma = params.composite_roughness_m();
+        let rate = |(h, pc): (&f64, &f64)| {
+            wear::wear_increment_m(
+                params.wear_coefficient,
+                h / sigma,
+                *pc,
+                params.seal_hardness_pa,
+                1.0,
+            )
+        };
+        let cells = sol.film_m.iter().zip(&sol.asperity_pressure_pa);
         self.wear_per_m.clear();
-        if mode != 0 {
-            let sigma = params.composite_roughness_m();
-            let rate = |(h, pc): (&f64, &f64)| {
-                wear::wear_increment_m(
-                    params.wear_coefficient,
-                    h / sigma,
-                    *pc,
-                    params.seal_hardness_pa,
-                    1.0,
-                )
-            };
-            let cells = sol.film_m.iter().zip(&sol.asperity_pressure_pa);
-            self.wear_per_m.extend(cells.map(rate));
-        }
+        self.wear_per_m.extend(cells.map(rate));
     }
 
     /// Sizes and values a restored state must have (a restored state is host input).
@@ -510,6 +505,16 @@ impl Slip {
     }
 }
 
+/// A film solve as the trend records it (`multirate.rs`): the trend's mode (0 at rest:
+/// stuck, held at the limit or creeping; ±1 a slip the piston drives), its `q` [N] (the
+/// breakaway at rest, else the kinetic friction) and the drive v − ṡ [m/s] (0 at rest).
+#[derive(Clone, Copy)]
+struct Solved {
+    mode: i8,
+    q_n: f64,
+    drive_mps: f64,
+}
+
 /// What the film's trend lets a step do (`multirate.rs`).
 enum Between {
     /// No solve: the step's mapping with the film extrapolated.
@@ -531,6 +536,8 @@ struct Mapped {
     q_n: f64,
     /// Slip speed [m/s] (0 when stuck).
     v_slip: f64,
+    /// The piston drives the slip ([`Slip::driven`]; false when stuck).
+    driven: bool,
     /// What drives a slip from outside, v − ṡ [m/s] (`Trial::relative_speed_mps`; 0 when
     /// stuck): the multi-rate trend's input.
     drive_mps: f64,
@@ -551,6 +558,7 @@ impl Mapped {
             solved,
             q_n: fb,
             v_slip: 0.0,
+            driven: false,
             drive_mps: 0.0,
             friction: -kt * tr.e_trial,
         }
@@ -572,6 +580,7 @@ impl Mapped {
         let left = (tr.e_trial.abs() - sl.v_slip.abs() * dt).max(0.0);
         let mut m = Self::slip(s0, tr, sl, kt, kt * left, solved);
         m.q_n = q_n;
+        m.driven = false;
         m
     }
 
@@ -589,6 +598,7 @@ impl Mapped {
             solved,
             q_n,
             v_slip: sl.v_slip,
+            driven: true,
             drive_mps: tr.relative_speed_mps,
             friction: -sl.dir * fk,
         }
@@ -832,24 +842,53 @@ impl SealDrag {
                 Verdict::Break => Between::Break,
             };
         }
-        // Any slip in the mode of the last three solves: one that goes on, and the creep of a
-        // seal at rest whose breakaway fell under its shear, which ends at the extrapolated
-        // kinetic friction. What drives it from outside, v − ṡ, is checked against its trend
-        // like any input; a creep's own speed follows from q's trend, which the controller
-        // checks at each solve.
         let dir = tr.e_trial.signum() as i8;
+        if !Slip::driven(tr) {
+            return self.creep_between_solves(input, dt, kt, tr, dir, fb_hat);
+        }
+        // A slip the piston drives, in the mode of the last three solves. What drives it, v − ṡ,
+        // is checked against its trend like any input.
         let Some(q_hat) = film.trend.q_ahead(dir, dt_film) else {
             return Between::Break;
         };
         let sl = Slip::new(&self.state, tr, dt, q_hat, kt);
         let drive = tr.relative_speed_mps;
         match film.trend.classify(dir, dt_film, p, t_c, drive, &par) {
-            Verdict::Extrapolate(q) if Slip::driven(tr) => {
+            Verdict::Extrapolate(q) => {
                 Between::Skip(Mapped::slip(&self.state, tr, &sl, kt, q, false))
             }
-            Verdict::Extrapolate(q) => {
-                Between::Skip(Mapped::creep(&self.state, tr, &sl, kt, dt, q, false))
+            Verdict::Due => Between::Due(fb_hat),
+            Verdict::Break => Between::Break,
+        }
+    }
+
+    /// A slip the piston does not drive, between film solves: held at its limit or creeping,
+    /// it belongs to the trend at rest (`multirate.rs`), whose kinetic friction at a vanishing
+    /// slip speed it ends at. Only near that limit, within the tolerance on `q`: a faster creep
+    /// has a Couette part that the trend does not know, and is solved for its consistent speed.
+    fn creep_between_solves(
+        &self,
+        input: &SealInput,
+        dt: f64,
+        kt: f64,
+        tr: &Trial,
+        dir: i8,
+        fb_hat: f64,
+    ) -> Between {
+        let film = &self.film;
+        let dt_film = dt + film.lag_s;
+        let par = self.params.lag_params();
+        let Some(q_hat) = film.trend.creep_q_ahead(dir, dt_film) else {
+            return Between::Break;
+        };
+        let excess = (kt * tr.e_trial).abs() - q_hat;
+        let (p, t_c) = (input.pressure_pa, input.temperature_c);
+        match film.trend.classify(0, dt_film, p, t_c, 0.0, &par) {
+            Verdict::Extrapolate(_) if excess <= par.tolerance_n(q_hat) => {
+                let sl = Slip::new(&self.state, tr, dt, q_hat, kt);
+                Between::Skip(Mapped::creep(&self.state, tr, &sl, kt, dt, q_hat, false))
             }
+            Verdict::Extrapolate(_) => Between::Break,
             Verdict::Due => Between::Due(fb_hat),
             Verdict::Break => Between::Break,
         }
@@ -894,9 +933,13 @@ impl SealDrag {
             sol.friction_n.abs()
         };
         // The skipped steps followed the trend of their drive (module docs of multirate.rs).
-        let drive = film.trend.drive_ahead(film.lag_s);
+        let solved = Solved {
+            mode,
+            q_n,
+            drive_mps: film.trend.drive_ahead(film.lag_s),
+        };
         film_caught.clone_from(film);
-        film_caught.advance(params, &input, drive, sol, ws, film.lag_s, mode, q_n);
+        film_caught.advance(params, &input, sol, ws, film.lag_s, solved);
         std::mem::swap(film, film_caught);
         Ok(())
     }
@@ -975,7 +1018,7 @@ impl SealDrag {
             // friction is the shear that is left, from the extrapolated friction if the film
             // was already slipping this way, else from the breakaway.
             let dir = tr.e_trial.signum();
-            let q_ref = (from.trend.q_ahead(dir as i8, dt_film))
+            let q_ref = (from.trend.creep_q_ahead(dir as i8, dt_film))
                 .filter(|q| *q < (kt * tr.e_trial).abs())
                 .unwrap_or(fb);
             let guess = Slip::new(state, tr, dt, q_ref, kt).v_slip.abs();
@@ -1010,6 +1053,7 @@ impl SealDrag {
             solved,
             q_n,
             v_slip,
+            driven,
             drive_mps,
             friction,
         } = m;
@@ -1021,9 +1065,20 @@ impl SealDrag {
                 &self.sol_stick
             };
             let dt_film = dt + self.film.lag_s;
+            // At rest the trend follows the breakaway (`multirate.rs`).
+            let at_rest = !(slipped && driven);
+            let solved_as = Solved {
+                mode: if at_rest { 0 } else { s.slip_dir },
+                q_n: if at_rest {
+                    sol.breakaway_friction_n
+                } else {
+                    q_n
+                },
+                drive_mps: if at_rest { 0.0 } else { drive_mps },
+            };
             let p = &self.params;
             self.film
-                .advance(p, input, drive_mps, sol, &self.ws, dt_film, s.slip_dir, q_n);
+                .advance(p, input, sol, &self.ws, dt_film, solved_as);
             (
                 sol.film_ratio_min,
                 sol.film_ratio_mean,
