@@ -51,7 +51,7 @@ use serde::{Deserialize, Serialize};
 use super::multirate::{Sample, Trend, Verdict};
 use super::solver::{self, ContactSolution, Film, Start, Workspace};
 use super::transient::{self, FilmLevel};
-use crate::numerics::root;
+use crate::numerics::{self, root};
 
 use super::{ParamError, SealInput, SealParams, SolveError, StepOutput, wear};
 use super::{groove, static_pressure};
@@ -1103,16 +1103,16 @@ impl SealDrag {
         } else {
             q_n
         };
-        if slipped {
+        let dist = (v_slip * dt).abs();
+        if slipped && dist > 0.0 {
             // Wear (eqs. 25–27) over the slip distance |v_slip|·Δt, at the last solved film.
-            let dist = (v_slip * dt).abs();
-            let mut wmax = self.wear_max_m.unwrap_or(0.0);
+            // Two plain loops, not one with a running max: they vectorise (the max of
+            // non-negative finite depths needs no NaN rule).
             for (w, rate) in self.wear_m.iter_mut().zip(&self.film.wear_per_m) {
                 *w += rate * dist;
-                wmax = wmax.max(*w);
             }
-            if self.wear_max_m.is_some() {
-                self.wear_max_m = Some(wmax);
+            if let Some(m) = self.wear_max_m {
+                self.wear_max_m = Some(numerics::largest(&self.wear_m, m));
             }
         }
         let v = input.velocity_mps;
@@ -1145,7 +1145,7 @@ impl SealDrag {
         let wear_max = match self.wear_max_m {
             Some(m) => m,
             None => {
-                let m = self.wear_m.iter().cloned().fold(0.0, f64::max);
+                let m = numerics::largest(&self.wear_m, 0.0);
                 self.wear_max_m = Some(m);
                 m
             }
