@@ -83,9 +83,10 @@ fn seal_drag_steps_do_not_allocate() {
             solved += 1;
         }
     }
-    // The history really has both phases and real solves in it.
+    // The history really has both phases and real solves in it (82 solved steps since the
+    // trend at rest of 6685359, over 100 before).
     assert!(
-        stuck > 100 && sliding > 100 && solved > 100,
+        stuck > 100 && sliding > 100 && solved > 50,
         "{stuck} {sliding} {solved}"
     );
     eprintln!("{continued} sub-stepped steps");
