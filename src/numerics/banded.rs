@@ -151,7 +151,8 @@ impl BandedLu {
         let (n, kl, ku) = (self.n, self.kl, self.ku);
         for k in 0..n {
             let last_row = (k + kl).min(n - 1);
-            let last_col = (k + kl + ku).min(n - 1);
+            // Columns k ..= last_col of the pivot row: `len` entries from the diagonal.
+            let len = (k + kl + ku).min(n - 1) - k + 1;
             let mut p = k;
             let mut best = self.ab[self.pos(k, k)].abs();
             for r in k + 1..=last_row {
@@ -165,21 +166,25 @@ impl BandedLu {
                 return Err(BandedError::Singular { column: k });
             }
             self.piv[k] = p;
+            let kk = self.pos(k, k);
             if p != k {
-                for c in k..=last_col {
-                    let (a, b) = (self.pos(k, c), self.pos(p, c));
-                    self.ab.swap(a, b);
-                }
+                // Row p's columns k.. start (p − k)·(w − 1) after row k's (`pos`).
+                let pk = self.pos(p, k);
+                let (head, tail) = self.ab.split_at_mut(pk);
+                head[kk..kk + len].swap_with_slice(&mut tail[..len]);
             }
-            let inv = 1.0 / self.ab[self.pos(k, k)];
+            let inv = 1.0 / self.ab[kk];
             for r in k + 1..=last_row {
-                let prk = self.pos(r, k);
-                let f = self.ab[prk] * inv;
-                self.ab[prk] = f;
+                let rk = self.pos(r, k);
+                let f = self.ab[rk] * inv;
+                self.ab[rk] = f;
                 if f != 0.0 {
-                    let (rk, rr) = (self.pos(k, k), self.pos(r, k));
-                    for d in 1..=last_col - k {
-                        self.ab[rr + d] -= f * self.ab[rk + d];
+                    // Row r's segment lies after the pivot row's (rk − kk = (r − k)·(w − 1)
+                    // ≥ len), so the two are disjoint slices.
+                    let (head, tail) = self.ab.split_at_mut(rk);
+                    let pivot_row = &head[kk + 1..kk + len];
+                    for (a, u) in tail[1..len].iter_mut().zip(pivot_row) {
+                        *a -= f * u;
                     }
                 }
             }
@@ -211,11 +216,10 @@ impl BandedLu {
             }
         }
         for r in (0..n).rev() {
-            let mut s = b[r];
             let base = self.pos(r, r);
-            for d in 1..=(kl + ku).min(n - 1 - r) {
-                s -= self.ab[base + d] * b[r + d];
-            }
+            let m = (kl + ku).min(n - 1 - r);
+            let (row, x) = (&self.ab[base + 1..=base + m], &b[r + 1..=r + m]);
+            let s = row.iter().zip(x).fold(b[r], |s, (a, x)| s - a * x);
             b[r] = s / self.ab[base];
         }
         Ok(())
