@@ -9,7 +9,8 @@
 //!    nor the pseudo-time term can fake it);
 //! 2. plain Newton (ρ = 0): a backtracking (Armijo) line search on the merit ½‖F‖² from the
 //!    step length the system trusts, optionally first trying the step with the lagged part
-//!    of the system already updated ([`System::lagged_trial`]);
+//!    of the system already updated ([`System::lagged_trial`]); a trial whose own undamped
+//!    step meets the tolerance is accepted whatever its merit;
 //! 3. if the line search finds no descent, PTC (Kelley & Keyes 1998): ρ > 0 regularises the
 //!    system (its meaning is the system's: a pseudo-time step Δτ ∝ 1/ρ), the step is taken
 //!    without the Armijo test and ρ follows the residual (switched evolution relaxation, SER),
@@ -264,9 +265,11 @@ enum Search {
 
 /// Backtracking (Armijo) line search from the trusted step `s` (module docs, 2). A trial whose
 /// own undamped step already meets the tolerance is accepted whatever its merit: it is an
-/// iterate that the convergence test accepts. Near a kink of the merit (the flow-gap floor,
-/// the cavitation set) the full step can overshoot a root that lies a fraction of the way
-/// along it; Armijo alone then halves past that root to a point just short of the kink.
+/// iterate that the convergence test accepts (with a lagged part, once that is updated: the
+/// iteration goes on from it if the update moves the step). Near a kink of the merit (the
+/// flow-gap floor, the cavitation set) the full step can overshoot a root that lies a
+/// fraction of the way along it; Armijo alone then halves past that root to a point just
+/// short of the kink.
 fn line_search<S: System + ?Sized>(sys: &mut S, p: &Params, st: &mut State, mut s: f64) -> Search {
     let merit0 = st.merit;
     let accepts =

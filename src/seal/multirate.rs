@@ -24,10 +24,10 @@
 //!   breakaway). A seal at rest alternates among these three every few steps as its breakaway
 //!   drifts past the shear it holds, within hundredths of a newton; one trend follows them
 //!   all. A creep between solves ends at the kinetic friction of a vanishing slip speed,
-//!   |viscous − dir·F_b| from the trend's breakaway and viscous friction
+//!   |P − dir·F_b| from the trend's breakaway and Poiseuille friction P
 //!   ([`Trend::creep_q_ahead`]), and only while its shear exceeds that by less than the
 //!   tolerance on `q`: a faster creep has a Couette part the trend does not know, and is
-//!   solved for its consistent speed.
+//!   solved for its consistent speed (a step that would solve the lag at it breaks instead).
 //!
 //! The first steps, every change of mode and every input jump solve the film in every step, so
 //! a fast transient is resolved at the step of the host; a slow one is stepped at up to
@@ -96,9 +96,8 @@ pub struct Sample {
     pub q_n: f64,
     /// The film's breakaway f_c·∫p_c [N] (= `q_n` at rest).
     pub breakaway_n: f64,
-    /// The film's viscous friction (Couette + Poiseuille, eq. 31) [N, API sign]: at rest its
-    /// Poiseuille part, in a creep with the creep's small Couette part.
-    pub viscous_n: f64,
+    /// The Poiseuille part of the film's friction, −(h/2)·∂p/∂y (eq. 31) [N, API sign].
+    pub poiseuille_n: f64,
     /// Inputs of the solve: pressure [Pa], temperature [°C], and the drive of a slip v − ṡ
     /// [m/s] (0 at rest).
     pub pressure_pa: f64,
@@ -152,8 +151,12 @@ pub struct Trend {
     breakaway: Linear,
     pressure: Linear,
     temperature: Linear,
+    // A state of an older build named the drive `velocity` and had no Poiseuille trend (a
+    // zero trend then: the next solve measures it).
+    #[serde(alias = "velocity")]
     drive: Linear,
-    viscous: Linear,
+    #[serde(default)]
+    poiseuille: Linear,
     /// The lag the controller allows before the next solve [s].
     allowed_s: f64,
 }
@@ -174,7 +177,7 @@ impl Trend {
                 pressure: fresh(s.pressure_pa),
                 temperature: fresh(s.temperature_c),
                 drive: fresh(s.drive_mps),
-                viscous: fresh(s.viscous_n),
+                poiseuille: fresh(s.poiseuille_n),
                 allowed_s: 0.0,
             };
         }
@@ -197,7 +200,7 @@ impl Trend {
             pressure: self.pressure.after(s.pressure_pa, dt_s),
             temperature: self.temperature.after(s.temperature_c, dt_s),
             drive: self.drive.after(s.drive_mps, dt_s),
-            viscous: self.viscous.after(s.viscous_n, dt_s),
+            poiseuille: self.poiseuille.after(s.poiseuille_n, dt_s),
             allowed_s,
         }
     }
@@ -220,12 +223,13 @@ impl Trend {
 
     /// The kinetic friction [N] of a slip in direction `dir` (±1) that the piston does not
     /// drive, extrapolated to `lag_s` after the last solve, if the last three solves were at
-    /// rest: the film's friction at a vanishing slip speed, |viscous − dir·F_b| (the asperity
-    /// part of eq. 32 opposes the slip; the viscous one is the film's at rest).
+    /// rest: the film's friction at a vanishing slip speed, |P − dir·F_b| with P the
+    /// Poiseuille part (the asperity part of eq. 32 opposes the slip; the Couette part ∝ V
+    /// vanishes).
     pub fn creep_q_ahead(&self, dir: i8, lag_s: f64) -> Option<f64> {
         (self.solves >= 3 && self.mode == 0).then(|| {
             let fb = self.breakaway.ahead(lag_s).max(0.0);
-            (self.viscous.ahead(lag_s) - dir as f64 * fb).abs()
+            (self.poiseuille.ahead(lag_s) - dir as f64 * fb).abs()
         })
     }
 
@@ -270,7 +274,7 @@ impl Trend {
             self.pressure,
             self.temperature,
             self.drive,
-            self.viscous,
+            self.poiseuille,
         ];
         if !(lin.iter().all(|l| l.is_finite())
             && self.mode.abs() <= 1
@@ -298,7 +302,7 @@ mod tests {
             pressure_pa: p,
             temperature_c: 23.0,
             drive_mps: 1e-2,
-            viscous_n: 0.0,
+            poiseuille_n: 0.0,
         }
     }
 
@@ -391,8 +395,8 @@ mod tests {
         ));
     }
 
-    /// At rest the trend gives a creep's kinetic friction from the breakaway and the viscous
-    /// friction of the film at rest: by hand, F_b = 70 N and a Poiseuille force of −0.2 N
+    /// At rest the trend gives a creep's kinetic friction from the breakaway and the
+    /// Poiseuille friction of the film: by hand, F_b = 70 N and a Poiseuille force of −0.2 N
     /// (API sign) give |−0.2 − 70| = 70.2 N for a creep towards the disc (dir +1: the
     /// asperity part −dir·F_b) and |−0.2 + 70| = 69.8 N the other way. A trend of driven
     /// slips has none; neither has one of fewer than three solves.
@@ -406,7 +410,7 @@ mod tests {
             mode: 0,
             q_n: 70.0,
             breakaway_n: 70.0,
-            viscous_n: -0.2,
+            poiseuille_n: -0.2,
             drive_mps: 0.0,
             ..sample(70.0, 1e6)
         };
@@ -423,6 +427,25 @@ mod tests {
             driven = driven.after_solve(&sample(70.0, 1e6), 1e-4, &par);
         }
         assert_eq!(driven.creep_q_ahead(1, 1e-4), None);
+    }
+
+    /// A trend saved by aeb8579 (its drive named `velocity`, no Poiseuille trend) still
+    /// loads: the drive keeps its value, the Poiseuille trend is zero.
+    #[test]
+    fn a_trend_of_an_older_build_loads() {
+        let lin = |at: f64| format!(r#"{{"at":{at},"rate_per_s":0.0}}"#);
+        let old = format!(
+            r#"{{"mode":1,"solves":3,"q":{},"breakaway":{},"pressure":{},"temperature":{},"velocity":{},"allowed_s":0.001}}"#,
+            lin(40.0),
+            lin(41.0),
+            lin(1e6),
+            lin(23.0),
+            lin(0.01)
+        );
+        let t: Trend = serde_json::from_str(&old).unwrap();
+        assert_eq!(t.drive_ahead(0.0), 0.01);
+        assert_eq!(t.poiseuille, Linear::default());
+        assert!(t.check().is_ok());
     }
 
     /// An input jump that q's history cannot know of, or a change of mode, breaks the trend at

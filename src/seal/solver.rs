@@ -69,6 +69,10 @@ pub struct ContactSolution {
     pub friction_n: f64,
     /// Viscous part (Couette + Poiseuille, eq. 31) [N], API sign.
     pub friction_viscous_n: f64,
+    /// Its Poiseuille part −(h/2)·∂p/∂y [N], API sign: with the asperity part, the friction
+    /// of a slip at a vanishing speed (the Couette part ∝ V vanishes).
+    #[serde(default)]
+    pub friction_poiseuille_n: f64,
     /// Asperity part (eq. 32) [N], API sign.
     pub friction_asperity_n: f64,
     /// Breakaway (maximum static) friction f_c·∫p_c dA [N], magnitude.
@@ -1313,6 +1317,7 @@ fn write_solution(
     let sol = &mut ws.sol;
     sol.friction_n = friction;
     sol.friction_viscous_n = viscous;
+    sol.friction_poiseuille_n = api_force(fr.poiseuille_n);
     sol.friction_asperity_n = asperity;
     sol.breakaway_friction_n = fr.breakaway_n;
     sol.static_contact_force_n = fsc;
@@ -1444,6 +1449,7 @@ fn check_finite(s: &ContactSolution) -> Result<(), SolveError> {
     let scalars = [
         s.friction_n,
         s.friction_viscous_n,
+        s.friction_poiseuille_n,
         s.friction_asperity_n,
         s.breakaway_friction_n,
         s.static_contact_force_n,

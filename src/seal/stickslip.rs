@@ -206,7 +206,7 @@ impl FilmState {
             mode: solved.mode,
             q_n: solved.q_n,
             breakaway_n: sol.breakaway_friction_n,
-            viscous_n: sol.friction_viscous_n,
+            poiseuille_n: sol.friction_poiseuille_n,
             pressure_pa: input.pressure_pa,
             temperature_c: input.temperature_c,
             drive_mps: solved.drive_mps,
@@ -888,9 +888,10 @@ impl SealDrag {
                 let sl = Slip::new(&self.state, tr, dt, q_hat, kt);
                 Between::Skip(Mapped::creep(&self.state, tr, &sl, kt, dt, q_hat, false))
             }
-            Verdict::Extrapolate(_) => Between::Break,
-            Verdict::Due => Between::Due(fb_hat),
-            Verdict::Break => Between::Break,
+            // Due, but beyond that limit: solving the lag at this step's creep speed would
+            // integrate time at a speed that did not hold during it.
+            Verdict::Due if excess <= par.tolerance_n(q_hat) => Between::Due(fb_hat),
+            Verdict::Extrapolate(_) | Verdict::Due | Verdict::Break => Between::Break,
         }
     }
 
@@ -1015,8 +1016,8 @@ impl SealDrag {
             sl
         } else {
             // A slip the piston does not drive: the slip speed at which the film's kinetic
-            // friction is the shear that is left, from the extrapolated friction if the film
-            // was already slipping this way, else from the breakaway.
+            // friction is the shear that is left, from the trend's friction of a vanishing
+            // slip speed if the film was at rest, else from the breakaway.
             let dir = tr.e_trial.signum();
             let q_ref = (from.trend.creep_q_ahead(dir as i8, dt_film))
                 .filter(|q| *q < (kt * tr.e_trial).abs())
