@@ -426,7 +426,7 @@ fn domain_message(
 /// A step output inside the model's domain: travel within the stroke, deflection within the
 /// seal's section, magnitudes that are magnitudes. Errors name the field and the limit.
 fn check_domain(p: &SealParams, o: &StepOutput) -> Result<(), String> {
-    let (stroke, dmax) = (stroke_m(p), deflection_limit_m(p));
+    let stroke = stroke_m(p);
     finite_outputs(o)?;
     if o.piston_position_m.abs() > stroke {
         return Err(format!(
@@ -434,12 +434,7 @@ fn check_domain(p: &SealParams, o: &StepOutput) -> Result<(), String> {
             o.piston_position_m
         ));
     }
-    if o.seal_deflection_m.abs() > dmax {
-        return Err(format!(
-            "seal deflection {} m is beyond the seal's radial section +-{dmax} m ((cylinder_inner_diameter_m - piston_diameter_m)/2)",
-            o.seal_deflection_m
-        ));
-    }
+    p.check_deflection(o.seal_deflection_m)?;
     let magnitudes = [
         ("retraction", o.retraction_m),
         ("restoring_force", o.restoring_force_n),

@@ -216,7 +216,7 @@ impl Trend {
         (self.solves >= 3).then(|| self.breakaway.ahead(lag_s).max(0.0))
     }
 
-    /// The drive of a slip (v − ṡ; 0 stuck) extrapolated to `lag_s` after the last solve.
+    /// The drive of a slip (v − ṡ; 0 at rest) extrapolated to `lag_s` after the last solve.
     pub fn drive_ahead(&self, lag_s: f64) -> f64 {
         self.drive.ahead(lag_s)
     }

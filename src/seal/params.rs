@@ -65,6 +65,18 @@ impl SealParams {
     pub fn radial_section_m(&self) -> f64 {
         0.5 * (self.cylinder_inner_diameter_m - self.piston_diameter_m)
     }
+    /// The seal's axial deflection `d_m` [m] within the radial section: a shear strain of 1 of
+    /// the seal body, far outside its linear shear law. The one home of that bound (a step
+    /// before its commit, a restored state, the FMU's outputs).
+    pub fn check_deflection(&self, d_m: f64) -> Result<(), String> {
+        let dmax = self.radial_section_m();
+        if d_m.is_finite() && d_m.abs() <= dmax {
+            return Ok(());
+        }
+        Err(format!(
+            "seal deflection {d_m} m is beyond the seal's radial section +-{dmax} m ((cylinder_inner_diameter_m - piston_diameter_m)/2)"
+        ))
+    }
     /// Free (uninstalled) radial section of the seal [m]: h_groove·(1 + s), the installed
     /// radial interference being ΔR = s·h_groove.
     pub fn free_radial_section_m(&self) -> f64 {

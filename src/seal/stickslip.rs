@@ -202,9 +202,15 @@ impl FilmState {
         dt_film: f64,
         solved: Solved,
     ) {
+        // The trend's q: the breakaway at rest, the kinetic friction of a driven slip.
+        let q_n = if solved.mode == 0 {
+            sol.breakaway_friction_n
+        } else {
+            sol.friction_n.abs()
+        };
         let sample = Sample {
             mode: solved.mode,
-            q_n: solved.q_n,
+            q_n,
             breakaway_n: sol.breakaway_friction_n,
             poiseuille_n: sol.friction_poiseuille_n,
             pressure_pa: input.pressure_pa,
@@ -506,12 +512,11 @@ impl Slip {
 }
 
 /// A film solve as the trend records it (`multirate.rs`): the trend's mode (0 at rest:
-/// stuck, held at the limit or creeping; ±1 a slip the piston drives), its `q` [N] (the
-/// breakaway at rest, else the kinetic friction) and the drive v − ṡ [m/s] (0 at rest).
+/// stuck, held at the limit or creeping; ±1 a slip the piston drives) and the drive v − ṡ
+/// [m/s] (0 at rest).
 #[derive(Clone, Copy)]
 struct Solved {
     mode: i8,
-    q_n: f64,
     drive_mps: f64,
 }
 
@@ -536,10 +541,11 @@ struct Mapped {
     q_n: f64,
     /// Slip speed [m/s] (0 when stuck).
     v_slip: f64,
-    /// The piston drives the slip ([`Slip::driven`]; false when stuck).
-    driven: bool,
-    /// What drives a slip from outside, v − ṡ [m/s] (`Trial::relative_speed_mps`; 0 when
-    /// stuck): the multi-rate trend's input.
+    /// The multi-rate trend's mode of the step: ±1 a slip the piston drives that way
+    /// ([`Slip::driven`]), 0 at rest (stuck, held at the limit, creeping).
+    mode: i8,
+    /// What drives a slip from outside, v − ṡ [m/s] (`Trial::relative_speed_mps`; 0 at
+    /// rest): the multi-rate trend's input.
     drive_mps: f64,
     /// Force of the seal on the piston [N].
     friction: f64,
@@ -558,7 +564,7 @@ impl Mapped {
             solved,
             q_n: fb,
             v_slip: 0.0,
-            driven: false,
+            mode: 0,
             drive_mps: 0.0,
             friction: -kt * tr.e_trial,
         }
@@ -580,7 +586,8 @@ impl Mapped {
         let left = (tr.e_trial.abs() - sl.v_slip.abs() * dt).max(0.0);
         let mut m = Self::slip(s0, tr, sl, kt, kt * left, solved);
         m.q_n = q_n;
-        m.driven = false;
+        m.mode = 0;
+        m.drive_mps = 0.0;
         m
     }
 
@@ -598,7 +605,7 @@ impl Mapped {
             solved,
             q_n,
             v_slip: sl.v_slip,
-            driven: true,
+            mode: sl.dir as i8,
             drive_mps: tr.relative_speed_mps,
             friction: -sl.dir * fk,
         }
@@ -672,13 +679,7 @@ impl SealDrag {
         }
         self.film.check(n, ny)?;
         let s = &self.state;
-        let section = self.params.radial_section_m();
-        if !(s.deflection_m.is_finite() && s.deflection_m.abs() <= section) {
-            return Err(format!(
-                "seal deflection {} m outside [-{section}, {section}] m (the radial section)",
-                s.deflection_m
-            ));
-        }
+        self.params.check_deflection(s.deflection_m)?;
         let cap = self.params.groove_chamfer_width_m;
         if !(s.shift_m.is_finite() && (0.0..=cap).contains(&s.shift_m)) {
             return Err(format!(
@@ -794,13 +795,9 @@ impl SealDrag {
     /// within the radial section (a shear strain of 1 of the seal body, far outside its
     /// linear shear law), finite forces and slip speed, and a solved film's finite outputs.
     fn admissible(&self, m: &Mapped) -> Result<(), SolveError> {
-        let dmax = self.params.radial_section_m();
-        let d = m.s.deflection_m;
-        if !(d.is_finite() && d.abs() <= dmax) {
-            return Err(SolveError::OutOfDomain(format!(
-                "seal deflection {d} m is beyond the seal's radial section +-{dmax} m ((cylinder_inner_diameter_m - piston_diameter_m)/2)"
-            )));
-        }
+        (self.params)
+            .check_deflection(m.s.deflection_m)
+            .map_err(SolveError::OutOfDomain)?;
         let sol = if m.slipped {
             &self.sol_slip
         } else {
@@ -881,16 +878,16 @@ impl SealDrag {
         let Some(q_hat) = film.trend.creep_q_ahead(dir, dt_film) else {
             return Between::Break;
         };
-        let excess = (kt * tr.e_trial).abs() - q_hat;
+        let near_limit = (kt * tr.e_trial).abs() - q_hat <= par.tolerance_n(q_hat);
         let (p, t_c) = (input.pressure_pa, input.temperature_c);
         match film.trend.classify(0, dt_film, p, t_c, 0.0, &par) {
-            Verdict::Extrapolate(_) if excess <= par.tolerance_n(q_hat) => {
+            Verdict::Extrapolate(_) if near_limit => {
                 let sl = Slip::new(&self.state, tr, dt, q_hat, kt);
                 Between::Skip(Mapped::creep(&self.state, tr, &sl, kt, dt, q_hat, false))
             }
-            // Due, but beyond that limit: solving the lag at this step's creep speed would
-            // integrate time at a speed that did not hold during it.
-            Verdict::Due if excess <= par.tolerance_n(q_hat) => Between::Due(fb_hat),
+            // Beyond that limit a due lag is not solved at this step's creep speed either: it
+            // would integrate time at a speed that did not hold during it.
+            Verdict::Due if near_limit => Between::Due(fb_hat),
             Verdict::Extrapolate(_) | Verdict::Due | Verdict::Break => Between::Break,
         }
     }
@@ -928,15 +925,9 @@ impl SealDrag {
             film_tmp,
             sol,
         )?;
-        let q_n = if mode == 0 {
-            sol.breakaway_friction_n
-        } else {
-            sol.friction_n.abs()
-        };
         // The skipped steps followed the trend of their drive (module docs of multirate.rs).
         let solved = Solved {
             mode,
-            q_n,
             drive_mps: film.trend.drive_ahead(film.lag_s),
         };
         film_caught.clone_from(film);
@@ -1054,7 +1045,7 @@ impl SealDrag {
             solved,
             q_n,
             v_slip,
-            driven,
+            mode,
             drive_mps,
             friction,
         } = m;
@@ -1066,18 +1057,8 @@ impl SealDrag {
                 &self.sol_stick
             };
             let dt_film = dt + self.film.lag_s;
-            // At rest the trend follows the breakaway (`multirate.rs`).
-            let at_rest = !(slipped && driven);
-            let solved_as = Solved {
-                mode: if at_rest { 0 } else { s.slip_dir },
-                q_n: if at_rest {
-                    sol.breakaway_friction_n
-                } else {
-                    q_n
-                },
-                drive_mps: if at_rest { 0.0 } else { drive_mps },
-            };
             let p = &self.params;
+            let solved_as = Solved { mode, drive_mps };
             self.film
                 .advance(p, input, sol, &self.ws, dt_film, solved_as);
             (
