@@ -274,6 +274,9 @@
     <!-- 59 --><ScalarVariable name="outer_pad_contact_force" valueReference="15" causality="output" variability="continuous" description="Outer (finger-side) pad/disc contact force">
       <Real unit="N"/>
     </ScalarVariable>
+    <!-- 60 --><ScalarVariable name="substep_tolerance" valueReference="143" causality="parameter" variability="fixed" initial="exact" description="0: every sub-step is max_substep long; above 0: sub-steps from max_substep up to the whole communication step, each as long as step doubling keeps its displacements and pressures (as displacements) within this per sub-step">
+      <Real unit="m" start="0" min="0" max="1e-6"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

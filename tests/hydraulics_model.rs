@@ -350,6 +350,51 @@ fn halving_the_step_changes_outputs_by_less_than_one_percent() {
     }
 }
 
+/// Error-controlled sub-steps (`substep_tolerance`, docs/hydraulics.md) on 2 ms host steps:
+/// each sub-step is still one implicit-Euler step, which conserves the fluid volume whatever
+/// its length (the balance holds to the Newton tolerances, as in
+/// `fluid_volume_is_conserved`); the answers approach the fixed sub-steps' as the tolerance
+/// shrinks; and at the variable-step master's 3e-11 m they agree with them within the 1 % of
+/// the step-halving test above.
+#[test]
+fn error_controlled_substeps_conserve_volume_and_approach_fixed_substeps() {
+    let stroke = |t| trapezoid(t, 6.04e-3, 36.39e-3, 2.0);
+    let with = |tol: f64| {
+        let p = HydraulicParams {
+            substep_tolerance: tol,
+            ..HydraulicParams::default()
+        };
+        run_with(p, 2e-3, 14.0, seal_while_applied, stroke)
+    };
+    let fixed = summary(&with(0.0));
+    // The largest difference from the fixed sub-steps, relative as in the halving test.
+    let deviation = |r: &Run| {
+        let s = summary(r);
+        (0..5)
+            .map(|k| {
+                let floor = if k == 4 { 1e3 } else { 1e-6 };
+                (s[k] - fixed[k]).abs() / fixed[k].abs().max(floor)
+            })
+            .fold(0.0, f64::max)
+    };
+    let (loose, tight) = (with(3e-9), with(3e-11));
+    let (d_loose, d_tight) = (deviation(&loose), deviation(&tight));
+    println!("deviation from fixed sub-steps: tol 3e-9 m {d_loose:e}, 3e-11 m {d_tight:e}");
+    assert!(d_tight < d_loose, "{d_tight} vs {d_loose}");
+    assert!(d_tight < 0.01, "{d_tight}");
+    let peak = tight
+        .outs
+        .iter()
+        .map(|(_, o)| o.piston_displacement_m * 3.494e-3)
+        .fold(0.0, f64::max);
+    let vb = tight.model.volume_balance();
+    assert!(
+        vb.error().abs() < 1e-9 * peak,
+        "volume error {:e}",
+        vb.error()
+    );
+}
+
 #[test]
 fn bitwise_deterministic_and_state_roundtrips() {
     let pedal = |t: f64| trapezoid(t, 6.04e-3, 36.39e-3, 1.0);

@@ -185,14 +185,11 @@ impl BrakeHydraulics {
             )));
         }
         let hmax = self.params.max_substep;
-        let n = (h_s / hmax).ceil().max(1.0);
-        if n > 1e7 {
+        if (h_s / hmax).ceil() > 1e7 {
             return Err(HydraulicError(format!(
                 "step h={h_s} s needs more than 1e7 sub-steps of {hmax} s"
             )));
         }
-        let n = n as usize;
-        let mut state = self.state;
         let by_pressure = self.params.pressure_drive >= 0.5;
         // The driving value ramped over the step: pedal travel, or the pressure demand.
         let (p0, p1) = if by_pressure {
@@ -200,27 +197,120 @@ impl BrakeHydraulics {
         } else {
             (self.pedal_m, input.pedal_travel_m)
         };
-        for k in 0..n {
-            let (fa, fb) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
-            let (pa, pb) = (p0 + (p1 - p0) * fa, p0 + (p1 - p0) * fb);
-            // Both are >= 0: neither a pedal nor a pushrod pulls the piston.
-            let (da, db) = if by_pressure {
-                (pa.max(0.0), pb.max(0.0))
-            } else {
-                (
-                    pa.max(0.0) / self.params.pedal_ratio,
-                    pb.max(0.0) / self.params.pedal_ratio,
-                )
-            };
-            state = self
-                .substep(&state, da, db, h_s / n as f64, input.seal_force_n, 0)
-                .map_err(|e| HydraulicError(format!("t={:.6} s: {}", t_s + h_s * fa, e.0)))?;
+        // The drive at fraction f of the step; both are >= 0: neither a pedal nor a pushrod
+        // pulls the piston.
+        let ratio = if by_pressure {
+            1.0
+        } else {
+            self.params.pedal_ratio
+        };
+        let drive = |f: f64| (p0 + (p1 - p0) * f).max(0.0) / ratio;
+        let seal = input.seal_force_n;
+        // Step doubling costs three solves a try: below four fixed sub-steps it cannot win.
+        let tol = self.params.substep_tolerance;
+        let state = if tol > 0.0 && h_s >= 4.0 * hmax {
+            self.controlled_substeps(&drive, h_s, seal, tol)
+        } else {
+            self.fixed_substeps(&drive, h_s, seal)
         }
+        .map_err(|(f, e)| HydraulicError(format!("t={:.6} s: {}", t_s + h_s * f, e.0)))?;
         self.state = state;
         self.pedal_m = input.pedal_travel_m;
         self.demand_pa = input.pressure_demand_pa;
         self.last = self.compute_output(input.seal_force_n);
         Ok(self.last)
+    }
+
+    /// `ceil(h_s / max_substep)` equal sub-steps; an error carries the fraction of the step
+    /// at which it arose.
+    fn fixed_substeps(
+        &self,
+        drive: &dyn Fn(f64) -> f64,
+        h_s: f64,
+        seal: f64,
+    ) -> Result<State, (f64, HydraulicError)> {
+        let n = (h_s / self.params.max_substep).ceil().max(1.0) as usize;
+        let mut state = self.state;
+        for k in 0..n {
+            let (fa, fb) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
+            state = self
+                .substep(&state, drive(fa), drive(fb), h_s / n as f64, seal, 0)
+                .map_err(|e| (fa, e))?;
+        }
+        Ok(state)
+    }
+
+    /// Sub-steps from `max_substep` up to the whole step, each as long as step doubling
+    /// allows: a sub-step of h is taken once whole and once as two halves, and the halves are
+    /// kept when their difference, as a displacement, is within `tol` [m].
+    fn controlled_substeps(
+        &self,
+        drive: &dyn Fn(f64) -> f64,
+        h_s: f64,
+        seal: f64,
+        tol: f64,
+    ) -> Result<State, (f64, HydraulicError)> {
+        let hmin = self.params.max_substep;
+        let mut state = self.state;
+        let (mut t, mut h) = (0.0, h_s);
+        while t < h_s {
+            let rest = h_s - t;
+            let last = h >= rest * (1.0 - 1e-9);
+            let ht = if last { rest } else { h };
+            let (fa, fb) = (t / h_s, if last { 1.0 } else { (t + ht) / h_s });
+            if ht <= hmin * (1.0 + 1e-9) {
+                state = self
+                    .substep(&state, drive(fa), drive(fb), ht, seal, 0)
+                    .map_err(|e| (fa, e))?;
+                t = if last { h_s } else { t + ht };
+                h = 2.0 * hmin;
+                continue;
+            }
+            let fm = 0.5 * (fa + fb);
+            let whole = self.substep(&state, drive(fa), drive(fb), ht, seal, 0);
+            let halves = self
+                .substep(&state, drive(fa), drive(fm), 0.5 * ht, seal, 0)
+                .and_then(|m| self.substep(&m, drive(fm), drive(fb), 0.5 * ht, seal, 0));
+            let err = match (&whole, &halves) {
+                (Ok(w), Ok(hv)) => self.doubling_error(w, hv, ht, tol),
+                _ => f64::INFINITY,
+            };
+            if err <= 1.0 {
+                state = halves.map_err(|e| (fa, e))?;
+                t = if last { h_s } else { t + ht };
+                h = ht * (0.9 / err.sqrt()).min(2.0);
+            } else {
+                h = (ht * (0.9 / err.sqrt()).max(0.2)).max(hmin);
+            }
+        }
+        Ok(state)
+    }
+
+    /// The largest difference between two results of one sub-step of length `h`, each
+    /// counted as the displacement it amounts to, over `tol` [m]: positions and pre-sliding
+    /// deflections as they are, a node pressure through the node's compliance over the caliper
+    /// piston's area, the line flow's volume over h on that area. Velocities are left out:
+    /// they are the fast modes implicit Euler damps (docs/hydraulics.md), and what the answers
+    /// read (gaps, pad forces, pressures) is counted already.
+    fn doubling_error(&self, a: &State, b: &State, h: f64, tol: f64) -> f64 {
+        let d = &self.derived;
+        let per_pa_m = d.compliance_caliper / d.area_caliper;
+        let per_pa_master_m = d.compliance_master / d.area_caliper;
+        [
+            a.x_p - b.x_p,
+            a.x_1 - b.x_1,
+            a.x_2 - b.x_2,
+            a.s_m - b.s_m,
+            a.z_in - b.z_in,
+            a.z_pin - b.z_pin,
+            a.z_out - b.z_out,
+            (a.p_c - b.p_c) * per_pa_m,
+            (a.p_m - b.p_m) * per_pa_master_m,
+            (a.q - b.q) * h / d.area_caliper,
+        ]
+        .iter()
+        .fold(0.0_f64, |m, e| m.max(e.abs()))
+            / tol
     }
 
     /// One implicit-Euler sub-step with the drive going from `sa` to `sb` (master travel
