@@ -7,7 +7,7 @@ use super::{
     AssessError, Backend, ConditionRun, ConditionSpec, PaperTorque, ProfileRule, RunOptions,
     SettleParams, Setup, VehicleParams, VerdictLimits, run_one,
 };
-use crate::cosim::CosimParams;
+use crate::cosim::{AdaptiveParams, CosimParams};
 use crate::hydraulics::HydraulicParams;
 use crate::seal::SealParams;
 use crate::units::KELVIN_OFFSET;
@@ -29,6 +29,9 @@ pub struct PointOptions {
     pub temperature_c: f64,
     pub backend: Backend,
     pub fmu_dir: PathBuf,
+    /// The variable-step master (docs/cosim.md), with the hydraulics' error-controlled
+    /// sub-steps it comes with; None: every step is `step_s`.
+    pub adaptive: Option<AdaptiveParams>,
 }
 
 /// The one home of the run defaults the command line, the bench and the Python binding
@@ -43,18 +46,26 @@ impl Default for PointOptions {
             temperature_c: cosim.seal_temperature_k - KELVIN_OFFSET,
             backend: Backend::InProcess,
             fmu_dir: PathBuf::from("target/fmu"),
+            adaptive: None,
         }
     }
 }
 
 /// The setup `sealdrag assess` builds from these options with no `--set` (see its `run`).
 pub fn setup_of(o: &PointOptions) -> Setup {
-    let hydraulics = HydraulicParams::default();
+    let hydraulics = HydraulicParams {
+        substep_tolerance: o
+            .adaptive
+            .as_ref()
+            .map_or(0.0, |a| a.hydraulics_substep_tolerance_m),
+        ..HydraulicParams::default()
+    };
     Setup {
         seal: SealParams::default(),
         cosim: CosimParams {
             step_s: o.step_s,
             seal_temperature_k: o.temperature_c + KELVIN_OFFSET,
+            adaptive: o.adaptive.clone(),
             ..CosimParams::default()
         },
         vehicle: VehicleParams::default(),

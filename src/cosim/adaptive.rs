@@ -31,6 +31,12 @@ pub struct AdaptiveParams {
     pub tol_velocity_mps: f64,
     /// Change of the caliper pressure over one step that counts as err = 1 \[Pa\].
     pub tol_pressure_pa: f64,
+    /// The hydraulics' `substep_tolerance` \[m\] that goes with this master (set by
+    /// [`crate::assess::point::setup_of`]): its sub-steps then grow with the master's steps
+    /// where the motion is quiet. 3e-11 m per sub-step keeps the end pad forces of the
+    /// built-in conditions within 0.06 N (2 nm of pad compression) of fixed sub-steps
+    /// (tests/cosim_adaptive.rs).
+    pub hydraulics_substep_tolerance_m: f64,
 }
 
 impl Default for AdaptiveParams {
@@ -40,6 +46,7 @@ impl Default for AdaptiveParams {
             tol_seal_force_n: 0.5,
             tol_velocity_mps: 1e-4,
             tol_pressure_pa: 1e4,
+            hydraulics_substep_tolerance_m: 3e-11,
         }
     }
 }

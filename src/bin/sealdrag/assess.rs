@@ -161,13 +161,13 @@ fn setup_of(args: &AssessArgs) -> anyhow::Result<Setup> {
         temperature_c: args.temperature,
         backend: args.backend.into(),
         fmu_dir: sealdrag::cosim::fmu::default_fmu_dir(),
+        adaptive: args.adaptive.then(|| sealdrag::cosim::AdaptiveParams {
+            h_max_s: args.max_step,
+            ..Default::default()
+        }),
     };
     let mut setup = point::setup_of(&o);
     setup.cosim.seal_failure = args.seal_failure.into();
-    setup.cosim.adaptive = args.adaptive.then(|| sealdrag::cosim::AdaptiveParams {
-        h_max_s: args.max_step,
-        ..Default::default()
-    });
     setup.jobs = args.jobs;
     if let Some(path) = &args.config {
         let mut file = sealdrag::config::ParamSet {
