@@ -48,3 +48,36 @@ fn bench_from_another_directory_prints_only_what_ran() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("no item 9"));
 }
+
+/// Item 6 (the Monte Carlo's cost, issue 23) at 2 samples: its keys with their targets, and
+/// `mc_wall_s_200x3` only when the sweep has the 200 samples its target is for.
+#[test]
+fn bench_item_6_reports_the_monte_carlo_keys() {
+    let o = Command::new(env!("CARGO_BIN_EXE_sealdrag"))
+        .args(["bench", "--items", "6", "--mc-samples", "2", "--json"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let targets = &v["targets"];
+    for key in ["loop_cpu_s_condition_2", "mc_scaling_2_over_1"] {
+        let t = &targets[key];
+        assert!(t["value"].as_f64().is_some_and(|x| x > 0.0), "{key}: {t}");
+        assert!(t["pass"].is_boolean(), "{key}: {t}");
+    }
+    assert_eq!(targets["loop_cpu_s_condition_2"]["target"], "<= 0.1");
+    assert!(targets.get("mc_wall_s_200x3").is_none(), "{targets}");
+    let mc = &v["monte_carlo"];
+    assert_eq!(mc["samples"], 2);
+    assert!(
+        mc["wall_s_2_workers"].as_f64().is_some_and(|x| x > 0.0),
+        "{mc}"
+    );
+    assert!(
+        mc["loop_cpu_s_condition_2_fixed_step"]
+            .as_f64()
+            .is_some_and(|x| x > 0.0)
+    );
+    assert_eq!(v["items_run"], serde_json::json!([6]));
+}

@@ -15,6 +15,10 @@
 //!    through both packaged FMUs in the project's master (`sealdrag::cosim`) at h = 0.1 ms:
 //!    `closed_loop_real_time_factor`.
 //!
+//! 6. The Monte Carlo's cost (bench/montecarlo.rs): one condition-2 loop's CPU time in a
+//!    ready process, and `--mc-samples` Latin-hypercube samples × the three conditions on 2
+//!    workers and on 1 (`loop_cpu_s_condition_2`, `mc_wall_s_200x3`, `mc_scaling_2_over_1`).
+//!
 //! Each headline figure is printed with its target and pass/fail (`targets` in the JSON);
 //! the bench reports them, it asserts none.
 //!
@@ -24,6 +28,8 @@
 use std::time::Instant;
 
 use anyhow::Context;
+
+mod montecarlo;
 
 use sealdrag::seal::{SealDrag, SealInput, SealParams, SolverKind, solve_point};
 
@@ -54,6 +60,10 @@ pub struct BenchArgs {
     /// points the reference's iterate leaves the GW table and each evaluation integrates).
     #[arg(long, default_value_t = 30.0)]
     pub reference_budget_s: f64,
+    /// Latin-hypercube samples of item 6's Monte Carlo (each runs the three conditions);
+    /// `mc_wall_s_200x3` has its target at 200.
+    #[arg(long, default_value_t = 200)]
+    pub mc_samples: usize,
     /// Internal: time one reference cold solve of BENCH_POINTS[i] in this process and print
     /// `{"s": seconds, "friction_n": F}` (or `{"error": ...}`).
     #[arg(long, hide = true)]
@@ -775,6 +785,7 @@ struct Figures {
     lp_stuck: LoopFigures,
     lps: LoopFigures,
     closed: ClosedLoopFigures,
+    mc: montecarlo::McFigures,
 }
 
 impl Figures {
@@ -880,6 +891,15 @@ fn measure(args: &BenchArgs, want: &impl Fn(u32) -> bool) -> anyhow::Result<Figu
     } else {
         nan_closed()
     };
+    let mc = if want(6) {
+        report(
+            "item 6",
+            montecarlo::measure(args.mc_samples).context("item 6 (Monte Carlo)"),
+            || montecarlo::McFigures::nan(args.mc_samples),
+        )
+    } else {
+        montecarlo::McFigures::nan(args.mc_samples)
+    };
     Ok(Figures {
         pts,
         pts_r,
@@ -891,6 +911,7 @@ fn measure(args: &BenchArgs, want: &impl Fn(u32) -> bool) -> anyhow::Result<Figu
         lp_stuck,
         lps,
         closed,
+        mc,
     })
 }
 
@@ -936,6 +957,24 @@ fn targets(f: &Figures, want: &impl Fn(u32) -> bool) -> Vec<TargetRow> {
             f.closed.real_time_factor,
             Target::AtLeast(10.0),
             want(5),
+        ),
+        (
+            "loop_cpu_s_condition_2",
+            f.mc.loop_cpu_s,
+            Target::AtMost(0.1),
+            want(6),
+        ),
+        (
+            "mc_wall_s_200x3",
+            f.mc.wall_s_2,
+            Target::AtMost(60.0),
+            want(6) && f.mc.samples == 200,
+        ),
+        (
+            "mc_scaling_2_over_1",
+            f.mc.scaling(),
+            Target::AtLeast(1.8),
+            want(6),
         ),
     ]
     .into_iter()
@@ -1013,6 +1052,17 @@ fn figures_json(
             "steady": closed.steady,
             "via": "both packaged FMUs (fmi2::import) in crate::cosim, as `sealdrag assess`",
         },
+        "monte_carlo": {
+            "loop_cpu_s_condition_2": f.mc.loop_cpu_s,
+            "loop_cpu_s_condition_2_fixed_step": f.mc.loop_cpu_s_fixed,
+            "samples": f.mc.samples,
+            "conditions": 3,
+            "wall_s_2_workers": f.mc.wall_s_2,
+            "wall_s_1_worker": f.mc.wall_s_1,
+            "scaling_2_over_1": f.mc.scaling(),
+            "via": "in-process, variable-step master (AdaptiveParams::default), \
+                    the default tolerances, seed 22",
+        },
         "targets": targets_json,
         "items_run": items_run,
         "cores": cores,
@@ -1078,6 +1128,20 @@ fn print_text(
             closed.peak_pressure_pa / 1e6
         );
     }
+    if want(6) {
+        let mc = &f.mc;
+        println!(
+            "6. condition 2 in-process, CPU per loop: {:.3} s variable step, {:.3} s fixed \
+             0.1 ms; Monte Carlo {} samples x 3 conditions: {:.1} s wall on 2 workers, {:.1} s \
+             on 1 ({:.2}x)",
+            mc.loop_cpu_s,
+            mc.loop_cpu_s_fixed,
+            mc.samples,
+            mc.wall_s_2,
+            mc.wall_s_1,
+            mc.scaling()
+        );
+    }
     if !targets.is_empty() {
         println!("targets:");
         for (k, v, t, pass) in targets {
@@ -1114,8 +1178,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     if let Some(i) = args.reference_point {
         return reference_point_child(i, args.roughness);
     }
-    if let Some(i) = args.items.iter().find(|i| !(1..=5).contains(*i)) {
-        anyhow::bail!("--items: there is no item {i} (items are 1, 2, 3, 4, 5)");
+    if let Some(i) = args.items.iter().find(|i| !(1..=6).contains(*i)) {
+        anyhow::bail!("--items: there is no item {i} (items are 1, 2, 3, 4, 5, 6)");
     }
     let want = |i: u32| args.items.is_empty() || args.items.contains(&i);
     let load_before = load_average();
@@ -1123,7 +1187,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
     let targets = targets(&f, &want);
     if args.json {
-        let items_run = (1..=5).filter(|&i| want(i)).collect();
+        let items_run = (1..=6).filter(|&i| want(i)).collect();
         println!(
             "{}",
             figures_json(&f, &targets, items_run, cores, &load_before)
