@@ -125,3 +125,43 @@ fn infeasible_and_invalid_conditions_are_errors() {
     assert!(build_profile(&spec(10.0, 5.0, 5.0, 0, None), &rule0()).is_err());
     assert!(build_profile(&spec(10.0, 5.0, 5.0, 1, Some(-1.0)), &rule0()).is_err());
 }
+
+/// `touches_zero` finds the profile's return to 0 between two cycles inside an interval that
+/// straddles it (the profile is linear between knots, so the knot is the minimum).
+#[test]
+fn touches_zero_inside_an_interval() {
+    let p = build_profile(&spec(20.0, 10.0, 10.0, 2, None), &rule0()).unwrap();
+    let (t_zero, _) = *p
+        .knots
+        .iter()
+        .find(|&&(t, x)| t > 0.0 && x <= 0.0)
+        .expect("two cycles return to 0 between them");
+    assert!(p.touches_zero(t_zero - 1e-4, t_zero + 1e-4));
+    assert!(p.travel_m(t_zero - 1e-4) > 0.0 && p.travel_m(t_zero + 1e-4) > 0.0);
+    assert!(!p.touches_zero(t_zero + 1e-4, t_zero + 2e-4));
+}
+
+/// Condition 2 (two cycles, vehicle route) at a fixed step that does not land on the knot
+/// between its cycles: the driver's hold of the first cycle ends at that knot, so the second
+/// cycle is held at the same target pressure, as at 0.1 ms (the peak pressure is the target
+/// plus the overshoot of one step; a hold carried over reached 2.77 MPa against 1.80).
+#[test]
+fn the_drivers_hold_ends_between_cycles_at_any_step() {
+    use sealdrag::assess::point::{PointOptions, setup_of};
+    let spec = builtin_conditions()
+        .into_iter()
+        .find(|c| c.condition.name == "condition 2")
+        .unwrap();
+    let peak = |step_s: f64| {
+        let setup = setup_of(&PointOptions {
+            step_s,
+            ..PointOptions::default()
+        });
+        let r = sealdrag::assess::run_one(&setup, &spec, &mut |_| {}).unwrap();
+        (r.indices.peak_pressure_pa, r.target_pressure_pa.unwrap())
+    };
+    let (fine, target) = peak(1e-4);
+    let (coarse, _) = peak(3e-4);
+    assert!((fine - target).abs() < 0.01 * target, "{fine} vs {target}");
+    assert!((coarse - fine).abs() < 0.01 * fine, "{coarse} vs {fine}");
+}

@@ -75,6 +75,17 @@ pub struct PedalProfile {
 }
 
 impl PedalProfile {
+    /// True when the profile is at or below 0 somewhere in [t0_s, t1_s]: at either end or at a
+    /// knot between (it is linear between knots, so its minimum over the interval is there).
+    pub fn touches_zero(&self, t0_s: f64, t1_s: f64) -> bool {
+        self.travel_m(t0_s) <= 0.0
+            || self.travel_m(t1_s) <= 0.0
+            || self
+                .knots
+                .iter()
+                .any(|&(t, x)| t > t0_s && t < t1_s && x <= 0.0)
+    }
+
     /// Pedal travel at `t_s` \[m\]: linear between knots, 0 outside.
     pub fn travel_m(&self, t_s: f64) -> f64 {
         let k = &self.knots;

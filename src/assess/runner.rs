@@ -235,6 +235,7 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
     let mut take = |sim: &mut CoSimulation<H, S>, max_ticks: u64| -> Result<Sample, AssessError> {
         let t_next = (sim.ticks() + 1) as f64 * h;
         let last = sim.last();
+        let t_before = last.t_s;
         if profile.travel_m(t_next) <= 0.0 {
             hold = None;
         } else if let Some(p) = opts.target_pressure_pa {
@@ -254,9 +255,10 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
         };
         let before = sim.ticks();
         let mut s = sim.advance(demand, max_ticks).map_err(AssessError::Cosim)?;
-        // A long step may end where the profile is back at 0 (it lands on the knots) and the
-        // next start past it: the driver's hold ends there too.
-        if profile.travel_m(s.t_s) <= 0.0 {
+        // The profile may be back at 0 inside the step (a step that does not land on the knot
+        // between two cycles): the driver's hold ends there too, or the next cycle would be
+        // held at this cycle's travel.
+        if profile.touches_zero(t_before, s.t_s) {
             hold = None;
         }
         if let ProfileInput::Pressure { pedal_ratio } = opts.input {
