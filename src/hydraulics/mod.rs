@@ -7,19 +7,18 @@
 //! of the seal on the piston, > 0 towards the disc. SI units everywhere; pressures are gauge.
 //!
 //! Layout: [`params`] (parameters and their ranges), `model` (the physics: residual of one
-//! implicit-Euler sub-step), `integrator` (Newton on a 6-vector, no heap). The model and its
-//! choices are described in `docs/hydraulics.md`.
+//! implicit-Euler sub-step), solved by [`crate::numerics::dense_newton`] (Newton on a 6-vector,
+//! no heap). The model and its choices are described in `docs/hydraulics.md`.
 
 use serde::{Deserialize, Serialize};
 
 pub use crate::seal::ParamInfo;
 
-pub mod integrator;
 pub mod model;
 pub mod params;
 pub use params::{HydraulicParams, IntegratorParams};
 
-use integrator::{NewtonParams, newton};
+use crate::numerics::dense_newton::{NewtonParams, newton};
 use model::{Derived, MasterDrive, State, SubStep, Unknowns};
 
 #[derive(Debug, Clone, PartialEq)]

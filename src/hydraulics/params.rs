@@ -15,7 +15,7 @@ pub struct IntegratorParams {
     pub max_newton_iterations: usize,
     /// Times a sub-step may be halved after Newton failure before the step is refused.
     pub max_halvings: usize,
-    /// Relative Newton update tolerance (plus the absolute ones in `integrator.rs`).
+    /// Relative Newton update tolerance (plus the absolute ones in `mod.rs`, `substep`).
     pub rel_tolerance: f64,
 }
 

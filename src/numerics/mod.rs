@@ -3,6 +3,8 @@
 //! manufactured solutions.
 
 pub mod banded;
+pub mod continuation;
+pub mod dense_newton;
 pub mod diffusion;
 pub mod gaussian;
 pub mod newton;

@@ -1,6 +1,9 @@
-//! Numerics only: a damped-free Newton solve of a small fixed-size nonlinear system
-//! `R(y) = 0` (stack-allocated, no heap), used by the implicit-Euler step of the model.
-//! Knows nothing of brakes.
+//! Newton's method on a small fixed-size dense system `R(y) = 0` (stack-allocated, no heap),
+//! undamped, with the Jacobian equilibrated and factored here: the implicit-Euler sub-step of
+//! the hydraulics (`hydraulics`, six unknowns). It is not [`super::newton`]: that one
+//! globalises a system which computes its own direction (line search, pseudo-transient
+//! continuation); this one forms and solves the whole Jacobian, and a step that does not
+//! converge is shortened by its caller instead.
 
 use nalgebra::{SMatrix, SVector};
 
