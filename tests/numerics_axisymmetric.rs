@@ -8,7 +8,7 @@
 //! separation h (~1e-22 m at h ~ µm), so the discrete equations are bitwise those of the
 //! axisymmetric problem while the exact x-invariance test fails.
 
-use sealdrag::seal::solver::{self, Film, Start, Workspace};
+use sealdrag::seal::solver::{self, SolveRequest, Workspace};
 use sealdrag::seal::{ContactSolution, SealInput, SealParams};
 
 use crate::common::input;
@@ -19,7 +19,7 @@ fn solve(
     wear: &[f64],
     ws: &mut Workspace,
 ) -> (ContactSolution, bool) {
-    let s = solver::solve_contact_from(p, inp, Some(wear), Film::Coupled, ws, Start::Cold)
+    let s = solver::solve_contact(&SolveRequest::steady(p, inp).with_wear(Some(wear)), ws)
         .unwrap_or_else(|e| panic!("{inp:?}: {e}"));
     (s, ws.last_solve_reduced())
 }
@@ -124,8 +124,8 @@ fn rough_seal_takes_the_2d_solve() {
         ..Default::default()
     };
     let mut ws = Workspace::default();
-    let s =
-        solver::solve_contact(&p, &input(0.001, 5e6, 23.0), None, Film::Coupled, &mut ws).unwrap();
+    let req = SolveRequest::steady(&p, &input(0.001, 5e6, 23.0));
+    let s = solver::solve_contact(&req, &mut ws).unwrap();
     assert!(!ws.last_solve_reduced());
     let (nx, ny) = (p.nx(), p.ny());
     // The roughness (σ-sized node heights) makes the separation vary along x.

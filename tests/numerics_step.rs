@@ -1,7 +1,7 @@
 //! Issue 4: warm-started and cold solves agree within the solver tolerance.
 
 use sealdrag::seal::SealParams;
-use sealdrag::seal::solver::{self, Film, Start, Workspace};
+use sealdrag::seal::solver::{self, SolveRequest, Start, Workspace};
 
 // The cases run at the product's default installation (the 20 % squeeze of issue 12) and at
 // the 4 % one they were first written for (Table 3's 0.2 mm as interference).
@@ -55,11 +55,11 @@ fn warm_and_cold_agree_at(installation: SealParams) {
         let film_bound = if k == 4 { 4e-4 } else { 2e-4 };
         let sigma = p.composite_roughness_m();
         let mut ws = Workspace::default();
-        solver::solve_contact_from(&p, &a, None, Film::Coupled, &mut ws, Start::Cold).unwrap();
-        let warm =
-            solver::solve_contact_from(&p, &b, None, Film::Coupled, &mut ws, Start::Warm).unwrap();
-        let cold =
-            solver::solve_contact(&p, &b, None, Film::Coupled, &mut Workspace::default()).unwrap();
+        solver::solve_contact(&SolveRequest::steady(&p, &a), &mut ws).unwrap();
+        let warm_req = SolveRequest::steady(&p, &b).with_start(Start::Warm);
+        let warm = solver::solve_contact(&warm_req, &mut ws).unwrap();
+        let cold = solver::solve_contact(&SolveRequest::steady(&p, &b), &mut Workspace::default())
+            .unwrap();
         let rel = (warm.friction_n - cold.friction_n).abs() / cold.friction_n.abs();
         assert!(
             rel < 1e-3,

@@ -4,7 +4,7 @@
 //! "Convergence"), the python table itself and ramps through retraction stepped with
 //! `SealDrag::step` without a single failed step.
 
-use sealdrag::seal::solver::{self, Film, Start, Workspace};
+use sealdrag::seal::solver::{self, SolveRequest, Start, Workspace};
 use sealdrag::seal::{SealDrag, SealInput, SealParams, solve_point};
 
 // The installation the fold point was found at (the 4 % squeeze): at the issue-12 default
@@ -59,8 +59,9 @@ fn the_fold_point_is_the_branch_reached_by_a_fine_pressure_ramp() {
             pressure_pa: REPRO.pressure_pa * k as f64 / 20.0,
             ..REPRO
         };
-        let s = solver::solve_contact_from(&p, &inp, None, Film::Coupled, &mut ws, start)
-            .unwrap_or_else(|e| panic!("ramp step {k}: {e:?}"));
+        let req = SolveRequest::steady(&p, &inp).with_start(start);
+        let s =
+            solver::solve_contact(&req, &mut ws).unwrap_or_else(|e| panic!("ramp step {k}: {e:?}"));
         assert_eq!(
             s.continuation_steps, 0,
             "ramp step {k} needed a continuation"

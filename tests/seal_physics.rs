@@ -3,12 +3,12 @@
 //! solution, eq. 19, eq. 26) live beside their code in src/seal/*.rs and src/numerics/*.rs.
 
 use sealdrag::seal::groove;
-use sealdrag::seal::solver::{self, Film, Workspace};
 use sealdrag::seal::transient::{MarchParams, march_to_steady};
 use sealdrag::seal::{SealDrag, SealParams, SolveError, SolverKind, solve_point};
 
 // The installation these scenarios and hand numbers were written for (the 4 % squeeze); see
 // `steady_limit_sweep_at_the_default_squeeze` for the sweep at the issue-12 default.
+use crate::common::prescribed::uniform_film;
 use crate::common::{input, table3_installation};
 
 /// Zero velocity and p_cyl = 0: the Reynolds problem has zero source and zero boundary values,
@@ -50,9 +50,7 @@ fn couette_and_poiseuille_limits() {
     let p = smooth_params();
     let h = 5e-6;
     let v = 0.01;
-    let mut ws = Workspace::default();
-    let s =
-        solver::solve_contact(&p, &input(v, 0.0, 23.0), None, Film::Uniform(h), &mut ws).unwrap();
+    let s = uniform_film(&p, &input(v, 0.0, 23.0), h).unwrap();
     let eta = sealdrag::seal::fluid::viscosity0_pas(&p, 23.0);
     let area = std::f64::consts::PI * p.piston_diameter_m * s.contact_width_m;
     let couette = eta * v / h * area;
@@ -64,8 +62,7 @@ fn couette_and_poiseuille_limits() {
     );
     assert!(s.friction_asperity_n.abs() < 1e-12 * couette);
     let dp = 1e6;
-    let s2 =
-        solver::solve_contact(&p, &input(v, dp, 23.0), None, Film::Uniform(h), &mut ws).unwrap();
+    let s2 = uniform_film(&p, &input(v, dp, 23.0), h).unwrap();
     let pois = h * dp / (2.0 * s2.contact_width_m) * area;
     let area2 = std::f64::consts::PI * p.piston_diameter_m * s2.contact_width_m;
     let expect = -eta * v / h * area2 + pois;
@@ -81,16 +78,8 @@ fn couette_and_poiseuille_limits() {
 #[test]
 fn reynolds_linear_for_uniform_film() {
     let p = smooth_params();
-    let mut ws = Workspace::default();
     let pc = 2e6;
-    let s = solver::solve_contact(
-        &p,
-        &input(0.0, pc, 23.0),
-        None,
-        Film::Uniform(3e-6),
-        &mut ws,
-    )
-    .unwrap();
+    let s = uniform_film(&p, &input(0.0, pc, 23.0), 3e-6).unwrap();
     let (nx, ny) = (s.nx, s.ny);
     for j in 0..ny {
         let exact = pc * (j as f64 + 0.5) / ny as f64;

@@ -86,7 +86,7 @@ fn envelope_grid(p: &SealParams, temperatures_c: &[f64]) {
 #[test]
 fn percolation_seals_a_gap_whose_open_area_does_not_connect() {
     use sealdrag::seal::FlowModel;
-    use sealdrag::seal::solver::flow_gap;
+    use sealdrag::seal::film::flow_gap;
     let (sigma, floor) = (1.7e-6, 1.7e-8);
     for t in [-3.0, -1.0, -0.1, 0.0] {
         let (g, dg) = flow_gap(sigma, t, floor, FlowModel::Percolation);

@@ -2,7 +2,7 @@
 //! (`∂x(kx ∂x p) + ∂y(ky ∂y p) = f`), optionally projected onto `p ≥ lower_bound`.
 //!
 //! This is the paper's "point SOR" scheme (§4.1, relaxation factor β = 1.59): the Reynolds
-//! pressure of the reference solver (`solver = 1`) and of a prescribed film.
+//! pressure of the reference solver (`solver = 1`) and of the prescribed films of the tests.
 //!
 //! Discretisation (finite volume, cell-centred, see `diffusion`): for cell (i, j)
 //! `kx_e (p_E − p_P)/dx² − kx_w (p_P − p_W)/dx² + ky_n (p_N − p_P)/dy² − ky_s (p_P − p_S)/dy²

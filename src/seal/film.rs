@@ -1,11 +1,12 @@
-//! Film thickness: the paper's initial film (eqs. 22–24) and the rough film (eq. 6) from a
-//! seeded Gaussian roughness realisation.
+//! Film thickness: the paper's initial film (eqs. 22–24), the rough film (eq. 6) from a
+//! seeded Gaussian roughness realisation, and the Reynolds flow gap of a rough gap
+//! ([`flow_gap`], `flow_model`).
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use super::SealParams;
+use super::{FlowModel, SealParams, contact, percolation};
 
 /// Largest I of eq. 24 for which eq. 23 has a real root: 3.6305 − 5.0684·log10(I) ≥ 0.
 pub const EQ23_I_MAX: f64 = 5.203_6;
@@ -50,6 +51,38 @@ pub fn roughness_realisation(p: &SealParams, n: usize) -> Vec<f64> {
     (0..n)
         .map(|_| s * (n1.sample(&mut rng) + n2.sample(&mut rng)))
         .collect()
+}
+
+/// The Reynolds flow gap \[m\] and its derivative d/dh.
+///
+/// `ExpectedGap`: the expected gap g = σ·F_1(−t) joined smoothly to the floor f
+/// (`film_gap_floor_ratio`·σ) as (g⁴ + f⁴)^{1/4}. A hard max(g, f) has a kink that the Newton
+/// iteration of the coupled system cannot cross when many cells sit near it (no descent
+/// direction); the blend equals g for g ≫ f and f for g ≪ f.
+///
+/// `Percolation`: the gap whose cube is the effective-medium conductance of the rough gap plus
+/// the floor's, g³ = σ³·c_e(t) + f³ (conductances of parallel paths add): f alone below the
+/// percolation threshold t = 0, where the open area does not connect.
+pub fn flow_gap(sigma: f64, t: f64, floor: f64, model: FlowModel) -> (f64, f64) {
+    if model == FlowModel::Percolation {
+        let (c, dc) = percolation::conductance(t);
+        let g3 = sigma * sigma * sigma * c + floor * floor * floor;
+        let g = g3.cbrt();
+        // d g/dh = σ²·c_e'(t) / (3 g²) (t = h/σ)
+        return (g, sigma * sigma * dc / (3.0 * g * g));
+    }
+    let g = contact::expected_gap_m(sigma, t);
+    if floor <= 0.0 {
+        return (g, contact::open_fraction(t));
+    }
+    let (r, rf) = (g / floor, 1.0);
+    let s4 = r.powi(4) + rf;
+    // Fourth root as two square roots: correctly rounded each, ~1 ulp from powf(0.25) and
+    // several times cheaper (this runs for every cell at every merit evaluation).
+    let ge = floor * s4.sqrt().sqrt();
+    // d ge/dg = (g/ge)³
+    let d = (g / ge).powi(3) * contact::open_fraction(t);
+    (ge, d)
 }
 
 #[cfg(test)]

@@ -33,6 +33,7 @@
 use serde::{Deserialize, Serialize};
 
 pub mod contact;
+mod coupled;
 pub mod elastic;
 pub mod fields;
 pub mod film;
@@ -40,19 +41,29 @@ pub mod fluid;
 pub mod friction;
 pub mod groove;
 pub mod linenewton;
+mod mapping;
 pub mod multirate;
+mod output;
 pub mod params;
 pub mod percolation;
+mod pipeline;
+pub mod request;
 pub mod reynolds;
+mod setup;
+pub mod solution;
 pub mod solver;
 pub mod static_pressure;
+mod steady;
 pub mod stickslip;
 pub mod stroke;
+mod trace;
 pub mod transient;
 pub mod wear;
+pub mod workspace;
 
 pub use params::SealParams;
-pub use solver::{ContactSolution, solve_point};
+pub use solution::ContactSolution;
+pub use solver::solve_point;
 pub use stickslip::{FilmState, SealDrag};
 
 /// A parameter that was out of range or unknown; the message names it and its allowed range.
@@ -99,6 +110,39 @@ pub struct SealInput {
     /// Seal temperature [°C].
     pub temperature_c: f64,
 }
+
+impl SealInput {
+    /// The one check of the inputs of a step or a solve: finite, and within the range the
+    /// solver accepts (|v| ≤ 100 m/s, p ≤ 1 GPa, the temperature range of E(T)'s use).
+    /// Pressures below the cavitation pressure are valid: the solve raises them to it.
+    pub fn check(&self) -> Result<(), SolveError> {
+        use static_pressure::{T_ACCEPT_MAX_C, T_ACCEPT_MIN_C};
+        if !self.velocity_mps.is_finite() || self.velocity_mps.abs() > 100.0 {
+            return Err(SolveError::InvalidInput(format!(
+                "velocity_mps = {} outside [-100, 100] m/s",
+                self.velocity_mps
+            )));
+        }
+        if !self.pressure_pa.is_finite() || self.pressure_pa > 1e9 {
+            return Err(SolveError::InvalidInput(format!(
+                "pressure_pa = {} outside [{}, 1e9] Pa",
+                self.pressure_pa, P_VACUUM_PA
+            )));
+        }
+        if !self.temperature_c.is_finite()
+            || !(T_ACCEPT_MIN_C..=T_ACCEPT_MAX_C).contains(&self.temperature_c)
+        {
+            return Err(SolveError::InvalidInput(format!(
+                "temperature_c = {} outside [{T_ACCEPT_MIN_C}, {T_ACCEPT_MAX_C}] degC",
+                self.temperature_c
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// The lowest gauge pressure a solve uses \[Pa\] (vacuum): a lower input is raised to it.
+pub const P_VACUUM_PA: f64 = -101_325.0;
 
 /// Outputs of one time step of [`SealDrag`].
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]

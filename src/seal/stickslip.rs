@@ -46,36 +46,18 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::multirate::{Sample, Trend, Verdict};
-use super::solver::{self, ContactSolution, Film, Start, Workspace};
-use super::stroke::{StepEvent, Strokes};
+use super::mapping::{self, FilmSolves, FilmStart, Mapped, SlipState, Solved, Step};
+use super::multirate::{Sample, Trend};
+use super::solver::{self, ContactSolution, SolveRequest, Workspace};
+use super::stroke::StepEvent;
 use super::transient::{self, FilmLevel};
-use crate::numerics::{self, root};
+use crate::numerics;
 
+use super::static_pressure;
 use super::{ParamError, SealInput, SealParams, SolveError, StepOutput, wear};
-use super::{groove, static_pressure};
 
 /// A film step that does not converge is retried with up to 2^MAX_HALVINGS sub-steps.
 pub const MAX_HALVINGS: u32 = 12;
-/// The consistent slip speed of a slip the piston does not drive
-/// (`consistent_slip_speed`): the kinetic friction within this share of the shear plus
-/// [`SLIP_FORCE_ABS_TOL_N`] of it, after at most [`SLIP_MAX_SOLVES`] film solves (then the
-/// best of them).
-pub const SLIP_FORCE_REL_TOL: f64 = 1e-4;
-pub const SLIP_FORCE_ABS_TOL_N: f64 = 1e-3;
-pub const SLIP_MAX_SOLVES: u32 = 6;
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-struct SlipState {
-    /// Axial deflection d of the contact band [m], > 0 towards the disc.
-    deflection_m: f64,
-    /// Neutral shift s(p) of the last step [m] (`groove.rs`): the seal's shear is d − s.
-    #[serde(default)]
-    shift_m: f64,
-    position_m: f64,
-    /// Slip direction of the last step (+1/−1, the sign of the deflection); 0 = stuck.
-    slip_dir: i8,
-    strokes: Strokes,
-}
 
 /// The film at the last time level: what the next implicit step starts from.
 #[derive(Debug, PartialEq, Serialize, Deserialize)]
@@ -389,208 +371,136 @@ fn march(
     })
 }
 
-/// The consistent slip speed of a slip the piston does not drive [m/s, ≥ 0]: the root v of
-/// F_k(v) = k_t·(|e_trial| − v·Δt), the film's kinetic friction at the slip speed equal to the
-/// shear the slip leaves (numerics/root.rs, from `guess`). F_k(0) is taken as the breakaway
-/// `fb_n` that made the step slip, and at v = |e_trial|/Δt the shear is gone, so a root lies
-/// between. `kinetic(v)` solves the film at the slip speed v ≥ 0 (into the slip solution) and
-/// returns |F_k| [N]; after this returns, the slip solution is the film at the returned speed.
-fn consistent_slip_speed(
-    kinetic: &mut impl FnMut(f64) -> Result<f64, SolveError>,
-    e_abs_m: f64,
-    kt: f64,
-    dt: f64,
-    fb_n: f64,
-    guess: f64,
-) -> Result<f64, SolveError> {
-    let shear_n = kt * e_abs_m;
-    let tolerance = SLIP_FORCE_REL_TOL * shear_n + SLIP_FORCE_ABS_TOL_N;
-    let par = root::Params {
-        tolerance,
-        // A bracket of speeds whose spring terms k_t·v·Δt differ by less than the tolerance:
-        // the kinetic friction may jump at v = 0+ (its viscous part), and then no speed meets
-        // the tolerance.
-        x_tolerance: tolerance / (kt * dt),
-        max_evaluations: SLIP_MAX_SOLVES,
-    };
-    let lo = root::Point {
-        x: 0.0,
-        g: fb_n - shear_n,
-    };
-    let last = std::cell::Cell::new(f64::NAN);
-    let mut g = |v: f64| -> Result<f64, SolveError> {
-        last.set(v);
-        Ok(kinetic(v)? - kt * (e_abs_m - v * dt))
-    };
-    let info = root::solve(&mut g, lo, e_abs_m / dt, guess, &par)?;
-    if info.best.x != last.get() {
-        g(info.best.x)?;
-    }
-    Ok(info.best.x)
+/// The film solves of one step ([`FilmSolves`]) over the seal's film state, scratch and
+/// workspace: each a [`march`] from the film the step starts from (the last time level, or
+/// on a first step the rest state).
+struct Films<'a> {
+    params: &'a SealParams,
+    wear_m: &'a [f64],
+    film: &'a mut FilmState,
+    film_rest: &'a FilmState,
+    /// The film before a catch-up (swapped back if the step fails).
+    film_caught: &'a mut FilmState,
+    ws: &'a mut Workspace,
+    sol_stick: &'a mut ContactSolution,
+    sol_slip: &'a mut ContactSolution,
+    film_tmp: &'a mut FilmLevel,
+    substeps: &'a mut u32,
+    input: &'a SealInput,
 }
 
-/// The elastic predictor of a step (module docs).
-struct Trial {
-    /// d + v·Δt [m].
-    d_trial: f64,
-    /// The neutral shift s(p) at this step's pressure [m].
-    shift: f64,
-    /// The body's shear d_trial − s: the yield test and the force are on it, not on d.
-    e_trial: f64,
-    /// The piston's speed relative to the neutral position over the step, v − ṡ [m/s]: what
-    /// drives a slip from outside (the multi-rate trend checks it, not the slip speed).
-    relative_speed_mps: f64,
-}
-
-impl Trial {
-    fn new(params: &SealParams, s: &SlipState, input: &SealInput, dt: f64) -> Self {
-        let d_trial = s.deflection_m + input.velocity_mps * dt;
-        let shift = groove::neutral_shift_at_m(params, input.pressure_pa, input.temperature_c);
-        Self {
-            d_trial,
-            shift,
-            e_trial: d_trial - shift,
-            relative_speed_mps: input.velocity_mps - (shift - s.shift_m) / dt,
-        }
-    }
-}
-
-/// A slipping step: its direction and slip speed.
-struct Slip {
-    /// The sign of the trial shear.
-    dir: f64,
-    /// [m/s]
-    v_slip: f64,
-}
-
-impl Slip {
-    /// The seal was already slipping this way and the piston still moves that way relative to
-    /// the neutral position: the slip rate is then v − ṡ − ė with ė ≈ 0.
-    fn continuing(s: &SlipState, tr: &Trial) -> bool {
-        s.slip_dir as f64 == tr.e_trial.signum() && Self::driven(tr)
-    }
-
-    /// The piston moves the way of the shear relative to the neutral position: it drives the
-    /// slip (else the slip is a creep under a held shear, or against the piston's motion).
-    fn driven(tr: &Trial) -> bool {
-        tr.relative_speed_mps * tr.e_trial.signum() > 0.0
-    }
-
-    /// The slip that returns the shear to the last one when the slip goes on
-    /// ([`Self::continuing`]), else to `q_ref`/k_t, where `q_ref` [N] is the friction the step
-    /// is expected to end at (a first slip, or the creep of a seal whose breakaway fell under
-    /// its held shear: only the excess of the trial slips; none if `q_ref` holds it all).
-    fn new(s: &SlipState, tr: &Trial, dt: f64, q_ref: f64, kt: f64) -> Self {
-        let dir = tr.e_trial.signum();
-        let limit = if Self::continuing(s, tr) {
-            (s.deflection_m - s.shift_m).abs()
+impl Films<'_> {
+    fn from(&self) -> &FilmState {
+        if self.film.is_empty() {
+            self.film_rest
         } else {
-            q_ref / kt
+            self.film
+        }
+    }
+}
+
+impl FilmSolves for Films<'_> {
+    fn start(&self) -> FilmStart {
+        let f = self.from();
+        FilmStart {
+            breakaway_n: f.breakaway_n,
+            lag_s: f.lag_s,
+            trend: f.trend,
+        }
+    }
+
+    /// One solve over the time the film lags, at the sliding speed, pressure and temperature
+    /// of the steps it skipped, in their mode. The film before is kept in `film_caught`.
+    fn catch_up(&mut self) -> Result<(), SolveError> {
+        let film = &mut *self.film;
+        let mode = film.trend.mode();
+        let sol = if mode == 0 {
+            &mut *self.sol_stick
+        } else {
+            &mut *self.sol_slip
         };
-        Self {
-            dir,
-            v_slip: dir * ((tr.e_trial.abs() - limit) / dt).max(0.0),
-        }
-    }
-}
-
-/// A film solve as the trend records it (`multirate.rs`): the trend's mode (0 at rest:
-/// stuck, held at the limit or creeping; ±1 a slip the piston drives) and the drive v − ṡ
-/// [m/s] (0 at rest).
-#[derive(Clone, Copy)]
-struct Solved {
-    mode: i8,
-    drive_mps: f64,
-}
-
-/// What the film's trend lets a step do (`multirate.rs`).
-enum Between {
-    /// No solve: the step's mapping with the film extrapolated.
-    Skip(Mapped),
-    /// Solve over the whole lag; the extrapolated breakaway [N] decides the stick test.
-    Due(f64),
-    /// Solve the step on its own (after a catch-up of any lag).
-    Break,
-}
-
-/// The outcome of one return mapping (not yet committed).
-struct Mapped {
-    s: SlipState,
-    slipped: bool,
-    /// The film was solved this step (false: extrapolated, `multirate.rs`).
-    solved: bool,
-    /// The film's `q` of this step [N] (`multirate.rs`): the breakaway when stuck, the
-    /// kinetic friction (before the cap at the trial shear) when slipping.
-    q_n: f64,
-    /// Slip speed [m/s] (0 when stuck).
-    v_slip: f64,
-    /// The multi-rate trend's mode of the step: ±1 a slip the piston drives that way
-    /// ([`Slip::driven`]), 0 at rest (stuck, held at the limit, creeping).
-    mode: i8,
-    /// What drives a slip from outside, v − ṡ [m/s] (`Trial::relative_speed_mps`; 0 at
-    /// rest): the multi-rate trend's input.
-    drive_mps: f64,
-    /// Force of the seal on the piston [N].
-    friction: f64,
-}
-
-impl Mapped {
-    /// Stuck: the seal tip moves with the piston, the force is the elastic one.
-    fn stuck(s0: &SlipState, tr: &Trial, kt: f64, solved: bool, fb: f64) -> Self {
-        let mut s = *s0;
-        s.deflection_m = tr.d_trial;
-        s.shift_m = tr.shift;
-        s.slip_dir = 0;
-        Self {
-            s,
-            slipped: false,
-            solved,
-            q_n: fb,
-            v_slip: 0.0,
-            mode: 0,
-            drive_mps: 0.0,
-            friction: -kt * tr.e_trial,
-        }
+        let (input, film_speed) = (film.lag_input, film.lag_film_speed_mps);
+        let at = SealInput {
+            velocity_mps: film_speed,
+            ..input
+        };
+        let (params, ws) = (self.params, &mut *self.ws);
+        *self.substeps += march(
+            params,
+            &at,
+            self.wear_m,
+            ws,
+            &film.level,
+            film.lag_s,
+            self.film_tmp,
+            sol,
+        )?;
+        // The skipped steps followed the trend of their drive (module docs of multirate.rs).
+        let solved = Solved {
+            mode,
+            drive_mps: film.trend.drive_ahead(film.lag_s),
+        };
+        self.film_caught.clone_from(film);
+        (self.film_caught).advance(params, &input, sol, ws, film.lag_s, solved);
+        std::mem::swap(film, self.film_caught);
+        Ok(())
     }
 
-    /// A slip the piston does not drive, at the consistent slip speed of `sl`: the shear it
-    /// leaves is the trial's less the slip, k_t·(|e_trial| − |v_slip|·Δt), which is the
-    /// kinetic friction `q_n` within the root's tolerance (and the trial's shear itself when
-    /// the seal is held at its limit, v_slip = 0).
-    fn creep(
-        s0: &SlipState,
-        tr: &Trial,
-        sl: &Slip,
-        kt: f64,
-        dt: f64,
-        q_n: f64,
-        solved: bool,
-    ) -> Self {
-        let left = (tr.e_trial.abs() - sl.v_slip.abs() * dt).max(0.0);
-        let mut m = Self::slip(s0, tr, sl, kt, kt * left, solved);
-        m.q_n = q_n;
-        m.mode = 0;
-        m.drive_mps = 0.0;
-        m
+    fn undo_catch_up(&mut self) {
+        std::mem::swap(self.film, self.film_caught);
     }
 
-    /// Slipping with the kinetic friction `q_n` of the film, capped at k_t·|e_trial| (a slip
-    /// only relaxes the shear).
-    fn slip(s0: &SlipState, tr: &Trial, sl: &Slip, kt: f64, q_n: f64, solved: bool) -> Self {
-        let fk = q_n.min(kt * tr.e_trial.abs());
-        let mut s = *s0;
-        s.deflection_m = tr.shift + sl.dir * fk / kt;
-        s.shift_m = tr.shift;
-        s.slip_dir = sl.dir as i8;
-        Self {
-            s,
-            slipped: true,
-            solved,
-            q_n,
-            v_slip: sl.v_slip,
-            mode: sl.dir as i8,
-            drive_mps: tr.relative_speed_mps,
-            friction: -sl.dir * fk,
+    fn at_rest(&mut self, dt_film_s: f64) -> Result<f64, SolveError> {
+        let at = SealInput {
+            velocity_mps: 0.0,
+            ..*self.input
+        };
+        let from = if self.film.is_empty() {
+            &self.film_rest.level
+        } else {
+            &self.film.level
+        };
+        *self.substeps += march(
+            self.params,
+            &at,
+            self.wear_m,
+            self.ws,
+            from,
+            dt_film_s,
+            self.film_tmp,
+            self.sol_stick,
+        )?;
+        Ok(self.sol_stick.breakaway_friction_n)
+    }
+
+    fn sliding(&mut self, v_mps: f64, dt_film_s: f64) -> Result<f64, SolveError> {
+        let at = SealInput {
+            velocity_mps: v_mps,
+            ..*self.input
+        };
+        let from = if self.film.is_empty() {
+            &self.film_rest.level
+        } else {
+            &self.film.level
+        };
+        *self.substeps += march(
+            self.params,
+            &at,
+            self.wear_m,
+            self.ws,
+            from,
+            dt_film_s,
+            self.film_tmp,
+            self.sol_slip,
+        )?;
+        Ok(self.sol_slip.friction_n.abs())
+    }
+
+    fn solution(&self, slipped: bool) -> &ContactSolution {
+        if slipped {
+            self.sol_slip
+        } else {
+            self.sol_stick
         }
     }
 }
@@ -702,15 +612,7 @@ impl SealDrag {
                 "dt_s = {dt_s} must be finite and >= 0"
             )));
         }
-        for (name, x) in [
-            ("temperature_c", input.temperature_c),
-            ("velocity_mps", input.velocity_mps),
-            ("pressure_pa", input.pressure_pa),
-        ] {
-            if !x.is_finite() {
-                return Err(SolveError::InvalidInput(format!("{name} is not finite")));
-            }
-        }
+        input.check()?;
         if dt_s == 0.0 {
             return Ok(self.last);
         }
@@ -723,211 +625,12 @@ impl SealDrag {
                 velocity_mps: 0.0,
                 ..*input
             };
-            solver::solve_contact_into(
-                &self.params,
-                &rest,
-                Some(&self.wear_m),
-                Film::Coupled,
-                &mut self.ws,
-                Start::Cold,
-                &mut self.sol_stick,
-            )?;
+            let req = SolveRequest::steady(&self.params, &rest).with_wear(Some(&self.wear_m));
+            solver::solve_contact_into(&req, &mut self.ws, &mut self.sol_stick)?;
             self.film_rest
                 .set_from(&self.params, &rest, &self.sol_stick, &self.ws);
         }
         let s0 = self.state;
-        let m = self.return_mapping(input, dt_s, kt)?;
-        self.commit(input, dt_s, s0, m);
-        Ok(self.last)
-    }
-
-    /// The return mapping of one step (module docs): the new slip state, whether the seal
-    /// slipped, the slip speed [m/s] and the force on the piston [N]. A step between film
-    /// solves (`multirate.rs`) extrapolates the film; one that leaves the film's trend first
-    /// brings the film up to the start of the step ([`Self::catch_up`]). The film solution of
-    /// a solved step is left in `sol_slip` (slipped) or `sol_stick`; only the catch-up is
-    /// committed, and undone if the step fails.
-    fn return_mapping(
-        &mut self,
-        input: &SealInput,
-        dt: f64,
-        kt: f64,
-    ) -> Result<Mapped, SolveError> {
-        let tr = Trial::new(&self.params, &self.state, input, dt);
-        let (fb_pred, catch_up) = match self.between_solves(input, dt, kt, &tr) {
-            Between::Skip(m) => return self.admissible(&m).map(|()| m),
-            Between::Due(fb_hat) => (Some(fb_hat), false),
-            Between::Break => (None, self.film.lag_s > 0.0),
-        };
-        if catch_up {
-            self.catch_up()?;
-        }
-        let r = (self.solved_mapping(input, dt, kt, &tr, fb_pred))
-            .and_then(|m| self.admissible(&m).map(|()| m));
-        if r.is_err() && catch_up {
-            std::mem::swap(&mut self.film, &mut self.film_caught);
-        }
-        r
-    }
-
-    /// A mapped step inside the seal's domain, checked before it is committed (so a refused
-    /// step leaves the state as it was, and the FMU needs no copy of it): a deflection
-    /// within the radial section (a shear strain of 1 of the seal body, far outside its
-    /// linear shear law), finite forces and slip speed, and a solved film's finite outputs.
-    fn admissible(&self, m: &Mapped) -> Result<(), SolveError> {
-        (self.params)
-            .check_deflection(m.s.deflection_m)
-            .map_err(SolveError::OutOfDomain)?;
-        let sol = if m.slipped {
-            &self.sol_slip
-        } else {
-            &self.sol_stick
-        };
-        let film = [
-            sol.film_ratio_min,
-            sol.film_ratio_mean,
-            sol.asperity_load_share,
-            sol.breakaway_friction_n,
-        ];
-        let finite = [m.friction, m.q_n, m.v_slip].iter().all(|x| x.is_finite())
-            && (!m.solved || film.iter().all(|x| x.is_finite()));
-        if !finite {
-            return Err(SolveError::OutOfDomain(format!(
-                "the step gives a friction of {} N at a slip speed of {} m/s, or a film output that is not finite",
-                m.friction, m.v_slip
-            )));
-        }
-        Ok(())
-    }
-
-    /// A step between film solves (`multirate.rs`): skip the solve when the film's trend
-    /// allows it, else say whether the step follows the trend (the lag is due) or breaks it.
-    fn between_solves(&self, input: &SealInput, dt: f64, kt: f64, tr: &Trial) -> Between {
-        let film = &self.film;
-        let dt_film = dt + film.lag_s;
-        let Some(fb_hat) = film.trend.breakaway_ahead(dt_film) else {
-            return Between::Break;
-        };
-        let par = self.params.lag_params();
-        let (p, t_c) = (input.pressure_pa, input.temperature_c);
-        if (kt * tr.e_trial).abs() <= fb_hat {
-            return match film.trend.classify(0, dt_film, p, t_c, 0.0, &par) {
-                Verdict::Extrapolate(_) => {
-                    Between::Skip(Mapped::stuck(&self.state, tr, kt, false, fb_hat))
-                }
-                Verdict::Due => Between::Due(fb_hat),
-                Verdict::Break => Between::Break,
-            };
-        }
-        let dir = tr.e_trial.signum() as i8;
-        if !Slip::driven(tr) {
-            return self.creep_between_solves(input, dt, kt, tr, dir, fb_hat);
-        }
-        // A slip the piston drives, in the mode of the last three solves. What drives it, v − ṡ,
-        // is checked against its trend like any input.
-        let Some(q_hat) = film.trend.q_ahead(dir, dt_film) else {
-            return Between::Break;
-        };
-        let sl = Slip::new(&self.state, tr, dt, q_hat, kt);
-        let drive = tr.relative_speed_mps;
-        match film.trend.classify(dir, dt_film, p, t_c, drive, &par) {
-            Verdict::Extrapolate(q) => {
-                Between::Skip(Mapped::slip(&self.state, tr, &sl, kt, q, false))
-            }
-            Verdict::Due => Between::Due(fb_hat),
-            Verdict::Break => Between::Break,
-        }
-    }
-
-    /// A slip the piston does not drive, between film solves: held at its limit or creeping,
-    /// it belongs to the trend at rest (`multirate.rs`), whose kinetic friction at a vanishing
-    /// slip speed it ends at. Only near that limit, within the tolerance on `q`: a faster creep
-    /// has a Couette part that the trend does not know, and is solved for its consistent speed.
-    fn creep_between_solves(
-        &self,
-        input: &SealInput,
-        dt: f64,
-        kt: f64,
-        tr: &Trial,
-        dir: i8,
-        fb_hat: f64,
-    ) -> Between {
-        let film = &self.film;
-        let dt_film = dt + film.lag_s;
-        let par = self.params.lag_params();
-        let Some(q_hat) = film.trend.creep_q_ahead(dir, dt_film) else {
-            return Between::Break;
-        };
-        let near_limit = (kt * tr.e_trial).abs() - q_hat <= par.tolerance_n(q_hat);
-        let (p, t_c) = (input.pressure_pa, input.temperature_c);
-        match film.trend.classify(0, dt_film, p, t_c, 0.0, &par) {
-            Verdict::Extrapolate(_) if near_limit => {
-                let sl = Slip::new(&self.state, tr, dt, q_hat, kt);
-                Between::Skip(Mapped::creep(&self.state, tr, &sl, kt, dt, q_hat, false))
-            }
-            // Beyond that limit a due lag is not solved at this step's creep speed either: it
-            // would integrate time at a speed that did not hold during it.
-            Verdict::Due if near_limit => Between::Due(fb_hat),
-            Verdict::Extrapolate(_) | Verdict::Due | Verdict::Break => Between::Break,
-        }
-    }
-
-    /// Bring the film up to the start of the step: one solve over the time it lags, at the
-    /// sliding speed, pressure and temperature of the steps it skipped, in their mode. The
-    /// film before is kept in `film_caught` (swapped back if the step then fails).
-    fn catch_up(&mut self) -> Result<(), SolveError> {
-        let Self {
-            params,
-            wear_m,
-            film,
-            ws,
-            sol_stick,
-            sol_slip,
-            film_tmp,
-            film_caught,
-            substeps,
-            ..
-        } = self;
-        let mode = film.trend.mode();
-        let sol = if mode == 0 { sol_stick } else { sol_slip };
-        let (input, film_speed) = (film.lag_input, film.lag_film_speed_mps);
-        let at = SealInput {
-            velocity_mps: film_speed,
-            ..input
-        };
-        *substeps += march(
-            params,
-            &at,
-            wear_m,
-            ws,
-            &film.level,
-            film.lag_s,
-            film_tmp,
-            sol,
-        )?;
-        // The skipped steps followed the trend of their drive (module docs of multirate.rs).
-        let solved = Solved {
-            mode,
-            drive_mps: film.trend.drive_ahead(film.lag_s),
-        };
-        film_caught.clone_from(film);
-        film_caught.advance(params, &input, sol, ws, film.lag_s, solved);
-        std::mem::swap(film, film_caught);
-        Ok(())
-    }
-
-    /// The return mapping with the film solved: stuck if the trial is within `fb_pred` (the
-    /// extrapolated breakaway; None: that of the last film) and within the breakaway of the
-    /// film solved at zero sliding speed, else slipping with the film solved at the slip
-    /// speed.
-    fn solved_mapping(
-        &mut self,
-        input: &SealInput,
-        dt: f64,
-        kt: f64,
-        tr: &Trial,
-        fb_pred: Option<f64>,
-    ) -> Result<Mapped, SolveError> {
         let Self {
             params,
             state,
@@ -938,82 +641,33 @@ impl SealDrag {
             sol_slip,
             film_tmp,
             film_rest,
+            film_caught,
             substeps,
             ..
         } = self;
-        let from: &FilmState = if film.is_empty() { film_rest } else { film };
-        let at = |v: f64| SealInput {
-            velocity_mps: v,
-            ..*input
+        let st = Step {
+            params,
+            state,
+            input,
+            dt_s,
+            kt_n_per_m: kt,
         };
-        // The film's step: this one and the ones since the last solve.
-        let dt_film = dt + from.lag_s;
-        let mut fb = fb_pred.unwrap_or(from.breakaway_n);
-        let mut slip = (kt * tr.e_trial).abs() > fb;
-        if !slip {
-            *substeps += march(
-                params,
-                &at(0.0),
-                wear_m,
-                ws,
-                &from.level,
-                dt_film,
-                film_tmp,
-                sol_stick,
-            )?;
-            fb = sol_stick.breakaway_friction_n;
-            slip = (kt * tr.e_trial).abs() > fb;
-        }
-        if !slip {
-            return Ok(Mapped::stuck(state, tr, kt, true, fb));
-        }
-        let mut slip_film = |v: f64| -> Result<f64, SolveError> {
-            *substeps += march(
-                params,
-                &at(v),
-                wear_m,
-                ws,
-                &from.level,
-                dt_film,
-                film_tmp,
-                sol_slip,
-            )?;
-            Ok(sol_slip.friction_n.abs())
+        let mut films = Films {
+            params,
+            wear_m,
+            film,
+            film_rest,
+            film_caught,
+            ws,
+            sol_stick,
+            sol_slip,
+            film_tmp,
+            substeps,
+            input,
         };
-        let driven = Slip::driven(tr);
-        let sl = if driven {
-            let sl = Slip::new(state, tr, dt, fb, kt);
-            slip_film(sl.v_slip)?;
-            sl
-        } else {
-            // A slip the piston does not drive: the slip speed at which the film's kinetic
-            // friction is the shear that is left, from the trend's friction of a vanishing
-            // slip speed if the film was at rest, else from the breakaway.
-            let dir = tr.e_trial.signum();
-            let q_ref = (from.trend.creep_q_ahead(dir as i8, dt_film))
-                .filter(|q| *q < (kt * tr.e_trial).abs())
-                .unwrap_or(fb);
-            let guess = Slip::new(state, tr, dt, q_ref, kt).v_slip.abs();
-            let mut kinetic = |v: f64| slip_film(dir * v);
-            let e_abs = tr.e_trial.abs();
-            let speed = consistent_slip_speed(&mut kinetic, e_abs, kt, dt, fb, guess)?;
-            Slip {
-                dir,
-                v_slip: dir * speed,
-            }
-        };
-        let q_n = sol_slip.friction_n.abs();
-        if !q_n.is_finite() {
-            return Err(SolveError::NotConverged {
-                iterations: sol_slip.iterations,
-                residual: f64::INFINITY,
-            });
-        }
-        Ok(if driven {
-            Mapped::slip(state, tr, &sl, kt, q_n, true)
-        } else {
-            Mapped::creep(state, tr, &sl, kt, dt, q_n, true)
-        })
+        let m = mapping::map(&st, &mut films)?;
+        self.commit(input, dt_s, s0, m);
+        Ok(self.last)
     }
 
     /// Commit a step: film state, wear (while slipping, over the slip distance), stroke

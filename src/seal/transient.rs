@@ -4,8 +4,8 @@
 //! returns the one the transient reaches from where it started; where the branch it started
 //! on has none (a fold), it returns where the transient goes.
 
-use super::solver::{self, ContactSolution, Film, Start, TimeStep, Workspace};
-use super::{SealInput, SealParams, SolveError};
+use super::solver::{self, ContactSolution, SolveRequest, Start, TimeStep, Workspace};
+use super::{SealInput, SealParams, SolveError, contact, fluid};
 
 /// Step control of [`march_to_steady`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -111,13 +111,39 @@ impl FilmLevel {
         sol: &ContactSolution,
         ws: &Workspace,
     ) {
-        solver::fluid_content_into(params, sol, &mut self.mass_kg_m2);
+        fluid_content_into(params, sol, &mut self.mass_kg_m2);
         self.separation_m.clone_from(&sol.separation_m);
         ws.warm_state(&mut self.warm);
         self.velocity_mps = input.velocity_mps;
         self.pressure_pa = input.pressure_pa;
         self.temperature_c = input.temperature_c;
     }
+}
+
+/// The fluid content ρ(p_f)·g_s of every cell of a solution [kg/m²], g_s = σ·F_1(−h/σ) the
+/// real mean gap (the storage of the time term): the film state of the next step.
+pub fn fluid_content_into(params: &SealParams, sol: &ContactSolution, out: &mut Vec<f64>) {
+    let sigma = params.composite_roughness_m();
+    out.clear();
+    // A one-column solve is broadcast along each row, so neighbours repeat bitwise: the GW
+    // integral is evaluated once per distinct (p_f, h) in a run (ny instead of nx·ny times).
+    let mut last: Option<(f64, f64, f64)> = None;
+    out.extend(
+        sol.fluid_pressure_pa
+            .iter()
+            .zip(&sol.separation_m)
+            .map(|(&p, &h)| match last {
+                Some((lp, lh, m)) if lp.to_bits() == p.to_bits() && lh.to_bits() == h.to_bits() => {
+                    m
+                }
+                _ => {
+                    let m =
+                        fluid::density_kg_m3(params, p) * contact::expected_gap_m(sigma, h / sigma);
+                    last = Some((p, h, m));
+                    m
+                }
+            }),
+    );
 }
 
 /// The steady contact at rest (V = 0) at the input's pressure and temperature, as a film
@@ -133,7 +159,8 @@ pub fn rest_level(
         velocity_mps: 0.0,
         ..*input
     };
-    let sol = solver::solve_contact_from(params, &rest, wear, Film::Coupled, ws, Start::Cold)?;
+    let req = SolveRequest::steady(params, &rest).with_wear(wear);
+    let sol = solver::solve_contact(&req, ws)?;
     let mut level = FilmLevel::default();
     level.set_from(params, &rest, &sol, ws);
     Ok(level)
@@ -160,7 +187,14 @@ pub fn try_step(
         mass_old_kg_m2: &level.mass_kg_m2,
         separation_old_m: &level.separation_m,
     };
-    match solver::solve_transient_into(params, input, wear, ws, start, ts, out) {
+    let req = SolveRequest {
+        params,
+        input: *input,
+        wear_m: wear,
+        start,
+        time: Some(ts),
+    };
+    match solver::solve_transient_into(&req, ws, out) {
         Ok(()) => Ok(true),
         Err(SolveError::NotConverged { .. }) => Ok(false),
         Err(e) => Err(e),

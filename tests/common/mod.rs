@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 pub mod fmus;
+pub mod prescribed;
 
 use sealdrag::cosim::{CoSimulation, HydraulicsUnit, Sample, SealUnit};
 use sealdrag::hydraulics::HydraulicOutput;
