@@ -193,10 +193,9 @@ fn generate(
     let mv = child("ModelVariables").ok_or("missing ModelVariables")?;
     let vars = model_variables(mv, &units, &enums)?;
     check_model_structure(child("ModelStructure"), &vars)?;
-    let caps = fmi3::Capabilities {
-        might_return_early: false,
-    };
-    let fmi3_text = fmi3::model_description(text, root, &vars, &enums, &caps)
+    let dir = path.parent().ok_or("no directory")?;
+    let ext = fmi3::extension(dir, stem, &vars, &units)?;
+    let fmi3_text = fmi3::model_description(text, root, &vars, &enums, &ext)
         .map_err(|e| format!("FMI 3.0 description: {e}"))?;
     let (token, fmi3_xml) = content_hash_attr(&fmi3_text, fmi3::TOKEN_ATTR)?;
     std::fs::write(packaged_fmi3, fmi3_xml)
@@ -213,7 +212,7 @@ fn generate(
         fmi3_packaged: packaged_fmi3.display().to_string(),
     };
     Ok((
-        vars_code(&header, &vars, &enums)?,
+        vars_code(&header, &vars, &enums)? + &fmi3::extension_code(&ext),
         params_code(&header, &vars, &enums)?,
     ))
 }

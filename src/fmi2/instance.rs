@@ -143,11 +143,19 @@ pub enum Version {
 }
 
 /// What an FMI 3.0 instance knows besides what both versions share (default for FMI 2.0).
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Clone, Copy, Default)]
 pub struct Fmi3Extra {
     /// Value reference of the independent variable `time`, read from the layer's clock.
     pub time_vr: Option<u32>,
+    /// The model as FMI 3.0 declares it (structural parameters, arrays).
+    pub desc: Option<&'static crate::fmi3::Fmi3Descriptor>,
+    /// earlyReturnAllowed, for a model that declares mightReturnEarlyFromDoStep.
+    pub early_return: bool,
+    /// In Configuration Mode (entered from Instantiated): only structural parameters are set.
+    pub configuration: bool,
 }
+
+mod fmi3;
 
 pub struct Instance {
     magic: u64,

@@ -234,6 +234,14 @@ pub trait Model: Send {
     fn load_state(&mut self, state: Value) -> Result<(), String>;
     /// [`FmuModel::validate`] of a state just restored by [`Model::load_state`].
     fn validate_state(&self, initialized: Option<bool>) -> Result<(), String>;
+    /// [`FmuModel::event_mode`].
+    fn event_mode(&self) -> Option<u32> {
+        None
+    }
+    /// [`FmuModel::array`].
+    fn array(&self, _vr: u32) -> Option<Vec<f64>> {
+        None
+    }
 }
 
 /// What a model writes: its values, its steps and the check of a restored state. Value
@@ -283,6 +291,17 @@ pub trait FmuModel: Clone + Default + Serialize + DeserializeOwned + Send + 'sta
     /// and the model's own check while deserialising). An error names the field and the
     /// allowed values.
     fn validate(&self, initialized: Option<bool>) -> Result<(), String>;
+    /// The model's discrete mode, whose change within a step is an event an FMI 3.0 step
+    /// may return early at (mightReturnEarlyFromDoStep); None: the model has none, or none
+    /// yet (e.g. before its first step).
+    fn event_mode(&self) -> Option<u32> {
+        None
+    }
+    /// The values of an FMI 3.0 array output (None: no array has this value reference). Its
+    /// length is the value of the structural parameter its Dimension references.
+    fn array(&self, _vr: u32) -> Option<Vec<f64>> {
+        None
+    }
 }
 
 impl<M: FmuModel> Model for M {
@@ -328,6 +347,12 @@ impl<M: FmuModel> Model for M {
     }
     fn validate_state(&self, initialized: Option<bool>) -> Result<(), String> {
         self.validate(initialized)
+    }
+    fn event_mode(&self) -> Option<u32> {
+        FmuModel::event_mode(self)
+    }
+    fn array(&self, vr: u32) -> Option<Vec<f64>> {
+        FmuModel::array(self, vr)
     }
 }
 

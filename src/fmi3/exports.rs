@@ -28,8 +28,26 @@ fn call(
     mask: u32,
     f: impl FnOnce(&mut Instance) -> fmi3Status,
 ) -> fmi3Status {
-    guarded_as(c, Version::Fmi3, fname, mask, f)
+    guarded_as(c, Version::Fmi3, fname, mask, |inst| {
+        if inst.fmi3.configuration && !IN_CONFIGURATION.contains(&fname) {
+            return inst.error(&format!(
+                "{fname}: illegal call sequence: not allowed in Configuration Mode (allowed: {}; leave it with fmi3ExitConfigurationMode)",
+                IN_CONFIGURATION.join(", ")
+            ));
+        }
+        f(inst)
+    })
 }
+
+/// What Configuration Mode allows (FMI 3.0 §3.2, "Configuration Mode"): setting the structural
+/// parameters (reading them back), logging, leaving it, and a reset.
+const IN_CONFIGURATION: [&str; 5] = [
+    "fmi3SetUInt64",
+    "fmi3GetUInt64",
+    "fmi3SetDebugLogging",
+    "fmi3ExitConfigurationMode",
+    "fmi3Reset",
+];
 
 /// The host's `fmi3LogMessageCallback` and environment.
 struct Fmi3Logger {
@@ -116,7 +134,7 @@ pub unsafe fn instantiate(
     _visible: fmi3Boolean,
     loggingOn: fmi3Boolean,
     _eventModeUsed: fmi3Boolean,
-    _earlyReturnAllowed: fmi3Boolean,
+    earlyReturnAllowed: fmi3Boolean,
     _requiredIntermediateVariables: *const fmi3ValueReference,
     nRequiredIntermediateVariables: size_t,
     instanceEnvironment: fmi3InstanceEnvironment,
@@ -170,6 +188,10 @@ pub unsafe fn instantiate(
         ));
         inst.fmi3 = Fmi3Extra {
             time_vr: Some(desc.time_vr),
+            desc: Some(desc),
+            // Only a model that declares it returns early (FMI 3.0 §4.2.1).
+            early_return: earlyReturnAllowed != fmi3False && desc.might_return_early,
+            configuration: false,
         };
         inst.debug(&format!(
             "fmi3InstantiateCoSimulation: '{name}' as {}",
@@ -315,7 +337,40 @@ pub unsafe extern "C" fn fmi3Terminate(instance: fmi3Instance) -> fmi3Status {
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
-    call(instance, "fmi3Reset", MASK_RESET, Instance::reset)
+    call(instance, "fmi3Reset", MASK_RESET, |inst| {
+        inst.fmi3.configuration = false;
+        inst.reset()
+    })
+}
+
+/// Configuration Mode, from Instantiated: where the structural parameters are set (the
+/// arrays' lengths, read at every fmi3GetFloat64).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3EnterConfigurationMode(instance: fmi3Instance) -> fmi3Status {
+    const NAME: &str = "fmi3EnterConfigurationMode";
+    call(instance, NAME, INSTANTIATED, |inst| {
+        if inst.fmi3.desc.is_none_or(|d| d.structural.is_empty()) {
+            return inst.error(&format!(
+                "{NAME}: not supported: the FMU has no structural parameters"
+            ));
+        }
+        inst.fmi3.configuration = true;
+        fmi3OK
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3ExitConfigurationMode(instance: fmi3Instance) -> fmi3Status {
+    const NAME: &str = "fmi3ExitConfigurationMode";
+    call(instance, NAME, INSTANTIATED, |inst| {
+        if !inst.fmi3.configuration {
+            return inst.error(&format!(
+                "{NAME}: illegal call sequence: the instance is not in Configuration Mode"
+            ));
+        }
+        inst.fmi3.configuration = false;
+        fmi3OK
+    })
 }
 
 mod access;
@@ -348,13 +403,20 @@ pub unsafe extern "C" fn fmi3DoStep(
                 return inst.error(&format!("{NAME}: {what} is NULL"));
             }
         }
-        let s = inst.do_step(NAME, currentCommunicationPoint, communicationStepSize);
+        let (t, h) = (currentCommunicationPoint, communicationStepSize);
+        let (s, early) = if inst.fmi3.early_return {
+            inst.do_step_early(NAME, t, h, crate::fmi3::EARLY_RETURN_SUBSTEPS)
+        } else {
+            (inst.do_step(NAME, t, h), false)
+        };
         let terminate = inst.terminate_requested();
         // SAFETY: all four checked non-NULL above; writable by contract.
         unsafe {
             *eventHandlingNeeded = fmi3False;
             *terminateSimulation = if terminate { fmi3True } else { fmi3False };
-            *earlyReturn = fmi3False;
+            // An early return is a communication point the FMU asks for at the event (no
+            // event mode: eventHandlingNeeded stays false).
+            *earlyReturn = if early { fmi3True } else { fmi3False };
             *lastSuccessfulTime = inst.last_successful_time();
         }
         s

@@ -20,6 +20,8 @@ pub enum Fmi3Type {
     Boolean,
     /// Read and written with fmi3Get/SetInt64.
     Enumeration,
+    /// A structural parameter (set in Configuration Mode).
+    UInt64,
     /// Any type these FMUs do not declare.
     Other,
 }
@@ -31,6 +33,9 @@ pub struct Variable3 {
     pub vr: u32,
     pub ty: Fmi3Type,
     pub causality: String,
+    /// The value references of the structural parameters its Dimension elements name
+    /// (empty: a scalar).
+    pub dimensions: Vec<u32>,
 }
 
 /// What the importer reads from an FMI 3.0 modelDescription.xml.
@@ -74,14 +79,26 @@ impl Description3 {
                     "Int32" => Fmi3Type::Int32,
                     "Boolean" => Fmi3Type::Boolean,
                     "Enumeration" => Fmi3Type::Enumeration,
+                    "UInt64" => Fmi3Type::UInt64,
                     _ => Fmi3Type::Other,
                 };
+                let dimensions = v
+                    .children()
+                    .filter(|d| d.has_tag_name("Dimension"))
+                    .map(|d| d.attribute("valueReference").and_then(|x| x.parse().ok()))
+                    .collect::<Option<Vec<u32>>>()
+                    .ok_or_else(|| {
+                        err(format!(
+                            "variable {name}: a Dimension without valueReference"
+                        ))
+                    })?;
                 let causality = v.attribute("causality").unwrap_or("local").to_string();
                 variables.push(Variable3 {
                     name,
                     vr,
                     ty,
                     causality,
+                    dimensions,
                 });
             }
         }
@@ -198,6 +215,10 @@ struct Functions {
     get_int32: FnGet<i32>,
     set_int32: FnSet<i32>,
     set_int64: FnSet<i64>,
+    get_uint64: FnGet<u64>,
+    set_uint64: FnSet<u64>,
+    enter_config: FnInstance,
+    exit_config: FnInstance,
     get_boolean: FnGet<u8>,
     set_boolean: FnSet<u8>,
     do_step: FnDoStep,
@@ -232,6 +253,10 @@ impl Functions {
             get_int32: f!(FnGet<i32>, "fmi3GetInt32"),
             set_int32: f!(FnSet<i32>, "fmi3SetInt32"),
             set_int64: f!(FnSet<i64>, "fmi3SetInt64"),
+            get_uint64: f!(FnGet<u64>, "fmi3GetUInt64"),
+            set_uint64: f!(FnSet<u64>, "fmi3SetUInt64"),
+            enter_config: f!(FnInstance, "fmi3EnterConfigurationMode"),
+            exit_config: f!(FnInstance, "fmi3ExitConfigurationMode"),
             get_boolean: f!(FnGet<u8>, "fmi3GetBoolean"),
             set_boolean: f!(FnSet<u8>, "fmi3SetBoolean"),
             do_step: f!(FnDoStep, "fmi3DoStep"),
@@ -513,6 +538,60 @@ impl Fmu3Slave {
     pub fn set_float64(&mut self, name: &str, value: f64) -> Result<(), ImportError> {
         let vr = self.typed_vr(name, Fmi3Type::Float64)?;
         self.set_float64s(&[vr], &[value])
+    }
+
+    /// A Float64 array: as many values as its structural parameter says now.
+    pub fn get_float64_array(&mut self, name: &str) -> Result<Vec<f64>, ImportError> {
+        let v = self.variable(name)?.clone();
+        if v.ty != Fmi3Type::Float64 || v.dimensions.len() != 1 {
+            return Err(err(format!(
+                "variable '{name}' is not a Float64 array of one dimension"
+            )));
+        }
+        let n = self.get_uint64s(&v.dimensions)?[0] as usize;
+        let mut out = vec![f64::NAN; n];
+        // SAFETY: live instance; one value reference, `out` holds n elements.
+        let s = unsafe { (self.fns.get_float64)(self.instance, &v.vr, 1, out.as_mut_ptr(), n) };
+        self.check("fmi3GetFloat64", s)?;
+        Ok(out)
+    }
+
+    fn get_uint64s(&mut self, vrs: &[u32]) -> Result<Vec<u64>, ImportError> {
+        let mut out = vec![0u64; vrs.len()];
+        // SAFETY: live instance; both arrays hold vrs.len() elements.
+        let s = unsafe {
+            (self.fns.get_uint64)(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                out.as_mut_ptr(),
+                vrs.len(),
+            )
+        };
+        self.check("fmi3GetUInt64", s)?;
+        Ok(out)
+    }
+
+    /// A structural parameter (UInt64).
+    pub fn get_uint64(&mut self, name: &str) -> Result<u64, ImportError> {
+        let vr = self.typed_vr(name, Fmi3Type::UInt64)?;
+        Ok(self.get_uint64s(&[vr])?[0])
+    }
+
+    /// Set a structural parameter: fmi3EnterConfigurationMode, fmi3SetUInt64,
+    /// fmi3ExitConfigurationMode (from Instantiated, before fmi3EnterInitializationMode).
+    pub fn set_structural(&mut self, name: &str, value: u64) -> Result<(), ImportError> {
+        let vr = self.typed_vr(name, Fmi3Type::UInt64)?;
+        // SAFETY: live instance.
+        let s = unsafe { (self.fns.enter_config)(self.instance) };
+        self.check("fmi3EnterConfigurationMode", s)?;
+        // SAFETY: live instance; one element each.
+        let s = unsafe { (self.fns.set_uint64)(self.instance, &vr, 1, &value, 1) };
+        let set = self.check("fmi3SetUInt64", s);
+        // SAFETY: live instance.
+        let s = unsafe { (self.fns.exit_config)(self.instance) };
+        set?;
+        self.check("fmi3ExitConfigurationMode", s).map(drop)
     }
 
     pub fn get_int32(&mut self, name: &str) -> Result<i32, ImportError> {

@@ -26,7 +26,34 @@ pub struct Fmi3Descriptor {
     pub model_description_xml: &'static str,
     /// Value reference of the independent variable `time`.
     pub time_vr: u32,
+    /// CoSimulation mightReturnEarlyFromDoStep: with earlyReturnAllowed, fmi3DoStep stops at
+    /// a change of the model's event mode ([`crate::fmi2::Model::event_mode`]).
+    pub might_return_early: bool,
+    /// Value references of the Integer parameters declared as UInt64 structural parameters
+    /// (set in Configuration Mode only).
+    pub structural: &'static [u32],
+    /// The Float64 array outputs ([`crate::fmi2::Model::array`]).
+    pub arrays: &'static [Fmi3Array],
 }
+
+/// A Float64 array output of one dimension (`modelDescription/fmi3/<model>.xml`).
+#[derive(Debug)]
+pub struct Fmi3Array {
+    pub name: &'static str,
+    pub vr: u32,
+    /// The structural parameter whose value is the array's length.
+    pub dimension_vr: u32,
+}
+
+impl Fmi3Descriptor {
+    pub fn array(&self, vr: u32) -> Option<&'static Fmi3Array> {
+        self.arrays.iter().find(|a| a.vr == vr)
+    }
+}
+
+/// An early return ([`Fmi3Descriptor::might_return_early`]) locates the event to one of this
+/// many equal sub-steps of the communication step: the FMU's internal step is h / 64.
+pub const EARLY_RETURN_SUBSTEPS: u32 = 64;
 
 /// Every function of the FMI 3.0 API (fmi3FunctionTypes.h): the common and Co-Simulation
 /// ones, and those of Model Exchange and Scheduled Execution, which refuse (importers such as

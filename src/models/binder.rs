@@ -54,6 +54,15 @@ pub trait Binding: Clone + Default + Serialize + DeserializeOwned + Send + 'stat
     /// The physics of a restored state: consistent with the parameters and the outputs, and
     /// inside the model's domain. An error names the field.
     fn validate_physics(&self, physics: &Self::Physics) -> Result<(), String>;
+    /// FMI 3.0: the discrete mode an early return stops at a change of
+    /// ([`crate::fmi2::FmuModel::event_mode`]; None: the model has none).
+    fn event_mode(&self) -> Option<u32> {
+        None
+    }
+    /// FMI 3.0: an array output's values ([`crate::fmi2::FmuModel::array`]).
+    fn array(&self, _vr: u32) -> Option<Vec<f64>> {
+        None
+    }
 }
 
 /// The start value of a Real variable as the XML declares it (0 if it declares none).
@@ -153,6 +162,14 @@ impl<M: Binding> FmuModel for M {
 
     fn do_step(&mut self, t: f64, h: f64, diag: &mut Diagnostics) -> Result<(), ModelError> {
         self.step(t, h, diag)
+    }
+
+    fn event_mode(&self) -> Option<u32> {
+        Binding::event_mode(self)
+    }
+
+    fn array(&self, vr: u32) -> Option<Vec<f64>> {
+        Binding::array(self, vr)
     }
 
     fn validate(&self, initialized: Option<bool>) -> Result<(), String> {

@@ -35,6 +35,9 @@ pub static FMI3_DESCRIPTOR: Fmi3Descriptor = Fmi3Descriptor {
     instantiation_token: FMI3_INSTANTIATION_TOKEN,
     model_description_xml: FMI3_MODEL_DESCRIPTION_XML,
     time_vr: FMI3_TIME_VR,
+    might_return_early: FMI3_MIGHT_RETURN_EARLY,
+    structural: FMI3_STRUCTURAL,
+    arrays: FMI3_ARRAYS,
 };
 
 const DOC_HTML: &str = r#"<p>BrakeHydraulics is the reference hydraulic brake model of the source paper's

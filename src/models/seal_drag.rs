@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 use super::binder::{Binding, start_real};
 use crate::fmi2::{Diagnostics, ModelDescriptor, ModelError, VarInfo};
 use crate::fmi3::Fmi3Descriptor;
+use crate::seal::fields::ContactProfile;
 use crate::seal::static_pressure::{E_FIT_MAX_C, E_FIT_MIN_C};
 use crate::seal::{SealDrag, SealInput, SealParams, SolveError, StepOutput};
 use crate::units::KELVIN_OFFSET;
@@ -49,6 +50,9 @@ pub static FMI3_DESCRIPTOR: Fmi3Descriptor = Fmi3Descriptor {
     instantiation_token: FMI3_INSTANTIATION_TOKEN,
     model_description_xml: FMI3_MODEL_DESCRIPTION_XML,
     time_vr: FMI3_TIME_VR,
+    might_return_early: FMI3_MIGHT_RETURN_EARLY,
+    structural: FMI3_STRUCTURAL,
+    arrays: FMI3_ARRAYS,
 };
 
 const DOC_HTML: &str = r#"<p>SealDrag replaces the spring or Stribeck curve that usually stands for the
@@ -269,6 +273,36 @@ impl Binding for SealDragModel {
         });
         self.out = out;
         Ok(())
+    }
+
+    /// FMI 3.0 early return: stuck (1) or slipping (0), from the first step on (the outputs
+    /// before it are start values, not a stick/slip state).
+    fn event_mode(&self) -> Option<u32> {
+        let seal = self.seal.as_ref().filter(|s| s.has_stepped())?;
+        Some(u32::from(seal.output().stuck))
+    }
+
+    /// FMI 3.0 arrays: the contact fields of the last film solve across the seal width, one
+    /// value per axial cell (grid_ny) from the air side, circumferential means
+    /// ([`ContactProfile`]); zeros while there is none (before the first step, and after an
+    /// FMU state is restored: states keep the film's time level, not its fields).
+    fn array(&self, vr: u32) -> Option<Vec<f64>> {
+        let sigma = self.params.composite_roughness_m();
+        let profile = self
+            .seal
+            .as_ref()
+            .and_then(|s| ContactProfile::of(s.last_contact(), sigma))
+            .filter(|p| p.y_m.len() == self.params.ny());
+        let pick = |p: ContactProfile| match vr {
+            VR_FILM_PRESSURE => Some(p.fluid_pressure_pa),
+            VR_ASPERITY_PRESSURE => Some(p.asperity_pressure_pa),
+            VR_FILM_THICKNESS => Some(p.film_m),
+            _ => None,
+        };
+        match profile {
+            Some(p) => pick(p),
+            None => pick(ContactProfile::default()).map(|_| vec![0.0; self.params.ny()]),
+        }
     }
 
     /// Consistent with the binding's parameters and inside the domain a step may reach.

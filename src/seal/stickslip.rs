@@ -645,6 +645,11 @@ impl SealDrag {
         }
     }
 
+    /// Whether the seal has taken a step (its film carries a time level; kept in FMU states).
+    pub fn has_stepped(&self) -> bool {
+        !self.film.is_empty()
+    }
+
     /// Sub-steps the film solves of the last step took (1 per solve when none was split;
     /// 0 for a step of length 0).
     pub fn last_step_substeps(&self) -> u32 {

@@ -61,14 +61,17 @@ impl RealSlave for Fmu3Slave {
 }
 
 impl LoadSlave for Fmu3Slave {
+    /// Instantiated: the parameters are set there (the structural ones in Configuration
+    /// Mode, which only Instantiated may enter), then [`LoadSlave::exit_init`] initialises.
     fn open(path: &std::path::Path, instance: &str) -> Result<Self, ImportError> {
-        let mut s = Fmu3Slave::load(path, instance, false)?;
-        s.enter_initialization_mode(0.0, None)?;
-        Ok(s)
+        Fmu3Slave::load(path, instance, false)
     }
     fn set_param(&mut self, info: &ParamInfo, v: f64) -> Result<(), ImportError> {
+        let structural = self.variable(info.name)?.ty == Fmi3Type::UInt64;
         match info.kind {
             ParamKind::Real => self.set_float64(info.name, v),
+            // Whole numbers >= 1 by the table's own check (min of a structural parameter).
+            ParamKind::Integer if structural => self.set_structural(info.name, v as u64),
             // Whole numbers of 32 bits by the table's own check.
             ParamKind::Integer => self.set_int32(info.name, v as i32),
             ParamKind::Enumeration(_) => self.set_enumeration(info.name, v as i64),
@@ -79,6 +82,7 @@ impl LoadSlave for Fmu3Slave {
         self.set_boolean(name, v)
     }
     fn exit_init(&mut self) -> Result<(), ImportError> {
+        self.enter_initialization_mode(0.0, None)?;
         self.exit_initialization_mode()
     }
 }

@@ -1,10 +1,13 @@
 //! The typed accessors of the declared types and the FMU-state functions.
 //!
 //! FMI 3.0 types the accessors (§2.2.6.2): Float64 for Real variables, Int32 for Integer ones,
-//! Int64 for Enumerations, Boolean for Boolean ones; a value reference of another type is
-//! refused here, with the FMI 3.0 type of the variable it belongs to, before the shared
-//! instance checks range, causality and state. Every variable is a scalar, so `nValues` must
-//! equal `nValueReferences`.
+//! Int64 for Enumerations, Boolean for Boolean ones, UInt64 for the structural parameters
+//! (Integer parameters of the shared table, set only in Configuration Mode); a value
+//! reference of another type is refused here, with the FMI 3.0 type of the variable it
+//! belongs to, before the shared instance checks range, causality and state. The Float64
+//! array outputs (`modelDescription/fmi3/`) are read by fmi3GetFloat64, whose `nValues` counts
+//! each array's elements (its structural parameter's value now); for every other accessor
+//! `nValues` must equal `nValueReferences`.
 
 use libc::size_t;
 
@@ -12,6 +15,7 @@ use super::call;
 use crate::fmi2::exports::{slice, slice_mut};
 use crate::fmi2::instance::*;
 use crate::fmi2::{VarInfo, VarType};
+use crate::fmi3::Fmi3Array;
 use crate::fmi3::types::*;
 
 /// The FMI 3.0 name of a declared type.
@@ -25,6 +29,16 @@ pub(crate) fn fmi3_type(ty: VarType) -> &'static str {
     }
 }
 
+/// A structural parameter of the FMI 3.0 description (UInt64).
+fn structural(inst: &Instance, vr: u32) -> bool {
+    inst.fmi3.desc.is_some_and(|d| d.structural.contains(&vr))
+}
+
+/// The array output of value reference `vr`, if it is one.
+fn array(inst: &Instance, vr: u32) -> Option<&'static Fmi3Array> {
+    inst.fmi3.desc.and_then(|d| d.array(vr))
+}
+
 /// Refuse a value reference that is no variable of `ty` (`what` names the accessor's type).
 pub(crate) fn unknown_vr(inst: &Instance, fname: &str, vr: u32, what: &str) -> fmi3Status {
     let known = inst
@@ -33,11 +47,20 @@ pub(crate) fn unknown_vr(inst: &Instance, fname: &str, vr: u32, what: &str) -> f
         .iter()
         .find(|v| v.vr == vr)
         .map(|v| {
-            format!(
-                " (value reference {vr} is the {} variable '{}')",
-                fmi3_type(v.ty),
-                v.name
-            )
+            let ty = if structural(inst, vr) {
+                "UInt64"
+            } else {
+                fmi3_type(v.ty)
+            };
+            format!(" (value reference {vr} is the {ty} variable '{}')", v.name)
+        })
+        .or_else(|| {
+            array(inst, vr).map(|a| {
+                format!(
+                    " (value reference {vr} is the Float64 array output '{}')",
+                    a.name
+                )
+            })
         })
         .or_else(|| {
             (inst.fmi3.time_vr == Some(vr))
@@ -56,7 +79,7 @@ fn check_types(inst: &Instance, fname: &str, vrs: &[u32], ty: VarType) -> Result
             .desc
             .variables
             .iter()
-            .any(|v: &VarInfo| v.vr == vr && v.ty == ty);
+            .any(|v: &VarInfo| v.vr == vr && v.ty == ty && !structural(inst, vr));
         if !ok {
             let what = if ty == VarType::Enumeration {
                 "Enumeration (fmi3Get/SetInt64)"
@@ -141,7 +164,91 @@ fn get_float64(inst: &mut Instance, fname: &str, vrs: &[u32], out: &mut [f64]) -
     fmi3OK
 }
 
+/// fmi3GetFloat64 over scalars and arrays: `values` holds `n_values`, which must be the
+/// number of scalars plus every array's length.
+fn get_float64_arrays(
+    inst: &mut Instance,
+    fname: &str,
+    vrs: &[u32],
+    values: *mut f64,
+    n_values: size_t,
+) -> fmi3Status {
+    let mut total = 0usize;
+    for &vr in vrs {
+        total += match array(inst, vr) {
+            Some(a) => match inst.array_len(fname, a) {
+                Ok(n) => n,
+                Err(s) => return s,
+            },
+            None => 1,
+        };
+    }
+    if total != n_values {
+        return inst.error(&format!(
+            "{fname}: nValues = {n_values} but the {} value references hold {total} values (an array holds as many as its structural parameter says now)",
+            vrs.len()
+        ));
+    }
+    // SAFETY: host contract: `values` holds nValues (= total) elements.
+    let Some(out) = (unsafe { slice_mut(inst, fname, "values", values, total) }) else {
+        return fmi3Error;
+    };
+    let mut k = 0;
+    for &vr in vrs {
+        let Some(a) = array(inst, vr) else {
+            let s = get_float64(inst, fname, &[vr], &mut out[k..k + 1]);
+            if s != fmi3OK {
+                return s;
+            }
+            k += 1;
+            continue;
+        };
+        match inst.get_array(fname, a) {
+            Ok(v) => {
+                out[k..k + v.len()].copy_from_slice(&v);
+                k += v.len();
+            }
+            Err(s) => return s,
+        }
+    }
+    fmi3OK
+}
+
+/// # Safety
+/// FMI 3.0 contract: `valueReferences` holds `nValueReferences` elements, `values` `nValues`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetFloat64(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: size_t,
+    values: *mut fmi3Float64,
+    nValues: size_t,
+) -> fmi3Status {
+    const NAME: &str = "fmi3GetFloat64";
+    call(instance, NAME, MASK_GET, |inst| {
+        // SAFETY: host contract.
+        let Some(vrs) = (unsafe {
+            slice(
+                inst,
+                NAME,
+                "valueReferences",
+                valueReferences,
+                nValueReferences,
+            )
+        }) else {
+            return fmi3Error;
+        };
+        get_float64_arrays(inst, NAME, vrs, values, nValues)
+    })
+}
+
 fn set_float64(inst: &mut Instance, fname: &str, vrs: &[u32], vals: &[f64]) -> fmi3Status {
+    if let Some(a) = vrs.iter().find_map(|vr| array(inst, *vr)) {
+        return inst.error(&format!(
+            "{fname}: '{}' (value reference {}) is an array output: it cannot be set",
+            a.name, a.vr
+        ));
+    }
     if let Some(vr) = vrs.iter().find(|vr| inst.fmi3.time_vr == Some(**vr)) {
         return inst.error(&format!(
             "{fname}: value reference {vr} is the independent variable 'time': the FMU's time advances only by fmi3DoStep"
@@ -183,6 +290,58 @@ fn get_int64(inst: &mut Instance, fname: &str, vrs: &[u32], out: &mut [i64]) -> 
 fn set_int64(inst: &mut Instance, fname: &str, vrs: &[u32], vals: &[i64]) -> fmi3Status {
     if let Err(s) = check_types(inst, fname, vrs, VarType::Enumeration) {
         return s;
+    }
+    let mut narrow = Vec::with_capacity(vals.len());
+    for (vr, x) in vrs.iter().zip(vals) {
+        match i32::try_from(*x) {
+            Ok(v) => narrow.push(v),
+            Err(_) => {
+                let v = inst.desc.variables.iter().find(|v| v.vr == *vr);
+                let (name, range) = v.map_or(("?".into(), String::new()), |v| {
+                    (v.name.to_string(), v.range_text())
+                });
+                return inst.error(&format!(
+                    "{fname}: {name} = {x} rejected: allowed range {range}; previous value kept"
+                ));
+            }
+        }
+    }
+    inst.set_integer(fname, vrs, &narrow)
+}
+
+/// Every value reference is a structural parameter.
+fn check_structural(inst: &Instance, fname: &str, vrs: &[u32]) -> Result<(), fmi3Status> {
+    match vrs.iter().find(|vr| !structural(inst, **vr)) {
+        Some(&vr) => Err(unknown_vr(inst, fname, vr, "UInt64")),
+        None => Ok(()),
+    }
+}
+
+fn get_uint64(inst: &mut Instance, fname: &str, vrs: &[u32], out: &mut [u64]) -> fmi3Status {
+    if let Err(s) = check_structural(inst, fname, vrs) {
+        return s;
+    }
+    let mut narrow = vec![0i32; vrs.len()];
+    let s = inst.get_integer(fname, vrs, &mut narrow);
+    for (o, x) in out.iter_mut().zip(narrow) {
+        *o = u64::try_from(x).unwrap_or(0);
+    }
+    s
+}
+
+/// The structural parameters, before initialisation: in Configuration Mode (FMI 3.0: a
+/// structural parameter "can only be changed in Configuration Mode or Reconfiguration Mode"),
+/// and in Instantiated, where FMI 3.0 §3.2 lets any variable of initial="exact" be set and
+/// fmpy 0.3 sets them (the arrays they size exist from fmi3EnterInitializationMode on).
+fn set_uint64(inst: &mut Instance, fname: &str, vrs: &[u32], vals: &[u64]) -> fmi3Status {
+    if let Err(s) = check_structural(inst, fname, vrs) {
+        return s;
+    }
+    if !inst.fmi3.configuration && inst.state() != INSTANTIATED && !vrs.is_empty() {
+        return inst.error(&format!(
+            "{fname}: value reference {} is a structural parameter: it is set in Configuration Mode (fmi3EnterConfigurationMode) or Instantiated, before fmi3EnterInitializationMode",
+            vrs[0]
+        ));
     }
     let mut narrow = Vec::with_capacity(vals.len());
     for (vr, x) in vrs.iter().zip(vals) {
@@ -290,13 +449,14 @@ macro_rules! setter {
     };
 }
 
-getter!(fmi3GetFloat64, fmi3Float64, get_float64);
 getter!(fmi3GetInt32, fmi3Int32, get_int32);
 getter!(fmi3GetInt64, fmi3Int64, get_int64);
+getter!(fmi3GetUInt64, fmi3UInt64, get_uint64);
 getter!(fmi3GetBoolean, fmi3Boolean, get_boolean);
 setter!(fmi3SetFloat64, fmi3Float64, MASK_SET_REAL, set_float64);
 setter!(fmi3SetInt32, fmi3Int32, MASK_SET_OTHER, set_int32);
 setter!(fmi3SetInt64, fmi3Int64, MASK_SET_OTHER, set_int64);
+setter!(fmi3SetUInt64, fmi3UInt64, MASK_SET_OTHER, set_uint64);
 setter!(fmi3SetBoolean, fmi3Boolean, MASK_SET_OTHER, set_boolean);
 
 /// # Safety

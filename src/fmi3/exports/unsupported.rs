@@ -1,7 +1,6 @@
 //! The FMI 3.0 functions of what these FMUs do not declare: accessors of types no variable
 //! has (an empty call is fine, any value reference is unknown), and the functions of clocks,
-//! event mode, configuration mode, dependencies at run time, derivatives and output
-//! derivatives. Each checks the instance like any other call, then refuses with the reason.
+//! event mode, dependencies at run time, derivatives and output derivatives. Each checks the instance like any other call, then refuses with the reason.
 
 use libc::size_t;
 
@@ -59,7 +58,6 @@ absent_type!(fmi3GetUInt8, "UInt8", MASK_GET, (_v: *mut fmi3UInt8, _n: size_t));
 absent_type!(fmi3GetInt16, "Int16", MASK_GET, (_v: *mut fmi3Int16, _n: size_t));
 absent_type!(fmi3GetUInt16, "UInt16", MASK_GET, (_v: *mut fmi3UInt16, _n: size_t));
 absent_type!(fmi3GetUInt32, "UInt32", MASK_GET, (_v: *mut fmi3UInt32, _n: size_t));
-absent_type!(fmi3GetUInt64, "UInt64", MASK_GET, (_v: *mut fmi3UInt64, _n: size_t));
 absent_type!(fmi3GetString, "String", MASK_GET, (_v: *mut fmi3String, _n: size_t));
 absent_type!(
     fmi3GetBinary,
@@ -74,7 +72,6 @@ absent_type!(fmi3SetUInt8, "UInt8", MASK_SET_OTHER, (_v: *const fmi3UInt8, _n: s
 absent_type!(fmi3SetInt16, "Int16", MASK_SET_OTHER, (_v: *const fmi3Int16, _n: size_t));
 absent_type!(fmi3SetUInt16, "UInt16", MASK_SET_OTHER, (_v: *const fmi3UInt16, _n: size_t));
 absent_type!(fmi3SetUInt32, "UInt32", MASK_SET_OTHER, (_v: *const fmi3UInt32, _n: size_t));
-absent_type!(fmi3SetUInt64, "UInt64", MASK_SET_OTHER, (_v: *const fmi3UInt64, _n: size_t));
 absent_type!(fmi3SetString, "String", MASK_SET_OTHER, (_v: *const fmi3String, _n: size_t));
 absent_type!(
     fmi3SetBinary,
@@ -124,16 +121,6 @@ refuse!(
         _e: *mut fmi3Boolean,
         _f: *mut fmi3Float64
     )
-);
-refuse!(
-    fmi3EnterConfigurationMode,
-    "the FMU has no structural parameters",
-    ()
-);
-refuse!(
-    fmi3ExitConfigurationMode,
-    "the FMU has no structural parameters",
-    ()
 );
 refuse!(
     fmi3GetNumberOfVariableDependencies,
