@@ -29,12 +29,23 @@ def test_fmpy_validates_the_fmi3_fmu(model):
     assert md.fmiVersion == "3.0"
     assert md.coSimulation.canHandleVariableCommunicationStepSize
     assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
-    # One declaration: every FMI 2.0 variable with its value reference, plus `time`.
+    # One declaration: every FMI 2.0 variable with its value reference, plus `time` and the
+    # arrays (modelDescription/fmi3/: SealDrag's contact fields).
     md2 = read_model_description(str(fh.FMU_DIR / f"{model}.fmu"))
     vrs2 = {v.name: v.valueReference for v in md2.modelVariables}
     vrs3 = {v.name: v.valueReference for v in md.modelVariables}
     assert vrs3.pop("time") not in vrs2.values()
+    arrays = [v for v in md.modelVariables if v.dimensions]
+    for a in arrays:
+        assert vrs3.pop(a.name) not in vrs2.values()
     assert vrs3 == vrs2
+    # SealDrag returns early at its stick/slip event; BrakeHydraulics declares no event.
+    assert md.coSimulation.mightReturnEarlyFromDoStep == (model == "SealDrag")
+    assert len(arrays) == (3 if model == "SealDrag" else 0)
+    for a in arrays:
+        (dim,) = a.dimensions
+        assert dim.variable.name == "grid_ny"
+        assert (dim.variable.causality, dim.variable.type) == ("structuralParameter", "UInt64")
 
 
 def _same_run(model, **kwargs):
@@ -84,3 +95,21 @@ def test_seal_fmi3_in_fmpy_equals_fmi2():
     assert worst <= 1e-12
     # The seal gripped and then slid (stick/slip went through the FMI 3.0 Boolean output).
     assert r3["stuck"].any() and not r3["stuck"].all()
+
+
+def test_seal_fmi3_arrays_in_fmpy():
+    # fmpy records the contact-field arrays (sized by grid_ny's declared start value, 20).
+    # At rest under 2 MPa the film pressure rises from the air side (0) to the fluid side
+    # (p_cyl), the Dirichlet conditions of Reynolds' equation (eq. 29): every cell-centre
+    # value lies strictly between them and increases across the width (maximum principle
+    # of the steady 1-D equation d/dy(k dp/dy) = 0 with k > 0).
+    p_cyl = 2e6
+    r = simulate_fmu(str(fmu3("SealDrag")), validate=True, stop_time=0.05, output_interval=1e-3,
+                     start_values={"grid_nx": 8, "seal_pressure": p_cyl},
+                     output=["film_pressure", "asperity_pressure", "film_thickness"])
+    pf, h = r["film_pressure"][-1], r["film_thickness"][-1]
+    assert pf.shape == (20,) and h.shape == (20,)
+    assert np.all(h > 0)
+    assert np.all(np.diff(pf) > 0) and 0 < pf[0] and pf[-1] < p_cyl
+    print(f"fmpy arrays: film pressure {pf[0]:.4g}..{pf[-1]:.4g} Pa over 20 cells, "
+          f"film thickness {h.min():.4g}..{h.max():.4g} m")

@@ -383,6 +383,9 @@ fn set_boolean(inst: &mut Instance, fname: &str, vrs: &[u32], vals: &[u8]) -> fm
 
 macro_rules! getter {
     ($fn:ident, $ty:ty, $imp:ident) => {
+        getter!($fn, $ty, MASK_GET, $imp);
+    };
+    ($fn:ident, $ty:ty, $mask:expr, $imp:ident) => {
         /// # Safety
         /// FMI 3.0 contract: `valueReferences` holds `nValueReferences` elements, `values`
         /// `nValues`.
@@ -395,7 +398,7 @@ macro_rules! getter {
             nValues: size_t,
         ) -> fmi3Status {
             const NAME: &str = stringify!($fn);
-            call(instance, NAME, MASK_GET, |inst| {
+            call(instance, NAME, $mask, |inst| {
                 // SAFETY: host contract.
                 let Some((vrs, out)) = (unsafe {
                     arrays_out(
@@ -451,7 +454,14 @@ macro_rules! setter {
 
 getter!(fmi3GetInt32, fmi3Int32, get_int32);
 getter!(fmi3GetInt64, fmi3Int64, get_int64);
-getter!(fmi3GetUInt64, fmi3UInt64, get_uint64);
+// Structural parameters are read back where they are set, Instantiated (and Configuration
+// Mode) included.
+getter!(
+    fmi3GetUInt64,
+    fmi3UInt64,
+    MASK_GET | INSTANTIATED,
+    get_uint64
+);
 getter!(fmi3GetBoolean, fmi3Boolean, get_boolean);
 setter!(fmi3SetFloat64, fmi3Float64, MASK_SET_REAL, set_float64);
 setter!(fmi3SetInt32, fmi3Int32, MASK_SET_OTHER, set_int32);
