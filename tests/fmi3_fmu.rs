@@ -410,6 +410,10 @@ fn fmi3_arrays_are_the_contact_fields_across_the_seal_width() {
     }
     s.enter_initialization_mode(0.0, None).unwrap();
     s.exit_initialization_mode().unwrap();
+    // Configuration Mode is entered from Instantiated only: the grid is fixed from here on.
+    let e = s.set_structural("grid_ny", 4).unwrap_err();
+    assert!(e.message.contains("fmi3EnterConfigurationMode"), "{e:?}");
+    assert_eq!(s.get_uint64("grid_ny").unwrap(), ny as u64);
     // No film solved yet: zeros, but of the configured length.
     assert_eq!(s.get_float64_array("film_pressure").unwrap(), vec![0.0; ny]);
     let p_cyl = 2e6;
