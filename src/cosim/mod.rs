@@ -22,8 +22,10 @@
 
 mod adaptive;
 pub mod fmu;
+mod step_advice;
 
 pub use adaptive::AdaptiveParams;
+pub use step_advice::{StepAdvice, step_advice};
 
 use crate::hydraulics::{BrakeHydraulics, HydraulicInput, HydraulicOutput};
 use crate::seal::{SealDrag, SealInput, StepOutput};

@@ -4,8 +4,11 @@
 //! Every fact comes from where it is defined: the connections from [`super::ssp::CONNECTIONS`],
 //! units and descriptions from the modelDescription, the step from [`CosimParams`].
 
-use crate::cosim::CosimParams;
+use crate::cosim::{CosimParams, step_advice};
 use crate::fmi2::{ModelDescriptor, Start, VarType};
+use crate::hydraulics::HydraulicParams;
+use crate::seal::SealParams;
+use crate::units::KELVIN_OFFSET;
 
 use super::ssp::CONNECTIONS;
 use super::xml::esc;
@@ -101,18 +104,25 @@ connect it to a thermal model.</p>"##,
     )
 }
 
-/// The communication step and why; what a discard means and what to do.
+/// The communication step and why (from [`step_advice`] on the defaults); what a discard
+/// means and what to do.
 fn step_and_discard_html() -> String {
     let h = CosimParams::default().step_s;
+    let t_c = CosimParams::default().seal_temperature_k - KELVIN_OFFSET;
+    let a = step_advice(&SealParams::default(), &HydraulicParams::default(), t_c)
+        .expect("the default parameters are valid");
     format!(
         r#"<h2>Communication step</h2>
-<p>Use <b>{h_ms} ms</b> ({h} s), the step of the project's own master. The seal grips the
-piston like a stiff spring (about 1e7 N/m) on a piston of under 1 kg: the oscillation of that
-pair has a period of about 1.7 ms, and the seal force reaches the hydraulics one communication
-step late in any non-iterative master, so the step must stay below about a tenth of that period
-for the coupling to stay stable and accurate. At {h} s, halving the step changes drag torque,
-clearance and piston displacement by less than 2 % (the project's convergence test). A longer
-step lets the loop oscillate or the seal solver discard steps. Inputs are held over a step
+<p>The project's own master uses <b>{h_ms} ms</b> ({h} s); a fixed step up to <b>{max_ms} ms</b>
+gives its answers. Why: the seal force reaches the hydraulics one communication step late in
+any non-iterative master, and what that lag couples is the caliper piston ({m} kg) on the
+seal's shear stiffness (k_t = {kt:.3e} N/m on the defaults at {t_c} degC, while the seal sticks):
+a period of {period_ms:.1} ms. A one-step lag of a spring is stable below 2/&omega; =
+{stable_ms:.1} ms; {max_ms} ms is a tenth of the period, rounded down. The stiff pair, the pads
+on the piston (a {pad_ms:.2} ms period), is inside BrakeHydraulics and integrated there on its
+own sub-steps, so it does not bound the step. A stiffer or colder seal shortens the period
+(k_t grows with the seal's modulus); scale the step with √(m/k_t). The FMUs accept a variable
+step (the project's variable-step master runs 0.1 to 2 ms). Inputs are held over a step
 (<code>canInterpolateInputs="false"</code>): set them as step values, not as ramps.</p>
 <h2>When a step is discarded</h2>
 <p><code>fmi2DoStep</code> returns <code>fmi2Discard</code> when the seal solver finds no contact
@@ -127,6 +137,12 @@ FMU handles a variable step); check that the inputs are in the declared ranges (
 which); if a discard persists at one operating point, report the inputs: that point has no
 steady contact solution in the model.</p>"#,
         h_ms = h * 1e3,
+        max_ms = a.advised_max_s * 1e3,
+        m = a.piston_mass_kg,
+        kt = a.seal_shear_stiffness_n_per_m,
+        period_ms = a.period_s * 1e3,
+        stable_ms = a.stable_below_s * 1e3,
+        pad_ms = a.pad_period_s * 1e3,
     )
 }
 
