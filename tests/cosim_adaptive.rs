@@ -9,8 +9,9 @@
 
 use sealdrag::assess::map::{default_axes, run_map};
 use sealdrag::assess::point::{PointOptions, setup_of};
-use sealdrag::assess::{ConditionRun, builtin_conditions, run_one, run_parallel, run_task};
+use sealdrag::assess::{ConditionRun, builtin_conditions, run_one, run_parallel_with, run_task};
 use sealdrag::cosim::AdaptiveParams;
+use sealdrag::cosim::fmu::FmuLoader;
 
 fn setup(adaptive: bool) -> sealdrag::assess::Setup {
     setup_of(&PointOptions {
@@ -162,7 +163,9 @@ fn the_adaptive_master_gives_the_fixed_step_answers_over_the_default_verdict_map
     let map = |adaptive: bool| {
         let s = setup(adaptive);
         run_map(&s, &builtin_conditions(), &default_axes(&s), |tasks| {
-            Ok(run_parallel(2, tasks, |t| run_task(t, &mut |_| {})))
+            Ok(run_parallel_with(2, tasks, FmuLoader::default, |f, t| {
+                run_task(f, t, &mut |_| {})
+            }))
         })
         .unwrap()
     };
@@ -185,4 +188,32 @@ fn the_adaptive_master_gives_the_fixed_step_answers_over_the_default_verdict_map
         free.len(),
         worst * 1e6
     );
+}
+
+/// The longest fixed step the FMUs' documentation advises (`cosim::step_advice`: a tenth of
+/// the piston's period on the seal's shear stiffness, 1 ms on the defaults) gives the 0.1 ms
+/// answers on the three built-in conditions within the same tolerances.
+#[test]
+fn the_advised_fixed_step_gives_the_fixed_step_answers() {
+    let fine = setup(false);
+    let advice = sealdrag::cosim::step_advice(
+        &fine.seal,
+        &fine.hydraulics,
+        fine.cosim.seal_temperature_k - sealdrag::units::KELVIN_OFFSET,
+    )
+    .unwrap();
+    let coarse = setup_of(&PointOptions {
+        step_s: advice.advised_max_s,
+        ..PointOptions::default()
+    });
+    assert!(coarse.cosim.step_s >= 5.0 * fine.cosim.step_s, "{advice:?}");
+    for c in builtin_conditions() {
+        let f = run_one(&fine, &c, &mut |_| {}).unwrap();
+        let a = run_one(&coarse, &c, &mut |_| {}).unwrap();
+        let _ = agree(
+            &f,
+            &a,
+            &format!("{} at {} s", c.condition.name, coarse.cosim.step_s),
+        );
+    }
 }

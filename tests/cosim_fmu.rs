@@ -97,3 +97,57 @@ fn fmu_parameters_set_by_name_reach_the_model() {
         .expect("out-of-range parameter must be refused");
     assert!(e.to_string().contains("dry_friction_coefficient"), "{e}");
 }
+
+/// A sweep's worker loads the FMUs once (issue 23, item 4): one `FmuLoader` runs four
+/// points, unzipping and loading the pair once and instantiating it per run, and each run
+/// equals a loop of freshly loaded FMUs bit for bit (an instance of a loaded library starts
+/// from nothing of the previous run). Dropping the loader leaves no unzipped directory.
+#[test]
+fn a_worker_loads_the_fmus_once_for_many_points() {
+    let dir = fmu_dir();
+    let params = CosimParams::default();
+    let spec = ProfileSpec {
+        name: "short".into(),
+        max_pedal_mm: 15.0,
+        avg_pedal_rate_mmps: 30.0,
+        braking_time_s: 1.0,
+        apply_cycles: 1,
+        release_rate_mmps: None,
+        final_hold_mm: 0.0,
+    };
+    let profile = build_profile(&spec, &ProfileRule::default()).unwrap();
+    let opts = RunOptions {
+        settle: SettleParams {
+            min_settle_s: 0.2,
+            max_settle_s: 0.5,
+            ..SettleParams::default()
+        },
+        ..RunOptions::default()
+    };
+    let unzipped = || {
+        let prefix = format!("sealdrag-fmu-{}-", std::process::id());
+        std::fs::read_dir(std::env::temp_dir())
+            .unwrap()
+            .filter(|e| {
+                e.as_ref()
+                    .is_ok_and(|e| e.file_name().to_string_lossy().starts_with(&prefix))
+            })
+            .count()
+    };
+    let mut loader = fmu::FmuLoader::default();
+    for friction in [0.05, 0.07, 0.09, 0.07] {
+        let seal = sealdrag::seal::SealParams {
+            dry_friction_coefficient: friction,
+            ..coarse_params()
+        };
+        let mut reused = loader.load(&dir, &seal, &Default::default(), params.clone()).unwrap();
+        let a = run_condition(&mut reused, &profile, &opts, |_| {}).unwrap();
+        let mut fresh = fmu::load(&dir, &seal, &Default::default(), params.clone()).unwrap();
+        let b = run_condition(&mut fresh, &profile, &opts, |_| {}).unwrap();
+        assert_eq!(format!("{:?}", a.indices), format!("{:?}", b.indices), "μ = {friction}");
+        assert_eq!(a.steps, b.steps);
+    }
+    assert_eq!(loader.loads(), 1);
+    drop(loader);
+    assert_eq!(unzipped(), 0, "unzipped FMUs left behind");
+}

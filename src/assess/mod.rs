@@ -50,13 +50,14 @@ pub use indices::{
     VerdictLimits, verdict,
 };
 pub use output::{COMPARISON_NOTES, JsonMargins, JsonOut, JsonRow, json_of, write_outputs};
-pub use parallel::{Task, run_parallel, run_task};
+pub use parallel::{Task, run_parallel, run_parallel_with, run_task};
 pub use profile::{PedalProfile, ProfileRule, ProfileSpec, build_profile};
 pub use runner::{ConditionRun, ProfileInput, RunOptions, run_condition};
 pub use setup::{Backend, Setup, apply_sets, parse_setting, set_param};
 pub use trace::{Trace, TraceKind, parse_trace, read_trace};
 pub use vehicle::VehicleParams;
 
+use crate::cosim::fmu::FmuLoader;
 use crate::cosim::{CoSimulation, CosimError, HydraulicsUnit, SealUnit};
 use crate::hydraulics::HydraulicParams;
 
@@ -104,12 +105,29 @@ pub fn run_one(
     spec: &ConditionSpec,
     on_steps: &mut dyn FnMut(u64),
 ) -> Result<ConditionRun, AssessError> {
+    run_one_with(&mut FmuLoader::default(), setup, spec, on_steps)
+}
+
+/// [`run_one`] with the FMUs (FMU backend) from `loader`, which loads them once.
+pub fn run_one_with(
+    loader: &mut FmuLoader,
+    setup: &Setup,
+    spec: &ConditionSpec,
+    on_steps: &mut dyn FnMut(u64),
+) -> Result<ConditionRun, AssessError> {
     let drive = drive_of(setup, spec)?;
     let opts = RunOptions {
         target_pressure_pa: drive.target_pressure_pa,
         ..setup.run.clone()
     };
-    let mut run = run_loop(setup, &drive.hydraulics, &drive.profile, &opts, on_steps)?;
+    let mut run = run_loop(
+        loader,
+        setup,
+        &drive.hydraulics,
+        &drive.profile,
+        &opts,
+        on_steps,
+    )?;
     run.target_pressure_pa = drive.target_pressure_pa;
     Ok(run)
 }
@@ -139,11 +157,13 @@ pub fn run_trace(
         input,
         ..setup.run.clone()
     };
-    run_loop(setup, &hyd, &trace.profile(), &opts, on_steps)
+    let loader = &mut FmuLoader::default();
+    run_loop(loader, setup, &hyd, &trace.profile(), &opts, on_steps)
 }
 
 /// One profile through a fresh loop of the setup's backend with hydraulics `hyd`.
 fn run_loop(
+    loader: &mut FmuLoader,
     setup: &Setup,
     hyd: &HydraulicParams,
     profile: &PedalProfile,
@@ -158,9 +178,9 @@ fn run_loop(
             run_generic(sim, profile, opts, on_steps)
         }
         Backend::Fmu => {
-            let sim =
-                crate::cosim::fmu::load(&setup.fmu_dir, &setup.seal, hyd, setup.cosim.clone())
-                    .map_err(AssessError::Cosim)?;
+            let sim = loader
+                .load(&setup.fmu_dir, &setup.seal, hyd, setup.cosim.clone())
+                .map_err(AssessError::Cosim)?;
             run_generic(sim, profile, opts, on_steps)
         }
     }

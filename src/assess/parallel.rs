@@ -1,8 +1,10 @@
 //! Independent closed loops on a work queue: the map, the Monte Carlo and the command's
-//! conditions all run their (setup, condition) pairs through [`run_parallel`], each pair on
-//! its own pair of instances (FMU instances share nothing).
+//! conditions all run their (setup, condition) pairs through [`run_parallel_with`], each pair
+//! on its own pair of instances (FMU instances share nothing). Each worker holds an
+//! [`FmuLoader`]: it unzips and loads the FMUs once and instantiates them per run.
 
-use super::{AssessError, ConditionRun, ConditionSpec, Setup, run_one};
+use super::{AssessError, ConditionRun, ConditionSpec, Setup, run_one_with};
+use crate::cosim::fmu::FmuLoader;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// One closed loop to run: a setup and a condition.
@@ -15,20 +17,32 @@ pub fn run_parallel<T: Sync, R: Send>(
     items: &[T],
     f: impl Fn(&T) -> R + Sync,
 ) -> Vec<R> {
+    run_parallel_with(jobs, items, || (), |_, item| f(item))
+}
+
+/// [`run_parallel`] with a state per worker, made by `init` when the worker starts and
+/// passed to each of its calls of `f` (an [`FmuLoader`]: one load per worker).
+pub fn run_parallel_with<W, T: Sync, R: Send>(
+    jobs: usize,
+    items: &[T],
+    init: impl Fn() -> W + Sync,
+    f: impl Fn(&mut W, &T) -> R + Sync,
+) -> Vec<R> {
     let jobs = jobs.clamp(1, items.len().max(1));
     if jobs == 1 {
-        return items.iter().map(f).collect();
+        let mut w = init();
+        return items.iter().map(|item| f(&mut w, item)).collect();
     }
     let next = AtomicUsize::new(0);
     let mut indexed: Vec<(usize, R)> = std::thread::scope(|scope| {
         let workers: Vec<_> = (0..jobs)
             .map(|_| {
                 scope.spawn(|| {
-                    let mut done = Vec::new();
+                    let (mut w, mut done) = (init(), Vec::new());
                     loop {
                         let k = next.fetch_add(1, Ordering::Relaxed);
                         let Some(item) = items.get(k) else { break };
-                        done.push((k, f(item)));
+                        done.push((k, f(&mut w, item)));
                     }
                     done
                 })
@@ -43,12 +57,14 @@ pub fn run_parallel<T: Sync, R: Send>(
     indexed.into_iter().map(|(_, r)| r).collect()
 }
 
-/// One task on a fresh loop of its setup's backend; an error names the condition.
+/// One task on a fresh loop of its setup's backend (FMUs through the worker's `loader`); an
+/// error names the condition.
 pub fn run_task(
+    loader: &mut FmuLoader,
     (setup, spec): &Task,
     on_steps: &mut dyn FnMut(u64),
 ) -> Result<ConditionRun, AssessError> {
-    run_one(setup, spec, on_steps)
+    run_one_with(loader, setup, spec, on_steps)
         .map_err(|e| AssessError::Condition(format!("{}: {e}", spec.condition.name)))
 }
 

@@ -300,5 +300,5 @@ pub const FMU_FILES: [&str; 2] = ["BrakeHydraulics.fmu", "SealDrag.fmu"];
 
 mod import;
 mod import3;
-pub use import::{FmuCoSimulation, LoadSlave, load, load_with};
+pub use import::{FmuCoSimulation, FmuLoader, LoadSlave, load, load_with};
 pub use import3::{Fmu3CoSimulation, load3};

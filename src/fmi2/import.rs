@@ -311,36 +311,47 @@ pub(crate) fn unzip_model_description(fmu: &Path, dir: &Path) -> Result<String, 
         .map_err(|e| err(format!("{}: modelDescription.xml: {e}", fmu.display())))
 }
 
-/// One instance of a Co-Simulation FMU, loaded from a `.fmu` file.
-pub struct Fmu2Slave {
-    component: fmi2Component,
+/// A Co-Simulation FMU unzipped into its own temporary directory with its binary loaded:
+/// instances made from it ([`Fmu2Slave::instantiate`]) share the one copy, so a sweep loads
+/// an FMU once and instantiates it per run (as fmpy's parameter variation reuses a loaded
+/// FMU). The directory is removed and the library closed when the last instance is dropped.
+pub struct LoadedFmu2 {
     fns: Functions,
-    // Field order matters for drop: the instance is freed in Drop, then the library
-    // closed, then the directory removed.
+    // Field order matters for drop: the library is closed, then `dir` (removed in Drop).
     _lib: Library,
-    log: LogSink,
     dir: PathBuf,
     description: ImportedDescription,
     by_name: HashMap<String, usize>,
-    time: f64,
 }
 
-// The instance is only ever used through &mut self, and our FMUs share no state between
-// instances, so moving a slave to another thread is fine.
-unsafe impl Send for Fmu2Slave {}
+// The loaded library and its function table are read-only after loading; an instance is
+// used through &mut self of its own `Fmu2Slave`, and our FMUs share no state between
+// instances, so a loaded FMU may be shared between threads.
+unsafe impl Send for LoadedFmu2 {}
+unsafe impl Sync for LoadedFmu2 {}
 
-impl Fmu2Slave {
-    /// Unzip `fmu` into a fresh temporary directory, load its binary and instantiate it.
-    pub fn load(fmu: &Path, instance_name: &str) -> Result<Self, ImportError> {
+impl Drop for LoadedFmu2 {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+impl LoadedFmu2 {
+    /// Unzip `fmu` into a fresh temporary directory and load its binary.
+    pub fn load(fmu: &Path) -> Result<std::sync::Arc<Self>, ImportError> {
         let dir = fresh_unzip_dir(fmu, "fmu");
-        let result = Self::load_into(fmu, &dir, instance_name);
+        let result = Self::load_into(fmu, &dir);
         if result.is_err() {
             let _ = std::fs::remove_dir_all(&dir);
         }
-        result
+        result.map(std::sync::Arc::new)
     }
 
-    fn load_into(fmu: &Path, dir: &Path, instance_name: &str) -> Result<Self, ImportError> {
+    pub fn description(&self) -> &ImportedDescription {
+        &self.description
+    }
+
+    fn load_into(fmu: &Path, dir: &Path) -> Result<Self, ImportError> {
         let description = ImportedDescription::parse(&unzip_model_description(fmu, dir)?)?;
         let so = dir
             .join("binaries/linux64")
@@ -391,6 +402,47 @@ impl Fmu2Slave {
                 ),
             }
         };
+        let by_name = description
+            .variables
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (v.name.clone(), i))
+            .collect();
+        Ok(Self {
+            fns,
+            _lib: lib,
+            dir: dir.to_path_buf(),
+            description,
+            by_name,
+        })
+    }
+}
+
+/// One instance of a Co-Simulation FMU.
+pub struct Fmu2Slave {
+    component: fmi2Component,
+    // Dropped after the instance is freed in Drop: the library outlives its instances.
+    unit: std::sync::Arc<LoadedFmu2>,
+    log: LogSink,
+    time: f64,
+}
+
+// The instance is only ever used through &mut self, and our FMUs share no state between
+// instances, so moving a slave to another thread is fine.
+unsafe impl Send for Fmu2Slave {}
+
+impl Fmu2Slave {
+    /// Unzip `fmu` into a fresh temporary directory, load its binary and instantiate it.
+    pub fn load(fmu: &Path, instance_name: &str) -> Result<Self, ImportError> {
+        Self::instantiate(&LoadedFmu2::load(fmu)?, instance_name)
+    }
+
+    /// A new instance of an FMU loaded before.
+    pub fn instantiate(
+        unit: &std::sync::Arc<LoadedFmu2>,
+        instance_name: &str,
+    ) -> Result<Self, ImportError> {
+        let (fns, description, dir) = (&unit.fns, &unit.description, &unit.dir);
         let log = LogSink::new();
         let callbacks = log.callbacks();
         let name = CString::new(instance_name).map_err(|_| err("instance name contains NUL"))?;
@@ -409,20 +461,10 @@ impl Fmu2Slave {
                 fmi2False,
             )
         };
-        let by_name = description
-            .variables
-            .iter()
-            .enumerate()
-            .map(|(i, v)| (v.name.clone(), i))
-            .collect();
         let mut slave = Self {
             component,
-            fns,
-            _lib: lib,
+            unit: unit.clone(),
             log,
-            dir: dir.to_path_buf(),
-            description,
-            by_name,
             time: 0.0,
         };
         if component.is_null() {
@@ -434,7 +476,7 @@ impl Fmu2Slave {
     }
 
     pub fn description(&self) -> &ImportedDescription {
-        &self.description
+        &self.unit.description
     }
 
     /// Messages the FMU logged since the last call.
@@ -476,13 +518,14 @@ impl Fmu2Slave {
 
     /// Value reference and type of a variable by name.
     pub fn variable(&self, name: &str) -> Result<&ImportedVariable, ImportError> {
-        self.by_name
+        self.unit
+            .by_name
             .get(name)
-            .map(|&i| &self.description.variables[i])
+            .map(|&i| &self.unit.description.variables[i])
             .ok_or_else(|| {
                 err(format!(
                     "{} has no variable '{name}'",
-                    self.description.model_identifier
+                    self.unit.description.model_identifier
                 ))
             })
     }
@@ -494,7 +537,7 @@ impl Fmu2Slave {
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), ImportError> {
         // SAFETY: live component from fmi2Instantiate.
         let s = unsafe {
-            (self.fns.setup_experiment)(
+            (self.unit.fns.setup_experiment)(
                 self.component,
                 fmi2False,
                 0.0,
@@ -509,13 +552,13 @@ impl Fmu2Slave {
 
     pub fn enter_initialization_mode(&mut self) -> Result<(), ImportError> {
         // SAFETY: live component.
-        let s = unsafe { (self.fns.enter_init)(self.component) };
+        let s = unsafe { (self.unit.fns.enter_init)(self.component) };
         self.check("fmi2EnterInitializationMode", s).map(drop)
     }
 
     pub fn exit_initialization_mode(&mut self) -> Result<(), ImportError> {
         // SAFETY: live component.
-        let s = unsafe { (self.fns.exit_init)(self.component) };
+        let s = unsafe { (self.unit.fns.exit_init)(self.component) };
         self.check("fmi2ExitInitializationMode", s).map(drop)
     }
 
@@ -529,7 +572,7 @@ impl Fmu2Slave {
     /// One communication step from the current time; Err carries fmi2Discard or fmi2Error.
     pub fn do_step(&mut self, h: f64) -> Result<fmi2Status, ImportError> {
         // SAFETY: live component.
-        let s = unsafe { (self.fns.do_step)(self.component, self.time, h, fmi2True) };
+        let s = unsafe { (self.unit.fns.do_step)(self.component, self.time, h, fmi2True) };
         let r = self.check("fmi2DoStep", s)?;
         self.time += h;
         Ok(r)
@@ -543,21 +586,22 @@ impl Fmu2Slave {
     pub fn last_successful_time(&mut self) -> Result<f64, ImportError> {
         let mut t = 0.0;
         // SAFETY: live component, valid out pointer.
-        let s =
-            unsafe { (self.fns.get_real_status)(self.component, fmi2LastSuccessfulTime, &mut t) };
+        let s = unsafe {
+            (self.unit.fns.get_real_status)(self.component, fmi2LastSuccessfulTime, &mut t)
+        };
         self.check("fmi2GetRealStatus", s)?;
         Ok(t)
     }
 
     pub fn terminate(&mut self) -> Result<(), ImportError> {
         // SAFETY: live component.
-        let s = unsafe { (self.fns.terminate)(self.component) };
+        let s = unsafe { (self.unit.fns.terminate)(self.component) };
         self.check("fmi2Terminate", s).map(drop)
     }
 
     pub fn reset(&mut self) -> Result<(), ImportError> {
         // SAFETY: live component.
-        let s = unsafe { (self.fns.reset)(self.component) };
+        let s = unsafe { (self.unit.fns.reset)(self.component) };
         self.time = 0.0;
         self.check("fmi2Reset", s).map(drop)
     }
@@ -568,7 +612,7 @@ impl Fmu2Slave {
         }
         // SAFETY: live component; both arrays hold vrs.len() elements.
         let s = unsafe {
-            (self.fns.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
+            (self.unit.fns.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
         };
         self.check("fmi2SetReal", s)
     }
@@ -579,7 +623,7 @@ impl Fmu2Slave {
         }
         // SAFETY: live component; both arrays hold vrs.len() elements.
         let s = unsafe {
-            (self.fns.get_real)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+            (self.unit.fns.get_real)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
         };
         self.check("fmi2GetReal", s).map(drop)
     }
@@ -607,7 +651,7 @@ impl Fmu2Slave {
     pub fn get_integer(&mut self, vr: u32) -> Result<i32, ImportError> {
         let mut v = [0];
         // SAFETY: live component; one element each.
-        let s = unsafe { (self.fns.get_integer)(self.component, &vr, 1, v.as_mut_ptr()) };
+        let s = unsafe { (self.unit.fns.get_integer)(self.component, &vr, 1, v.as_mut_ptr()) };
         self.check("fmi2GetInteger", s)?;
         Ok(v[0])
     }
@@ -620,7 +664,7 @@ impl Fmu2Slave {
     pub fn set_integer(&mut self, vr: u32, value: i32) -> Result<fmi2Status, ImportError> {
         let v = [value];
         // SAFETY: live component; one element each.
-        let s = unsafe { (self.fns.set_integer)(self.component, &vr, 1, v.as_ptr()) };
+        let s = unsafe { (self.unit.fns.set_integer)(self.component, &vr, 1, v.as_ptr()) };
         self.check("fmi2SetInteger", s)
     }
 
@@ -637,7 +681,7 @@ impl Fmu2Slave {
     pub fn get_boolean(&mut self, vr: u32) -> Result<bool, ImportError> {
         let mut v = [0];
         // SAFETY: live component; one element each.
-        let s = unsafe { (self.fns.get_boolean)(self.component, &vr, 1, v.as_mut_ptr()) };
+        let s = unsafe { (self.unit.fns.get_boolean)(self.component, &vr, 1, v.as_mut_ptr()) };
         self.check("fmi2GetBoolean", s)?;
         Ok(v[0] != fmi2False)
     }
@@ -650,7 +694,7 @@ impl Fmu2Slave {
     pub fn set_boolean(&mut self, vr: u32, value: bool) -> Result<fmi2Status, ImportError> {
         let v = [if value { fmi2True } else { fmi2False }];
         // SAFETY: live component; one element each.
-        let s = unsafe { (self.fns.set_boolean)(self.component, &vr, 1, v.as_ptr()) };
+        let s = unsafe { (self.unit.fns.set_boolean)(self.component, &vr, 1, v.as_ptr()) };
         self.check("fmi2SetBoolean", s)
     }
 
@@ -676,10 +720,10 @@ impl Drop for Fmu2Slave {
     fn drop(&mut self) {
         if !self.component.is_null() {
             // SAFETY: live component, freed once.
-            unsafe { (self.fns.free_instance)(self.component) };
+            unsafe { (self.unit.fns.free_instance)(self.component) };
             self.component = std::ptr::null_mut();
         }
-        let _ = std::fs::remove_dir_all(&self.dir);
-        // `_lib` is closed after this body runs (fields drop after Drop::drop).
+        // `unit` is released after this body runs (fields drop after Drop::drop): the last
+        // instance closes the library and removes the directory.
     }
 }

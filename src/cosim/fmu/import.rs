@@ -3,9 +3,11 @@
 
 use super::{FMU_FILES, FmuHydraulics, FmuSeal, RealSlave};
 use crate::cosim::CosimError;
-use crate::fmi2::import::{Fmu2Slave, ImportError};
+use crate::fmi2::import::{Fmu2Slave, ImportError, LoadedFmu2};
 use crate::fmi2::model::VarType;
 use crate::param_table::{ParamInfo, ParamKind};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// The closed loop through the two packaged FMUs.
 pub type FmuCoSimulation = crate::cosim::CoSimulation<FmuHydraulics<Fmu2Slave>, FmuSeal<Fmu2Slave>>;
@@ -64,10 +66,7 @@ pub trait LoadSlave: RealSlave + Sized {
 
 impl LoadSlave for Fmu2Slave {
     fn open(path: &std::path::Path, instance: &str) -> Result<Self, ImportError> {
-        let mut s = Fmu2Slave::load(path, instance)?;
-        s.setup_experiment(0.0, None)?;
-        s.enter_initialization_mode()?;
-        Ok(s)
+        Self::into_init(Fmu2Slave::load(path, instance)?)
     }
     fn set_param(&mut self, info: &ParamInfo, v: f64) -> Result<(), ImportError> {
         match info.kind {
@@ -88,14 +87,24 @@ impl LoadSlave for Fmu2Slave {
     }
 }
 
-/// Load an FMU, set every parameter `params` lists by name, and initialise it at t = 0.
+impl Fmu2Slave {
+    /// Set up the experiment at t = 0 and enter initialisation mode.
+    fn into_init(mut s: Self) -> Result<Self, ImportError> {
+        s.setup_experiment(0.0, None)?;
+        s.enter_initialization_mode()?;
+        Ok(s)
+    }
+}
+
+/// An FMU opened by `open` in initialisation mode, with every parameter `params` lists set
+/// by name, initialised at t = 0.
 fn load_one<S: LoadSlave>(
-    path: &std::path::Path,
+    open: impl FnOnce() -> Result<S, ImportError>,
     instance: &str,
     params: &[(&ParamInfo, f64)],
     booleans: &[(&str, bool)],
 ) -> Result<S, CosimError> {
-    let mut s = S::open(path, instance).map_err(ie)?;
+    let mut s = open().map_err(ie)?;
     for (info, v) in params {
         s.set_param(info, *v).map_err(|e| {
             CosimError::Fmu(format!("{instance}: parameter {} = {v}: {e}", info.name))
@@ -127,6 +136,24 @@ pub fn load_with<S: LoadSlave>(
     hydraulics: &crate::hydraulics::HydraulicParams,
     params: crate::cosim::CosimParams,
 ) -> Result<crate::cosim::CoSimulation<FmuHydraulics<S>, FmuSeal<S>>, CosimError> {
+    let (h, s) = (dir.join(FMU_FILES[0]), dir.join(FMU_FILES[1]));
+    close_loop(
+        || S::open(&h, "hydraulics"),
+        || S::open(&s, "seal"),
+        seal,
+        hydraulics,
+        params,
+    )
+}
+
+/// The loop of the two slaves `open_h` and `open_s` open, with the parameters set.
+fn close_loop<S: LoadSlave>(
+    open_h: impl FnOnce() -> Result<S, ImportError>,
+    open_s: impl FnOnce() -> Result<S, ImportError>,
+    seal: &crate::seal::SealParams,
+    hydraulics: &crate::hydraulics::HydraulicParams,
+    params: crate::cosim::CosimParams,
+) -> Result<crate::cosim::CoSimulation<FmuHydraulics<S>, FmuSeal<S>>, CosimError> {
     let hyd_params: Vec<(&ParamInfo, f64)> = crate::hydraulics::HydraulicParams::infos()
         .iter()
         .filter_map(|i| hydraulics.get(i.name).map(|v| (i, v)))
@@ -136,7 +163,7 @@ pub fn load_with<S: LoadSlave>(
         .filter_map(|i| seal.get(i.name).map(|v| (i, v)))
         .collect();
     let h = load_one::<S>(
-        &dir.join(FMU_FILES[0]),
+        open_h,
         "hydraulics",
         &hyd_params,
         &[(
@@ -144,8 +171,53 @@ pub fn load_with<S: LoadSlave>(
             hydraulics.use_internal_seal_spring,
         )],
     )?;
-    let s = load_one::<S>(&dir.join(FMU_FILES[1]), "seal", &seal_params, &[])?;
+    let s = load_one::<S>(open_s, "seal", &seal_params, &[])?;
     let hyd = FmuHydraulics::new(h)?
         .with_port_open_travel(crate::hydraulics::model::port_open_travel_m(hydraulics));
     crate::cosim::CoSimulation::new(hyd, FmuSeal::new(s)?, params)
+}
+
+/// The two FMI 2.0 FMUs of a directory, each unzipped and loaded once, then instantiated for
+/// every loop a worker runs (a sweep's worker holds one: `assess::run_parallel_with`). A new
+/// directory replaces the FMUs loaded before; dropping the loader unloads them once their
+/// instances are gone.
+#[derive(Default)]
+pub struct FmuLoader {
+    loaded: Option<(PathBuf, [Arc<LoadedFmu2>; 2])>,
+    loads: usize,
+}
+
+impl FmuLoader {
+    /// How many times this loader unzipped and loaded the pair.
+    pub fn loads(&self) -> usize {
+        self.loads
+    }
+
+    /// A fresh loop of the FMUs in `dir`, as [`load`] builds it.
+    pub fn load(
+        &mut self,
+        dir: &Path,
+        seal: &crate::seal::SealParams,
+        hydraulics: &crate::hydraulics::HydraulicParams,
+        params: crate::cosim::CosimParams,
+    ) -> Result<FmuCoSimulation, CosimError> {
+        let units = match &self.loaded {
+            Some((d, units)) if d == dir => units.clone(),
+            _ => {
+                let open = |f: &str| LoadedFmu2::load(&dir.join(f)).map_err(ie);
+                let units = [open(FMU_FILES[0])?, open(FMU_FILES[1])?];
+                self.loaded = Some((dir.to_path_buf(), units.clone()));
+                self.loads += 1;
+                units
+            }
+        };
+        let [h, s] = &units;
+        close_loop(
+            || Fmu2Slave::into_init(Fmu2Slave::instantiate(h, "hydraulics")?),
+            || Fmu2Slave::into_init(Fmu2Slave::instantiate(s, "seal")?),
+            seal,
+            hydraulics,
+            params,
+        )
+    }
 }

@@ -4,9 +4,10 @@
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use sealdrag::assess::runner::max_steps;
 use sealdrag::assess::{
-    AssessError, ConditionRun, ConditionSpec, Setup, Task, Trace, build_profile, run_parallel,
+    AssessError, ConditionRun, ConditionSpec, Setup, Task, Trace, build_profile, run_parallel_with,
     run_task,
 };
+use sealdrag::cosim::fmu::FmuLoader;
 
 /// One closed loop's result per task, in task order.
 pub type Runs = Vec<Result<ConditionRun, AssessError>>;
@@ -53,9 +54,9 @@ pub fn run_tasks(jobs: usize, tasks: &[Task], label: &str) -> Result<Runs, Asses
     }
     let pb = bar(budgeted.iter().map(|(_, b)| b).sum());
     pb.set_message(label.to_string());
-    let results = run_parallel(jobs, &budgeted, |(t, budget)| {
+    let results = run_parallel_with(jobs, &budgeted, FmuLoader::default, |fmus, (t, budget)| {
         let mut done = 0;
-        let r = run_task(t, &mut |n| {
+        let r = run_task(fmus, t, &mut |n| {
             done += n;
             pb.inc(n);
         })?;

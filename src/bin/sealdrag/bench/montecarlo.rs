@@ -8,8 +8,9 @@ use anyhow::Context;
 use sealdrag::assess::montecarlo::{self, McParams};
 use sealdrag::assess::point::{PointOptions, setup_of};
 use sealdrag::assess::tolerance::DEFAULT_TOLERANCES;
-use sealdrag::assess::{Setup, builtin_conditions, run_one, run_parallel, run_task};
+use sealdrag::assess::{Setup, builtin_conditions, run_one, run_parallel_with, run_task};
 use sealdrag::cosim::AdaptiveParams;
+use sealdrag::cosim::fmu::FmuLoader;
 use std::time::Instant;
 
 /// The figures of item 6.
@@ -86,7 +87,14 @@ fn sweep(samples: usize, jobs: usize) -> anyhow::Result<f64> {
         &builtin_conditions(),
         &DEFAULT_TOLERANCES,
         &p,
-        |tasks| Ok(run_parallel(jobs, tasks, |t| run_task(t, &mut |_| {}))),
+        |tasks| {
+            Ok(run_parallel_with(
+                jobs,
+                tasks,
+                FmuLoader::default,
+                |f, t| run_task(f, t, &mut |_| {}),
+            ))
+        },
     )?;
     let wall = t0.elapsed().as_secs_f64();
     let failed: usize = mc.conditions.iter().map(|c| c.failed).sum();
