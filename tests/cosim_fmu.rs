@@ -140,14 +140,58 @@ fn a_worker_loads_the_fmus_once_for_many_points() {
             dry_friction_coefficient: friction,
             ..coarse_params()
         };
-        let mut reused = loader.load(&dir, &seal, &Default::default(), params.clone()).unwrap();
+        let mut reused = loader
+            .load(&dir, &seal, &Default::default(), params.clone())
+            .unwrap();
         let a = run_condition(&mut reused, &profile, &opts, |_| {}).unwrap();
         let mut fresh = fmu::load(&dir, &seal, &Default::default(), params.clone()).unwrap();
         let b = run_condition(&mut fresh, &profile, &opts, |_| {}).unwrap();
-        assert_eq!(format!("{:?}", a.indices), format!("{:?}", b.indices), "μ = {friction}");
+        assert_eq!(
+            format!("{:?}", a.indices),
+            format!("{:?}", b.indices),
+            "μ = {friction}"
+        );
         assert_eq!(a.steps, b.steps);
     }
     assert_eq!(loader.loads(), 1);
     drop(loader);
     assert_eq!(unzipped(), 0, "unzipped FMUs left behind");
+}
+
+/// The variable-step master rolls the FMUs back with fmi2GetFMUstate/fmi2SetFMUstate as it
+/// rolls the in-process models back with a copy, so the two loops agree bit for bit and no
+/// event goes unlocated (issue 23, item 1).
+#[test]
+fn the_adaptive_master_rolls_the_fmus_back_as_the_models() {
+    let dir = fmu_dir();
+    let params = CosimParams {
+        adaptive: Some(sealdrag::cosim::AdaptiveParams::default()),
+        ..CosimParams::default()
+    };
+    let spec = ProfileSpec {
+        name: "short".into(),
+        max_pedal_mm: 15.0,
+        avg_pedal_rate_mmps: 30.0,
+        braking_time_s: 1.0,
+        apply_cycles: 1,
+        release_rate_mmps: None,
+        final_hold_mm: 0.0,
+    };
+    let profile = build_profile(&spec, &ProfileRule::default()).unwrap();
+    let opts = RunOptions {
+        settle: SettleParams {
+            min_settle_s: 0.2,
+            max_settle_s: 0.5,
+            ..SettleParams::default()
+        },
+        ..RunOptions::default()
+    };
+    let mut a = in_process(coarse_params(), Default::default(), params.clone()).unwrap();
+    let ra = run_condition(&mut a, &profile, &opts, |_| {}).unwrap();
+    let mut b = fmu::load(&dir, &coarse_params(), &Default::default(), params).unwrap();
+    let rb = run_condition(&mut b, &profile, &opts, |_| {}).unwrap();
+    assert!(ra.rejected_steps > 0, "no step was rolled back: the test shows nothing");
+    assert_eq!((ra.steps, ra.rejected_steps), (rb.steps, rb.rejected_steps));
+    assert_eq!(b.unlocated_events(), 0);
+    assert_eq!(format!("{:?}", ra.indices), format!("{:?}", rb.indices));
 }

@@ -10,9 +10,10 @@
 //! - Events: a step of m > 1 that changes the seal's `stuck`, whether either pad touches the
 //!   disc, or whether the master cylinder's port is open, is rolled back and redone at h_min;
 //!   the master stays at h_min for the step after an event.
-//! - Rollback: each unit saves its state before a step of m > 1 ([`super::HydraulicsUnit::save`]).
-//!   A unit that cannot (the FMI 2.0 importer has no get/set FMU state) makes the master accept
-//!   the step and drop to h_min after it; such steps are counted (`unlocated_events`).
+//! - Rollback: each unit saves its state before a step of m > 1 ([`super::HydraulicsUnit::save`]:
+//!   a copy in-process, fmi2GetFMUstate through an FMU). A unit that cannot (an FMU without
+//!   the state functions) makes the master accept the step and drop to h_min after it; such
+//!   steps are counted (`unlocated_events`).
 
 use super::{CoSimulation, CosimError, Demand, HydraulicsUnit, Sample, SealUnit};
 

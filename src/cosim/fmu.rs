@@ -31,6 +31,14 @@ pub trait RealSlave {
         let _ = name;
         Ok(None)
     }
+    /// Save the slave's state for the adaptive master's rollback; false: it cannot.
+    fn save_state(&mut self) -> Result<bool, CosimError> {
+        Ok(false)
+    }
+    /// Back to the last [`Self::save_state`] that returned true.
+    fn restore_state(&mut self) -> Result<(), CosimError> {
+        Err(CosimError::Fmu("this FMU cannot roll back".into()))
+    }
 }
 
 fn vr<F: RealSlave + ?Sized>(s: &F, model: &str, name: &str) -> Result<u32, CosimError> {
@@ -159,6 +167,12 @@ impl<F: RealSlave> FmuHydraulics<F> {
 }
 
 impl<F: RealSlave> HydraulicsUnit for FmuHydraulics<F> {
+    fn save(&mut self) -> Result<bool, CosimError> {
+        self.slave.save_state()
+    }
+    fn restore(&mut self) -> Result<(), CosimError> {
+        self.slave.restore_state()
+    }
     fn do_step(
         &mut self,
         t_s: f64,
@@ -256,6 +270,12 @@ impl<F: RealSlave> FmuSeal<F> {
 }
 
 impl<F: RealSlave> SealUnit for FmuSeal<F> {
+    fn save(&mut self) -> Result<bool, CosimError> {
+        self.slave.save_state()
+    }
+    fn restore(&mut self) -> Result<(), CosimError> {
+        self.slave.restore_state()
+    }
     fn do_step(
         &mut self,
         t_s: f64,

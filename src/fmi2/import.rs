@@ -169,6 +169,16 @@ type FnSetInt = unsafe extern "C" fn(
 type FnDoStep = unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status;
 type FnRealStatus =
     unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Real) -> fmi2Status;
+type FnGetState = unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status;
+type FnSetState = unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> fmi2Status;
+
+/// fmi2GetFMUstate, fmi2SetFMUstate and fmi2FreeFMUstate, where the FMU exports all three.
+#[derive(Clone, Copy)]
+struct StateFunctions {
+    get: FnGetState,
+    set: FnSetState,
+    free: FnGetState,
+}
 
 /// Every function of the FMI 2.0 common + Co-Simulation API; a conforming FMU exports all.
 pub const FMI2_CS_FUNCTIONS: [&str; 34] = [
@@ -224,6 +234,7 @@ struct Functions {
     set_boolean: FnSetInt,
     do_step: FnDoStep,
     get_real_status: FnRealStatus,
+    state: Option<StateFunctions>,
 }
 
 /// A dlopen'ed shared library, closed on drop.
@@ -400,6 +411,18 @@ impl LoadedFmu2 {
                 get_real_status: std::mem::transmute::<*mut c_void, FnRealStatus>(
                     lib.sym("fmi2GetRealStatus")?,
                 ),
+                state: match (
+                    lib.sym("fmi2GetFMUstate"),
+                    lib.sym("fmi2SetFMUstate"),
+                    lib.sym("fmi2FreeFMUstate"),
+                ) {
+                    (Ok(g), Ok(st), Ok(f)) => Some(StateFunctions {
+                        get: std::mem::transmute::<*mut c_void, FnGetState>(g),
+                        set: std::mem::transmute::<*mut c_void, FnSetState>(st),
+                        free: std::mem::transmute::<*mut c_void, FnGetState>(f),
+                    }),
+                    _ => None,
+                },
             }
         };
         let by_name = description
@@ -425,6 +448,10 @@ pub struct Fmu2Slave {
     unit: std::sync::Arc<LoadedFmu2>,
     log: LogSink,
     time: f64,
+    /// The one saved state ([`Self::save_state`]) and the communication point it was saved
+    /// at; null when none is held.
+    saved: fmi2FMUstate,
+    saved_time: f64,
 }
 
 // The instance is only ever used through &mut self, and our FMUs share no state between
@@ -466,6 +493,8 @@ impl Fmu2Slave {
             unit: unit.clone(),
             log,
             time: 0.0,
+            saved: std::ptr::null_mut(),
+            saved_time: 0.0,
         };
         if component.is_null() {
             let m = slave.drain_text();
@@ -571,11 +600,43 @@ impl Fmu2Slave {
 
     /// One communication step from the current time; Err carries fmi2Discard or fmi2Error.
     pub fn do_step(&mut self, h: f64) -> Result<fmi2Status, ImportError> {
+        // A held saved state may be set again: the master may go back before this point.
+        let no_set_prior = if self.saved.is_null() {
+            fmi2True
+        } else {
+            fmi2False
+        };
         // SAFETY: live component.
-        let s = unsafe { (self.unit.fns.do_step)(self.component, self.time, h, fmi2True) };
+        let s = unsafe { (self.unit.fns.do_step)(self.component, self.time, h, no_set_prior) };
         let r = self.check("fmi2DoStep", s)?;
         self.time += h;
         Ok(r)
+    }
+
+    /// Save the instance's state and communication point in its one slot (overwriting the
+    /// last save); false when the FMU has no fmi2GetFMUstate.
+    pub fn save_state(&mut self) -> Result<bool, ImportError> {
+        let Some(f) = self.unit.fns.state else {
+            return Ok(false);
+        };
+        // SAFETY: live component; `saved` is null or a state this instance got from the FMU,
+        // which fmi2GetFMUstate then updates in place.
+        let s = unsafe { (f.get)(self.component, &mut self.saved) };
+        self.check("fmi2GetFMUstate", s)?;
+        self.saved_time = self.time;
+        Ok(true)
+    }
+
+    /// Go back to the last [`Self::save_state`].
+    pub fn restore_state(&mut self) -> Result<(), ImportError> {
+        let (Some(f), false) = (self.unit.fns.state, self.saved.is_null()) else {
+            return Err(err("no saved FMU state to restore"));
+        };
+        // SAFETY: live component and a state it returned.
+        let s = unsafe { (f.set)(self.component, self.saved) };
+        self.check("fmi2SetFMUstate", s)?;
+        self.time = self.saved_time;
+        Ok(())
     }
 
     /// Current communication point (start + sum of successful steps).
@@ -719,6 +780,10 @@ impl Fmu2Slave {
 impl Drop for Fmu2Slave {
     fn drop(&mut self) {
         if !self.component.is_null() {
+            if let (Some(f), false) = (self.unit.fns.state, self.saved.is_null()) {
+                // SAFETY: live component and the state it returned, freed once.
+                unsafe { (f.free)(self.component, &mut self.saved) };
+            }
             // SAFETY: live component, freed once.
             unsafe { (self.unit.fns.free_instance)(self.component) };
             self.component = std::ptr::null_mut();

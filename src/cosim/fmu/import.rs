@@ -42,6 +42,12 @@ impl RealSlave for Fmu2Slave {
         }
         Fmu2Slave::do_step(self, h_s).map(drop).map_err(ie)
     }
+    fn save_state(&mut self) -> Result<bool, CosimError> {
+        Fmu2Slave::save_state(self).map_err(ie)
+    }
+    fn restore_state(&mut self) -> Result<(), CosimError> {
+        Fmu2Slave::restore_state(self).map_err(ie)
+    }
     fn get_boolean_output(&mut self, name: &str) -> Result<Option<bool>, CosimError> {
         match self.variable(name) {
             Ok(v) if v.ty == VarType::Boolean => {
