@@ -247,3 +247,44 @@ fn the_cli_refuses_a_malformed_trace_in_one_line() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A long trace's history stays within `history_cap` rows whatever the trace's length
+/// (issue 23, item 6): past the cap every other sample is dropped and the interval doubled,
+/// so a trace twice as long keeps no more rows; the first and last samples stay, and the
+/// indices (which read every step) are those of an uncapped run.
+#[test]
+fn a_long_traces_history_stays_within_its_cap() {
+    // Brake events of 0.5 s at 1.5 MPa every 2 s, as a pressure trace of `events` events.
+    let trace = |events: usize| {
+        let mut csv = String::from("time_s,pressure_mpa\n0,0\n");
+        for k in 0..events {
+            let t = 2.0 * k as f64;
+            for (dt, p) in [(0.5, 0.0), (0.6, 1.5), (1.1, 1.5), (1.2, 0.0)] {
+                csv += &format!("{},{p}\n", t + dt);
+            }
+        }
+        parse_trace("t.csv", "t", &csv).unwrap()
+    };
+    let capped = |cap: usize| {
+        let mut s = coarse_setup();
+        s.run.history_cap = cap;
+        s
+    };
+    let (short, long) = (trace(2), trace(4));
+    let full = run_trace(&capped(1_000_000), &long, &mut |_| {}).unwrap();
+    let cap = 400;
+    for tr in [&short, &long] {
+        let r = run_trace(&capped(cap), tr, &mut |_| {}).unwrap();
+        assert!(r.history.len() <= cap + 1, "{} rows", r.history.len());
+        assert!(r.history.len() > cap / 2, "{} rows", r.history.len());
+        assert!(r.history[0].t_s <= 0.011, "{}", r.history[0].t_s);
+        assert_eq!(r.history.last().unwrap().t_s, r.t_end_s);
+    }
+    let r = run_trace(&capped(cap), &long, &mut |_| {}).unwrap();
+    assert!(
+        full.history.len() > 2 * cap,
+        "{} rows uncapped",
+        full.history.len()
+    );
+    assert_eq!(format!("{:?}", r.indices), format!("{:?}", full.indices));
+}

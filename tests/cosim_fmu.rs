@@ -190,7 +190,10 @@ fn the_adaptive_master_rolls_the_fmus_back_as_the_models() {
     let ra = run_condition(&mut a, &profile, &opts, |_| {}).unwrap();
     let mut b = fmu::load(&dir, &coarse_params(), &Default::default(), params).unwrap();
     let rb = run_condition(&mut b, &profile, &opts, |_| {}).unwrap();
-    assert!(ra.rejected_steps > 0, "no step was rolled back: the test shows nothing");
+    assert!(
+        ra.rejected_steps > 0,
+        "no step was rolled back: the test shows nothing"
+    );
     assert_eq!((ra.steps, ra.rejected_steps), (rb.steps, rb.rejected_steps));
     assert_eq!(b.unlocated_events(), 0);
     assert_eq!(format!("{:?}", ra.indices), format!("{:?}", rb.indices));

@@ -29,6 +29,10 @@ pub struct RunOptions {
     pub paper_torque: PaperTorque,
     /// Keep every n-th sample in the history (1 = all); the indices use every step.
     pub record_every: u64,
+    /// Most samples the history holds: past it, every other sample is dropped and the
+    /// interval doubled, so a long trace's history (its CSV and figures) stays within this
+    /// many rows whatever its length. The default holds 100 s at 1 ms.
+    pub history_cap: usize,
     /// The driver's target caliper pressure \[Pa\] (vehicle route): once the caliper pressure
     /// reaches it in a cycle, the pedal is held where it is until the profile's release comes
     /// down to it (a driver brakes to a deceleration, not to a travel: in a second cycle the
@@ -46,6 +50,7 @@ impl Default for RunOptions {
             paper_torque: PaperTorque::default(),
             // 1 ms at the default 0.1 ms step: smooth plots, CSVs of ~30k rows.
             record_every: 10,
+            history_cap: 100_000,
             target_pressure_pa: None,
             input: ProfileInput::PedalTravel,
         }
@@ -210,6 +215,16 @@ fn room(stops: &[u64], now: u64, end: u64) -> u64 {
     next.min(end).saturating_sub(now).max(1)
 }
 
+/// Drop every other sample of `history`, keeping the first and the last.
+fn thin(history: &mut Vec<Sample>) {
+    let n = history.len();
+    let mut k = 0;
+    history.retain(|_| {
+        k += 1;
+        (k - 1) % 2 == 0 || k == n
+    });
+}
+
 /// Run `profile` through `sim` (a fresh loop at t = 0), settle, and compute the indices.
 /// `on_steps(n)` is called with the number of h_min ticks done since its last call.
 pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
@@ -219,11 +234,14 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
     on_steps: impl FnMut(u64),
 ) -> Result<ConditionRun, AssessError> {
     opts.settle.validate()?;
-    if opts.record_every == 0 {
-        return Err(AssessError::Condition("record_every must be >= 1".into()));
+    if opts.record_every == 0 || opts.history_cap < 2 {
+        return Err(AssessError::Condition(
+            "record_every must be >= 1 and history_cap >= 2".into(),
+        ));
     }
     let h = sim.params().step_s;
     let mut history = Vec::new();
+    let mut every = opts.record_every;
     let mut progress = Progress {
         pending: 0,
         f: on_steps,
@@ -264,9 +282,13 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
         if let ProfileInput::Pressure { pedal_ratio } = opts.input {
             s.pedal_travel_m = s.hydraulics.master_piston_travel_m * pedal_ratio;
         }
-        // The history keeps the sample that reaches or passes each record_every-th tick.
-        if sim.ticks() / opts.record_every > before / opts.record_every {
+        // The history keeps the sample that reaches or passes each `every`-th tick.
+        if sim.ticks() / every > before / every {
             history.push(s);
+            if history.len() > opts.history_cap {
+                thin(&mut history);
+                every = every.saturating_mul(2);
+            }
         }
         progress.add(sim.ticks() - before);
         Ok(s)
