@@ -185,7 +185,10 @@ impl BrakeHydraulics {
             )));
         }
         let hmax = self.params.max_substep;
-        let n = (h_s / hmax).ceil().max(1.0);
+        // A step a rounding error above a multiple of hmax (a master's t[n+1] - t[n]) takes
+        // that many sub-steps, not one more: a host's step then gives the same sub-steps as
+        // the exact one.
+        let n = (h_s / hmax * (1.0 - 1e-12)).ceil().max(1.0);
         if n > 1e7 {
             return Err(HydraulicError(format!(
                 "step h={h_s} s needs more than 1e7 sub-steps of {hmax} s"
