@@ -24,6 +24,8 @@
 pub mod binaries;
 pub mod cross_check;
 pub mod docs;
+pub mod experiment;
+pub mod reference;
 pub mod ssp;
 mod xml;
 
@@ -41,6 +43,7 @@ use crate::fmi3::Fmi3Descriptor;
 pub const FMI3_DIR: &str = "fmi3";
 pub use binaries::{Binaries, LIB_FILE};
 pub use docs::documentation_html;
+pub use reference::FmiVersion;
 
 /// Package the FMUs into `dir` if one is missing or older than the running executable, from
 /// the cdylib next to the executable (`target/<profile>/libsealdrag.so`): what a command that
@@ -155,6 +158,7 @@ pub fn fmu_bytes(desc: &ModelDescriptor, bins: &Binaries) -> anyhow::Result<Vec<
         desc.model_description_xml,
         binaries,
         &bins.platforms(),
+        FmiVersion::V2,
     )
 }
 
@@ -167,16 +171,24 @@ pub fn fmu3_bytes(desc: &Fmi3Descriptor, bins: &Binaries) -> anyhow::Result<Vec<
         .map(|(tuple, ext, bytes)| (tuple, ext, bytes.to_vec()))
         .collect();
     let platforms: Vec<&str> = binaries.iter().map(|b| b.0).collect();
-    fmu_entries(desc.model, desc.model_description_xml, binaries, &platforms)
+    fmu_entries(
+        desc.model,
+        desc.model_description_xml,
+        binaries,
+        &platforms,
+        FmiVersion::V3,
+    )
 }
 
 /// The zip of a model with this modelDescription and these (platform folder, extension,
-/// bytes) binaries.
+/// bytes) binaries, and the reference results of its default experiment ([`reference`]),
+/// which the FMU made of the other entries is run for.
 fn fmu_entries(
     desc: &ModelDescriptor,
     model_description_xml: &str,
     binaries: Vec<(&str, &str, Vec<u8>)>,
     platforms: &[&str],
+    version: FmiVersion,
 ) -> anyhow::Result<Vec<u8>> {
     let mut entries: Vec<(String, Vec<u8>, u32)> = vec![
         (
@@ -191,7 +203,7 @@ fn fmu_entries(
         ),
         (
             "documentation/index.html".into(),
-            documentation_html(desc, platforms).into_bytes(),
+            documentation_html(desc, platforms, version).into_bytes(),
             0o644,
         ),
     ];
@@ -203,6 +215,9 @@ fn fmu_entries(
         ));
     }
     for (name, text) in docs::extra_files(desc) {
+        entries.push((name, text.into_bytes(), 0o644));
+    }
+    for (name, text) in reference::files(desc, model_description_xml, version, &entries)? {
         entries.push((name, text.into_bytes(), 0o644));
     }
     zip_bytes(entries)

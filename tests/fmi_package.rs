@@ -117,6 +117,13 @@ fn fmu_layout_and_contents() {
                 format!("binaries/{p}/{}.{ext}", desc.model_identifier)
             })
             .collect();
+        let id = desc.model_identifier;
+        let ls_ref = [
+            "fmi-ls-manifest.xml".to_string(),
+            format!("{id}_in.csv"),
+            format!("{id}_out.csv"),
+        ]
+        .map(|f| format!("{}/{f}", sealdrag::package::reference::LS_REF_DIR));
         let mut want = vec![
             "modelDescription.xml",
             "resources/parameters.json",
@@ -124,6 +131,7 @@ fn fmu_layout_and_contents() {
             "documentation/closed_loop_example.py",
         ];
         want.extend(binaries.iter().map(String::as_str));
+        want.extend(ls_ref.iter().map(String::as_str));
         want.sort();
         assert_eq!(names, want, "sorted entries");
         let get = |n: &str| &e.iter().find(|x| x.0 == n).unwrap().1;

@@ -32,6 +32,7 @@ mod fmi3_fmu;
 mod fmi_import_fmi_crate;
 mod fmi_import_own;
 mod fmi_load_cycle;
+mod fmi_ls_ref;
 mod fmi_package;
 mod fmi_params;
 mod hydraulics_model;

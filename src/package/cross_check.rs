@@ -5,11 +5,11 @@
 //! `<Model>_ref.opt`, `ReadMe.txt` and `LICENSE.txt`. The rules' size limits are checked:
 //! FMU <= 10 MB, every other file <= 1 MB.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 
+use super::experiment::{self, Experiment, Header, experiment};
 use crate::fmi2::VarType;
 use crate::fmi2::import::Fmu2Slave;
 
@@ -18,136 +18,26 @@ const TOOL: &str = "sealdrag";
 const MAX_FMU_BYTES: usize = 10_000_000;
 const MAX_FILE_BYTES: usize = 1_000_000;
 
-/// The experiment of one model: step size, stop time, and its inputs as held segments
-/// `(from time, [(input, value)])`; each value holds until the next segment.
-struct Experiment {
-    step_s: f64,
-    stop_s: f64,
-    segments: &'static [(f64, &'static [(&'static str, f64)])],
-}
-
-/// SealDrag: 30 ms of extension at 10 mm/s then 30 ms of retraction, at 2 MPa and 60 degC (the
-/// seal grips, breaks away and slides, grips again: the README's example).
-const SEAL: Experiment = Experiment {
-    step_s: 1e-4,
-    stop_s: 0.06,
-    segments: &[
-        (
-            0.0,
-            &[
-                ("piston_velocity", 0.01),
-                ("seal_pressure", 2e6),
-                ("seal_temperature", 333.15),
-            ],
-        ),
-        (
-            0.03,
-            &[
-                ("piston_velocity", -0.01),
-                ("seal_pressure", 2e6),
-                ("seal_temperature", 333.15),
-            ],
-        ),
-    ],
-};
-
-/// BrakeHydraulics alone (no seal force): 10 mm of pedal for 0.1 s, then released for 0.1 s.
-const HYDRAULICS: Experiment = Experiment {
-    step_s: 1e-4,
-    stop_s: 0.2,
-    segments: &[
-        (0.0, &[("pedal_travel", 0.01), ("seal_force", 0.0)]),
-        (0.1, &[("pedal_travel", 0.0), ("seal_force", 0.0)]),
-    ],
-};
-
-fn experiment(model_id: &str) -> anyhow::Result<&'static Experiment> {
-    match model_id {
-        "SealDrag" => Ok(&SEAL),
-        "BrakeHydraulics" => Ok(&HYDRAULICS),
-        other => bail!("no cross-check experiment for {other}"),
-    }
-}
-
-fn csv_line(t: f64, values: &[f64]) -> String {
-    let mut s = format!("{t:?}");
-    for v in values {
-        let _ = write!(s, ",{v:?}");
-    }
-    s + "\n"
-}
-
-/// `_in.csv`: each segment as two rows (its start and, at the next segment's start, its end
-/// again), so an importer that interpolates linearly between rows still holds each value.
-fn input_csv(e: &Experiment) -> String {
-    let names: Vec<&str> = e.segments[0].1.iter().map(|(n, _)| *n).collect();
-    let mut s = format!("\"time\",{}\n", quoted(&names));
-    for (i, (t0, vals)) in e.segments.iter().enumerate() {
-        let t1 = e.segments.get(i + 1).map_or(e.stop_s, |x| x.0);
-        let v: Vec<f64> = vals.iter().map(|(_, v)| *v).collect();
-        s.push_str(&csv_line(*t0, &v));
-        s.push_str(&csv_line(t1, &v));
-    }
-    s
-}
-
-fn quoted(names: &[&str]) -> String {
-    names
-        .iter()
-        .map(|n| format!("\"{n}\""))
-        .collect::<Vec<_>>()
-        .join(",")
-}
-
 /// `_ref.csv`: the FMU run over the experiment by our importer: inputs of the segment that
 /// holds at the start of each step, every real output after each step (and at the start).
 fn reference_csv(fmu: &Path, e: &Experiment) -> anyhow::Result<String> {
     let mut s = Fmu2Slave::load(fmu, "cross_check").map_err(anyhow::Error::msg)?;
-    let outputs: Vec<(String, u32)> = s
+    let outputs: Vec<String> = s
         .description()
         .variables
         .iter()
         .filter(|v| v.causality == "output" && v.ty == VarType::Real)
-        .map(|v| (v.name.clone(), v.vr))
+        .map(|v| v.name.clone())
         .collect();
-    let ovr: Vec<u32> = outputs.iter().map(|o| o.1).collect();
-    let names: Vec<&str> = outputs.iter().map(|o| o.0.as_str()).collect();
-    let mut csv = format!("\"time\",{}\n", quoted(&names));
-    let mut out = vec![0.0; ovr.len()];
-    s.initialize(0.0).map_err(anyhow::Error::msg)?;
-    s.get_reals(&ovr, &mut out).map_err(anyhow::Error::msg)?;
-    csv.push_str(&csv_line(0.0, &out));
-    let n = (e.stop_s / e.step_s).round() as usize;
-    for k in 0..n {
-        let t = k as f64 * e.step_s;
-        // the last segment that has started at t (within rounding of the step grid)
-        let seg = e
-            .segments
-            .iter()
-            .rev()
-            .find(|x| x.0 <= t + 0.5 * e.step_s)
-            .context("no input segment at t = 0")?;
-        let vrs: Vec<u32> = seg
-            .1
-            .iter()
-            .map(|(n, _)| s.vr(n))
-            .collect::<Result<_, _>>()
-            .map_err(anyhow::Error::msg)?;
-        let vals: Vec<f64> = seg.1.iter().map(|(_, v)| *v).collect();
-        s.set_reals(&vrs, &vals).map_err(anyhow::Error::msg)?;
-        s.do_step(e.step_s)
-            .map_err(|err| anyhow::anyhow!("step at t = {t} s: {err}"))?;
-        s.get_reals(&ovr, &mut out).map_err(anyhow::Error::msg)?;
-        csv.push_str(&csv_line((k + 1) as f64 * e.step_s, &out));
-    }
-    s.terminate().map_err(anyhow::Error::msg)?;
-    Ok(csv)
+    let names: Vec<&str> = outputs.iter().map(String::as_str).collect();
+    let stop = e.cross_check_stop_s;
+    experiment::run(&mut s, e, e.step_s, stop, &names, 1, Header::Quoted)
 }
 
 fn ref_opt(e: &Experiment) -> String {
     format!(
         "StartTime,    0.0\nStopTime,     {:?}\nStepSize,     {:?}\nRelTol,       0.0001\n",
-        e.stop_s, e.step_s
+        e.cross_check_stop_s, e.step_s
     )
 }
 
@@ -163,7 +53,7 @@ interpolation between rows holds it too.\n\n\
 of each step are set, the step is taken, and every Real output is recorded.\n\n\
 The model, its variables and how to wire it: documentation/index.html inside the FMU.\n",
         version = env!("CARGO_PKG_VERSION"),
-        stop = e.stop_s,
+        stop = e.cross_check_stop_s,
         step = e.step_s,
     )
 }
@@ -216,7 +106,10 @@ pub fn write(fmu_dir: &Path, repo: &Path) -> anyhow::Result<Vec<PathBuf>> {
         let bytes = std::fs::read(&fmu)
             .with_context(|| format!("cannot read {} (package the FMUs first)", fmu.display()))?;
         let files = [
-            (format!("{id}_in.csv"), input_csv(e)),
+            (
+                format!("{id}_in.csv"),
+                experiment::input_csv(e, e.cross_check_stop_s, Header::Quoted),
+            ),
             (format!("{id}_ref.csv"), reference_csv(&fmu, e)?),
             (format!("{id}_ref.opt"), ref_opt(e)),
             ("ReadMe.txt".to_string(), readme(id, e)),

@@ -7,6 +7,7 @@
 use crate::cosim::CosimParams;
 use crate::fmi2::{ModelDescriptor, Start, VarType};
 
+use super::FmiVersion;
 use super::ssp::CONNECTIONS;
 use super::xml::esc;
 
@@ -101,8 +102,8 @@ connect it to a thermal model.</p>"##,
     )
 }
 
-/// The communication step and why; what a discard means and what to do.
-fn step_and_discard_html() -> String {
+/// The communication step and why.
+fn step_html() -> String {
     let h = CosimParams::default().step_s;
     format!(
         r#"<h2>Communication step</h2>
@@ -113,8 +114,16 @@ step late in any non-iterative master, so the step must stay below about a tenth
 for the coupling to stay stable and accurate. At {h} s, halving the step changes drag torque,
 clearance and piston displacement by less than 2 % (the project's convergence test). A longer
 step lets the loop oscillate or the seal solver discard steps. Inputs are held over a step
-(<code>canInterpolateInputs="false"</code>): set them as step values, not as ramps.</p>
-<h2>When a step is discarded</h2>
+(<code>canInterpolateInputs="false"</code>): set them as step values, not as ramps.</p>"#,
+        h_ms = h * 1e3,
+    )
+}
+
+/// What a discard means and what to do, in the calls of `version`.
+fn discard_html(version: FmiVersion) -> &'static str {
+    match version {
+        FmiVersion::V2 => {
+            r#"<h2>When a step is discarded</h2>
 <p><code>fmi2DoStep</code> returns <code>fmi2Discard</code> when the seal solver finds no contact
 solution for the step (no convergence, or inputs outside the physics: see the
 <code>logStatusDiscard</code> message). The FMU's state is as before the step;
@@ -125,14 +134,92 @@ save the state before each step (<code>fmi2GetFMUstate</code>; the FMU can seria
 discard restore it (<code>fmi2SetFMUstate</code>) and retry the interval in smaller steps (the
 FMU handles a variable step); check that the inputs are in the declared ranges (the log says
 which); if a discard persists at one operating point, report the inputs: that point has no
-steady contact solution in the model.</p>"#,
-        h_ms = h * 1e3,
+steady contact solution in the model.</p>"#
+        }
+        FmiVersion::V3 => {
+            r#"<h2>When a step is discarded</h2>
+<p><code>fmi3DoStep</code> returns <code>fmi3Discard</code> when the seal solver finds no contact
+solution for the step (no convergence, or inputs outside the physics: see the
+<code>logStatusDiscard</code> message). The instance stays in Step Mode with its time, state and
+outputs as before the call, and <code>lastSuccessfulTime</code> is that time. No number is made
+up for the failed step. What to do: retry the interval at once in smaller steps (the FMU
+handles a variable step; no saved state is needed, though <code>fmi3GetFMUState</code> and
+<code>fmi3SerializeFMUState</code> are there); check that the inputs are in the declared ranges
+(the log says which). <code>terminateSimulation</code> is true only when no step size can pass
+(the piston at the end of its stroke, driven further). If a discard persists at one operating
+point, report the inputs: that point has no steady contact solution in the model.</p>"#
+        }
+    }
+}
+
+/// The FMI version, identity, types and binaries of the FMU.
+fn identity_html(desc: &ModelDescriptor, platforms: &[&str], version: FmiVersion) -> String {
+    let platforms = platforms.join(", ");
+    let darwin = "The darwin binaries are cross-built and checked here (exports, libraries), \
+but have not been run on macOS before shipping.";
+    match version {
+        FmiVersion::V2 => format!(
+            "<p>FMI 2.0 Co-Simulation, GUID <code>{}</code> (derived from the modelDescription \
+content), binaries for: {platforms}. {darwin}</p>",
+            esc(desc.guid)
+        ),
+        FmiVersion::V3 => {
+            let token = fmi3(desc).map_or("", |d| d.instantiation_token);
+            format!(
+                "<p>FMI 3.0 Co-Simulation, instantiationToken <code>{}</code> (derived from the \
+modelDescription content), binaries for: {platforms} (FMI 3.0 platform tuples). {darwin} The \
+variables and value references are those of the FMI 2.0 version of this FMU, typed as FMI 3.0 \
+types them: Real as <code>Float64</code> (<code>fmi3GetFloat64</code>/<code>fmi3SetFloat64</code>), \
+Integer as <code>Int32</code>, Boolean as <code>Boolean</code>, and Enumerations read and written \
+with <code>fmi3GetInt64</code>/<code>fmi3SetInt64</code>; the independent variable \
+<code>time</code> is added.</p>",
+                esc(token)
+            )
+        }
+    }
+}
+
+fn fmi3(desc: &ModelDescriptor) -> Option<&'static crate::fmi3::Fmi3Descriptor> {
+    crate::models::FMI3_DESCRIPTORS
+        .iter()
+        .copied()
+        .find(|d| d.model.model_identifier == desc.model_identifier)
+}
+
+/// A variable's type as `version` names it.
+fn type_name(ty: VarType, version: FmiVersion) -> String {
+    match (version, ty) {
+        (FmiVersion::V3, VarType::Real) => "Float64".into(),
+        (FmiVersion::V3, VarType::Integer) => "Int32".into(),
+        _ => format!("{ty:?}"),
+    }
+}
+
+/// Where the reference results are and how to reproduce them.
+fn reference_html(desc: &ModelDescriptor) -> String {
+    let id = esc(desc.model_identifier);
+    let dir = super::reference::LS_REF_DIR;
+    format!(
+        r#"<h2>Reference results (FMI-LS-REF)</h2>
+<p><code>{dir}/fmi-ls-manifest.xml</code> names <code>{id}_in.csv</code>, the inputs of the
+default experiment of the modelDescription (each held over the steps that start in its
+interval; a time given twice is a switch, the second row holds from it), and
+<code>{id}_out.csv</code>, the outputs of this FMU's run over it by the exporting tool's own
+importer, every {every} communication steps. An importer checks itself by running the default
+experiment with that input and the default experiment's step as its communication step, e.g.
+<code>simulate_fmu(fmu, input=fmpy.util.read_csv('{id}_in.csv'), output_interval=stepSize)</code>
+in fmpy: the outputs agree with <code>{id}_out.csv</code> to rounding.</p>"#,
+        every = super::reference::RECORD_EVERY,
     )
 }
 
 /// `documentation/index.html`: the model in short, the closed loop, the variable table,
 /// references; `platforms` are the binaries this FMU carries.
-pub fn documentation_html(desc: &ModelDescriptor, platforms: &[&str]) -> String {
+pub fn documentation_html(
+    desc: &ModelDescriptor,
+    platforms: &[&str],
+    version: FmiVersion,
+) -> String {
     let mut rows = String::new();
     for v in desc.variables {
         let start = match v.start {
@@ -154,7 +241,7 @@ pub fn documentation_html(desc: &ModelDescriptor, platforms: &[&str]) -> String 
             "<tr><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{:?}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             esc(v.name),
             v.vr,
-            v.ty,
+            type_name(v.ty, version),
             v.causality,
             v.variability,
             esc(v.unit.unwrap_or("")),
@@ -163,6 +250,12 @@ pub fn documentation_html(desc: &ModelDescriptor, platforms: &[&str]) -> String 
             opt_num(v.min),
             opt_num(v.max),
             esc(&description)
+        ));
+    }
+    if let (FmiVersion::V3, Some(d)) = (version, fmi3(desc)) {
+        rows.push_str(&format!(
+            "<tr><td><code>time</code></td><td>{}</td><td>Float64</td><td>Independent</td><td>Continuous</td><td>s</td><td></td><td></td><td></td><td></td><td>Simulation time (FMI 3.0's independent variable)</td></tr>\n",
+            d.time_vr
         ));
     }
     format!(
@@ -174,18 +267,18 @@ pub fn documentation_html(desc: &ModelDescriptor, platforms: &[&str]) -> String 
 <body>
 <h1>{id}</h1>
 <p>{desc}</p>
-<p>FMI 2.0 Co-Simulation, GUID <code>{guid}</code> (derived from the modelDescription content),
-binaries for: {platforms}. The darwin binaries are cross-built and checked here (exports,
-libraries), but have not been run on macOS before shipping.</p>
+{identity}
 <h2>Wiring SealDrag to a hydraulic model</h2>
 <p>SealDrag stands for the caliper piston seal in a brake hydraulic model; BrakeHydraulics is
 such a model (pedal, master cylinder, lines, caliper piston, pads). Three signals close the loop:</p>
 {wiring}
 {step}
+{discard}
 <h2>The closed loop in fmpy</h2>
 <p>Also in this FMU as <code>documentation/closed_loop_example.py</code>; it runs as written in a
-folder holding both FMUs.</p>
+folder holding both FMUs{example_version}.</p>
 <pre><code>{example}</code></pre>
+{reference}
 {citation}
 {doc}
 <h2>Variables</h2>
@@ -197,10 +290,17 @@ folder holding both FMUs.</p>
 "#,
         id = esc(desc.model_identifier),
         desc = esc(desc.description),
-        guid = esc(desc.guid),
-        platforms = platforms.join(", "),
+        identity = identity_html(desc, platforms, version),
         wiring = wiring_html(),
-        step = step_and_discard_html(),
+        step = step_html(),
+        discard = discard_html(version),
+        example_version = match version {
+            FmiVersion::V2 => "",
+            FmiVersion::V3 =>
+                " in their FMI 2.0 version (it drives them with fmpy's FMU2Slave; \
+the FMI 3.0 loop is the same with FMU3Slave and the fmi3 calls)",
+        },
+        reference = reference_html(desc),
         example = esc(CLOSED_LOOP_EXAMPLE),
         citation = PAPER_CITATION_HTML,
         doc = desc.documentation_html,
