@@ -417,8 +417,10 @@ impl Fmu3Slave {
                 stop.unwrap_or(0.0),
             )
         };
+        self.check("fmi3EnterInitializationMode", s)?;
+        // only once the FMU took it: a refused call leaves the instance at its time
         self.time = start;
-        self.check("fmi3EnterInitializationMode", s).map(drop)
+        Ok(())
     }
 
     pub fn exit_initialization_mode(&mut self) -> Result<(), ImportError> {
