@@ -29,6 +29,7 @@ mod cosim_fmu;
 mod cosim_policy;
 mod cosim_profiles;
 mod fmi3_fmu;
+mod fmi3_refusals;
 mod fmi_import_fmi_crate;
 mod fmi_import_own;
 mod fmi_load_cycle;
