@@ -39,7 +39,7 @@ run_fuzz() {
   (cd fuzz && cargo +nightly fuzz build -O) >"$LOGDIR/fuzz-build.log" 2>&1 ||
     die "cargo fuzz build (log: $LOGDIR/fuzz-build.log)"
   local t
-  for t in fmi_sequence state_blob set_inputs; do
+  for t in fmi_sequence state_blob set_inputs fmi3_state_blob; do
     mkdir -p "target/fuzz-corpus/$t"
     (cd fuzz && cargo +nightly fuzz run -O "$t" "$ROOT/target/fuzz-corpus/$t" "seeds/$t" -- \
       -max_total_time="$FUZZ_SECONDS" -timeout=20 -rss_limit_mb=2048 \

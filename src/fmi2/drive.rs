@@ -85,7 +85,7 @@ impl<'a> Bytes<'a> {
     }
 }
 
-fn legal(s: fmi2Status, what: &str) {
+pub(super) fn legal(s: fmi2Status, what: &str) {
     assert!(
         (fmi2OK..=fmi2Error).contains(&s),
         "{what}: status {s} (a synchronous slave returns OK, Warning, Discard or Error)"
@@ -259,7 +259,7 @@ pub fn state_blob(subjects: &[Subject], data: &[u8]) {
         _ => {
             let good = stepped_blob(&mut h);
             if mode == 3 {
-                edited_payload(&mut h, &good, &mut b)
+                edited_payload(h.desc.guid, &good, &mut b)
             } else {
                 let mut blob = good.clone();
                 let n = blob.len();
@@ -317,7 +317,7 @@ fn stepped_blob(h: &mut Host) -> Vec<u8> {
 
 /// A hostile host's blob: the real payload with numbers replaced (chosen by the input), in a
 /// valid header with a correct CRC.
-fn edited_payload(h: &mut Host, good: &[u8], b: &mut Bytes) -> Vec<u8> {
+pub(super) fn edited_payload(guid: &str, good: &[u8], b: &mut Bytes) -> Vec<u8> {
     let Ok(p) = super::blob::decode(good) else {
         return good.to_vec();
     };
@@ -339,7 +339,7 @@ fn edited_payload(h: &mut Host, good: &[u8], b: &mut Bytes) -> Vec<u8> {
         }
     }
     let payload = serde_json::to_vec(&v).unwrap_or_default();
-    super::blob::encode(h.desc.guid, &payload)
+    super::blob::encode(guid, &payload)
 }
 
 fn collect_numbers<'a>(v: &'a mut serde_json::Value, out: &mut Vec<&'a mut serde_json::Value>) {

@@ -19,6 +19,8 @@
 pub mod blob;
 #[cfg(any(test, feature = "fuzzing"))]
 pub mod drive;
+#[cfg(any(test, feature = "fuzzing"))]
+pub mod drive3;
 pub mod exports;
 #[cfg(any(test, feature = "fuzzing"))]
 pub mod host;

@@ -2,7 +2,7 @@
 //! [`crate::fmi2::tests::oracle`] on both models.
 
 use crate::fmi2::tests::oracle::{self, Subject};
-use crate::models::fuzz::{fmi_sequence, set_inputs, state_blob};
+use crate::models::fuzz::{fmi_sequence, fmi3_state_blob, set_inputs, state_blob};
 use crate::models::{brake_hydraulics, seal_drag};
 
 /// The committed corpus of every fuzz target runs clean (no nightly needed).
@@ -10,10 +10,11 @@ use crate::models::{brake_hydraulics, seal_drag};
 fn committed_fuzz_corpus_replays() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds");
     type Target = fn(&[u8]);
-    let targets: [(&str, Target); 3] = [
+    let targets: [(&str, Target); 4] = [
         ("fmi_sequence", fmi_sequence),
         ("state_blob", state_blob),
         ("set_inputs", set_inputs),
+        ("fmi3_state_blob", fmi3_state_blob),
     ];
     for (name, f) in targets {
         let dir = root.join(name);
@@ -43,6 +44,16 @@ fn drivers_run_on_simple_inputs() {
     state_blob(b"\x00\x01garbage");
     state_blob(b"\x03\x00\x05\x00\x00\x00\x00");
     state_blob(b"\x03\x01\x07\x00\x00\x00\x03\x09");
+    for d in [
+        &b""[..],
+        b"\x00\x01garbage",
+        b"\x01\x00{}",
+        b"\x02\x00\x05\x00\x00\x00\x01",
+        b"\x02\x01\x00\x00\x00\x00\x00",
+        b"\x03\x00\x05\x00\x00\x00\x00\x03\x01\x02\x00\x01\x00\x00",
+    ] {
+        fmi3_state_blob(d);
+    }
 }
 
 /// Both models; SealDrag on a grid of at most 8 x 4 so that thousands of steps stay cheap.
