@@ -131,12 +131,20 @@ pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
 }
 
 /// A deterministic zip of `(name, bytes, unix mode)` entries, in sorted order.
-pub(crate) fn zip_bytes(mut entries: Vec<(String, Vec<u8>, u32)>) -> anyhow::Result<Vec<u8>> {
+pub(crate) fn zip_bytes(entries: Vec<(String, Vec<u8>, u32)>) -> anyhow::Result<Vec<u8>> {
+    zip_with(entries, CompressionMethod::Deflated)
+}
+
+/// [`zip_bytes`] with the entries stored or deflated as `method` says.
+pub(crate) fn zip_with(
+    mut entries: Vec<(String, Vec<u8>, u32)>,
+    method: CompressionMethod,
+) -> anyhow::Result<Vec<u8>> {
     entries.sort_by(|a, b| a.0.cmp(&b.0));
     let mut zip = ZipWriter::new(std::io::Cursor::new(Vec::new()));
     for (name, data, mode) in entries {
         let opts = SimpleFileOptions::default()
-            .compression_method(CompressionMethod::Deflated)
+            .compression_method(method)
             .last_modified_time(DateTime::default())
             .unix_permissions(mode);
         zip.start_file(name.as_str(), opts)

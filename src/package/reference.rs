@@ -113,7 +113,9 @@ impl RunFmu {
             "sealdrag-ref-{}-{name}-{platform}.fmu",
             std::process::id()
         ));
-        super::write_atomic(&path, &super::zip_bytes(subset)?)?;
+        // stored, not deflated: it is unzipped once, right away
+        let zip = super::zip_with(subset, zip::CompressionMethod::Stored)?;
+        super::write_atomic(&path, &zip)?;
         Ok(Self(path))
     }
 }
