@@ -11,13 +11,16 @@ use anyhow::{Context, bail};
 use crate::fmi2::import::Fmu2Slave;
 use crate::fmi3::import::Fmu3Slave;
 
+/// The held inputs of one segment: (input name, value).
+pub type Inputs = &'static [(&'static str, f64)];
+
 /// The input signal of one model as held segments `(from time, [(input, value)])`; each value
 /// holds until the next segment. Times are on the grid of `step_s`.
 pub struct Experiment {
     pub step_s: f64,
     /// Where the cross-check export stops.
     pub cross_check_stop_s: f64,
-    pub segments: &'static [(f64, &'static [(&'static str, f64)])],
+    pub segments: &'static [(f64, Inputs)],
 }
 
 /// SealDrag: 30 ms of extension at 12 mm/s then 30 ms of retraction, at 2 MPa and 60 degC (the
@@ -111,7 +114,7 @@ fn csv_line(t: f64, values: &[f64]) -> String {
 
 /// The segments that start before `stop`, each with the time it ends (the next one's start,
 /// or `stop`).
-fn segments_until(e: &Experiment, stop: f64) -> Vec<(f64, f64, &'static [(&'static str, f64)])> {
+fn segments_until(e: &Experiment, stop: f64) -> Vec<(f64, f64, Inputs)> {
     let started: Vec<_> = e.segments.iter().filter(|s| s.0 < stop).collect();
     started
         .iter()
