@@ -133,6 +133,13 @@ pub struct BrakeHydraulics {
     last: HydraulicOutput,
 }
 
+/// Sub-steps of at most `hmax` in a step `h_s`. A step a rounding error above a multiple of
+/// hmax (a master's t[n+1] - t[n]) takes that many sub-steps, not one more: a host's step
+/// then gives the same sub-steps as the exact one.
+fn substeps(h_s: f64, hmax: f64) -> f64 {
+    (h_s / hmax * (1.0 - 1e-12)).ceil().max(1.0)
+}
+
 impl BrakeHydraulics {
     pub fn new(params: HydraulicParams) -> Result<Self, HydraulicError> {
         params.validate()?;
@@ -184,7 +191,7 @@ impl BrakeHydraulics {
             )));
         }
         let hmax = self.params.max_substep;
-        if (h_s / hmax).ceil() > 1e7 {
+        if substeps(h_s, hmax) > 1e7 {
             return Err(HydraulicError(format!(
                 "step h={h_s} s needs more than 1e7 sub-steps of {hmax} s"
             )));
@@ -228,7 +235,7 @@ impl BrakeHydraulics {
         h_s: f64,
         seal: f64,
     ) -> Result<State, (f64, HydraulicError)> {
-        let n = (h_s / self.params.max_substep).ceil().max(1.0) as usize;
+        let n = substeps(h_s, self.params.max_substep) as usize;
         let mut state = self.state;
         for k in 0..n {
             let (fa, fb) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
