@@ -98,37 +98,35 @@ fn sliding_state_round_trips_through_json() {
 #[test]
 fn inconsistent_film_state_is_refused_and_does_not_panic() {
     let (seal, k) = sliding_seal();
-    // The film state's fields: its time level, and the multi-rate stepping's part
-    // (seal::multirate): the lag, the wear per metre of slip, the trend.
+    // The film's time level, and the multi-rate stepping's lag (seal::multirate): the time,
+    // the wear per metre of slip, the trend.
     let bad_film = [
-        (&["level", "mass_kg_m2"][..], serde_json::json!([])),
-        (&["level", "separation_m"][..], serde_json::json!([1.0])),
-        (&["level", "warm"][..], serde_json::json!([])),
-        (&["wear_per_m"][..], serde_json::json!([1.0, 2.0])),
-        (&["lag_s"][..], serde_json::json!(5.0)),
-        (&["trend", "mode"][..], serde_json::json!(7)),
-        (&["trend", "allowed_s"][..], serde_json::json!(-1.0)),
-        (&["trend", "solves"][..], serde_json::json!(9)),
+        (&["film", "mass_kg_m2"][..], serde_json::json!([])),
+        (&["film", "separation_m"][..], serde_json::json!([1.0])),
+        (&["film", "warm"][..], serde_json::json!([])),
+        (&["film", "breakaway_n"][..], serde_json::json!(-1.0)),
+        (&["lag", "wear_per_m"][..], serde_json::json!([1.0, 2.0])),
+        (&["lag", "time_s"][..], serde_json::json!(5.0)),
+        (&["lag", "trend", "mode"][..], serde_json::json!(7)),
+        (&["lag", "trend", "allowed_s"][..], serde_json::json!(-1.0)),
+        (&["lag", "trend", "solves"][..], serde_json::json!(9)),
     ];
     for (path, value) in bad_film {
         let mut v = serde_json::to_value(&seal).unwrap();
-        let mut at = &mut v["film"];
+        let mut at = &mut v;
         for key in path {
             at = &mut at[*key];
         }
-        assert!(!at.is_null(), "film.{path:?} is not in the state");
+        assert!(!at.is_null(), "{path:?} is not in the state");
         *at = value;
         let Ok(mut bad) = serde_json::from_value::<SealDrag>(v) else {
             continue; // refused at load: fine
         };
-        assert!(bad.check_state().is_err(), "film.{path:?} accepted");
+        assert!(bad.check_state().is_err(), "{path:?} accepted");
         let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             bad.step(&ramp(k), 1e-4).map(|_| ())
         }));
-        assert!(
-            r.is_ok(),
-            "a step on a state with a bad film.{path:?} panics"
-        );
+        assert!(r.is_ok(), "a step on a state with a bad {path:?} panics");
     }
     let mut v = serde_json::to_value(&seal).unwrap();
     v["state"]["deflection_m"] = serde_json::json!(1.0);
@@ -137,6 +135,33 @@ fn inconsistent_film_state_is_refused_and_does_not_panic() {
         bad.check_state().is_err(),
         "a 1 m deflection on a 5 mm section accepted"
     );
+}
+
+/// A state of the layout before the film's level and lag were one type each (a `film` of
+/// `level`, `breakaway_n`, `lag_s`, `lag_input`, `lag_film_speed_mps`, `trend`, `wear_per_m`;
+/// no `lag`) is refused at load, not read with a film or lag of defaults.
+#[test]
+fn state_of_the_previous_film_layout_is_refused() {
+    let (seal, _) = sliding_seal();
+    let mut v = serde_json::to_value(&seal).unwrap();
+    let lag = v["lag"].take();
+    let mut level = v["film"].take();
+    let breakaway = level["breakaway_n"].take();
+    level.as_object_mut().unwrap().remove("breakaway_n");
+    v.as_object_mut().unwrap().remove("lag");
+    v["film"] = serde_json::json!({
+        "level": level,
+        "breakaway_n": breakaway,
+        "lag_s": lag["time_s"],
+        "lag_input": lag["input"],
+        "lag_film_speed_mps": lag["film_speed_mps"],
+        "trend": lag["trend"],
+        "wear_per_m": lag["wear_per_m"],
+    });
+    let e = serde_json::from_value::<SealDrag>(v)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("missing field"), "{e}");
 }
 
 /// The FMU binding's state (what fmi2SerializeFMUstate writes: `Model::save_state`, as JSON

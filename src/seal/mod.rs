@@ -11,7 +11,7 @@
 //! elasto-plastic return mapping of the seal deflection (stick while |k_t·d_trial| ≤ F_b, else
 //! slip in the direction of the deflection) around one implicit film step
 //! ([`solver::solve_transient_into`] with a [`solver::TimeStep`]) from the film state of the
-//! last step ([`transient::FilmLevel`]: fluid content and separation per cell), or, between
+//! last step ([`films::FilmLevel`]: fluid content and separation per cell), or, between
 //! film solves, around the film's extrapolated friction ([`multirate`]). The steady
 //! contact (`sealdrag solve`) is the limit of those steps at constant inputs
 //! ([`transient::march_to_steady`]), or with `--direct` the steady equations themselves
@@ -22,8 +22,8 @@
 //! [`reynolds`] (eqs. 3–5, 29), [`percolation`] (the effective-medium flow of
 //! `flow_model = percolation`), [`contact`] (GW, eqs. 7–11), [`elastic`] (eqs. 12–17, 20),
 //! [`linenewton`] (the Newton step of the coupled system, eqs. 4–5, 20, 28), [`solver`] (one
-//! coupled solve, steady or one time step; §4.1, eqs. 28, 36), [`transient`] (film levels and
-//! the steady limit), [`wear`] (eqs. 25–27), [`friction`] (eqs. 31–35), [`fields`] (the
+//! coupled solve, steady or one time step; §4.1, eqs. 28, 36), [`films`] (film levels and
+//! a step's film solves), [`transient`] (the steady limit), [`wear`] (eqs. 25–27), [`friction`] (eqs. 31–35), [`fields`] (the
 //! contact fields across the seal, Figs. 20–23), [`stickslip`] (§5.2), [`stroke`] (strokes by
 //! travel), [`groove`] (roll-back chamfer, flank load), [`multirate`] (when the film is
 //! solved) and [`params`]; `sealdrag solve` (src/bin/) prints one point. The iteration is
@@ -32,11 +32,34 @@
 
 use serde::{Deserialize, Serialize};
 
+/// `Clone` for a state type, field by field from one list: `clone_from` copies each field
+/// listed under `copy` with its own `clone_from`, so buffers are reused (a step that copies a
+/// state must not allocate), and leaves those under `keep` (scratch) as they are. Every field
+/// is named in the destructuring, so a field added to the type fails to compile until it is
+/// listed. `clone` starts from `new` (with `$src` the value cloned) and copies into it.
+macro_rules! clone_by_fields {
+    ($ty:ty, new: |$src:pat_param| $new:expr, copy: [$($f:ident),* $(,)?] $(, keep: [$($k:ident),* $(,)?])? $(,)?) => {
+        impl Clone for $ty {
+            fn clone(&self) -> Self {
+                let $src = self;
+                let mut c: Self = $new;
+                c.clone_from(self);
+                c
+            }
+            fn clone_from(&mut self, src: &Self) {
+                let Self { $($f,)* $($($k: _,)*)? } = src;
+                $(self.$f.clone_from($f);)*
+            }
+        }
+    };
+}
+
 pub mod contact;
 mod coupled;
 pub mod elastic;
 pub mod fields;
 pub mod film;
+pub mod films;
 pub mod fluid;
 pub mod friction;
 pub mod groove;
@@ -64,7 +87,7 @@ pub mod workspace;
 pub use params::SealParams;
 pub use solution::ContactSolution;
 pub use solver::solve_point;
-pub use stickslip::{FilmState, SealDrag};
+pub use stickslip::SealDrag;
 
 /// A parameter that was out of range or unknown; the message names it and its allowed range.
 #[derive(Debug, Clone, PartialEq)]

@@ -37,6 +37,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::SealInput;
+
 /// Relative margin of the test lag < allowed. A master's steps are often equal, so the lag
 /// lands on multiples of h, and so does the allowed lag (doubled, or at the cap). Without a
 /// margin, the last bits decide the test. They differ between masters: libcosim's step is
@@ -287,6 +289,67 @@ impl Trend {
             );
         }
         Ok(())
+    }
+}
+
+/// What stands for the film between two solves: the time it lags the seal, the inputs the
+/// lag is solved at, the trend of its friction and its wear rate (part of the seal's state,
+/// so a restored copy continues bit-for-bit).
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
+pub struct Lag {
+    /// Time by which the film lags the seal [s]: the steps since the last film solve,
+    /// integrated by the next one.
+    pub time_s: f64,
+    /// The inputs (piston velocity, pressure, temperature) and the film's sliding speed
+    /// [m/s] of the last step since the last solve: what a catch-up solves the lag at;
+    /// meaningless at zero lag.
+    pub input: SealInput,
+    pub film_speed_mps: f64,
+    /// What the last solves say about the film's rate.
+    pub trend: Trend,
+    /// Wear per metre of slip of each cell [m/m] (eq. 25) at the film of the last solve:
+    /// a slipping step wears by it, solved or not.
+    pub wear_per_m: Vec<f64>,
+}
+
+impl Default for Lag {
+    fn default() -> Self {
+        Self {
+            time_s: 0.0,
+            input: SealInput {
+                velocity_mps: 0.0,
+                pressure_pa: 0.0,
+                temperature_c: 0.0,
+            },
+            film_speed_mps: 0.0,
+            trend: Trend::default(),
+            wear_per_m: Vec::new(),
+        }
+    }
+}
+
+clone_by_fields!(Lag, new: |_| Self::default(), copy: [
+    time_s, input, film_speed_mps, trend, wear_per_m,
+]);
+
+impl Lag {
+    /// Values a restored lag of an `n`-cell grid must have (a restored state is host input).
+    pub fn check(&self, n: usize) -> Result<(), String> {
+        if !(self.time_s.is_finite() && (0.0..=1.0).contains(&self.time_s)) {
+            return Err("film state: lag must be in [0, 1] s".into());
+        }
+        let li = &self.input;
+        let inputs = [li.velocity_mps, li.pressure_pa, li.temperature_c];
+        if !(inputs.iter().all(|x| x.is_finite()) && self.film_speed_mps.is_finite()) {
+            return Err("film state: inputs of the lag must be finite".into());
+        }
+        let w = &self.wear_per_m;
+        if !(w.is_empty() || w.len() == n) || !w.iter().all(|x| x.is_finite() && *x >= 0.0) {
+            return Err(format!(
+                "film state: wear per metre of slip: none or {n} finite values >= 0 expected"
+            ));
+        }
+        self.trend.check()
     }
 }
 

@@ -34,6 +34,22 @@ pub fn seal_shear_modulus_pa(p: &SealParams, e_seal: f64) -> f64 {
     e_seal / (2.0 * (1.0 + p.seal_poisson_ratio))
 }
 
+/// Shear stiffness k_t of the seal body [N/m] at the modulus `e_seal` \[Pa\]:
+/// `seal_shear_stiffness_factor` × (`seal_shear_stiffness_n_per_m`, or if 0, G·π·D·W/section:
+/// simple shear of the seal body over its radial section).
+pub fn seal_shear_stiffness_n_per_m(p: &SealParams, e_seal: f64) -> f64 {
+    let base = if p.seal_shear_stiffness_n_per_m > 0.0 {
+        p.seal_shear_stiffness_n_per_m
+    } else {
+        seal_shear_modulus_pa(p, e_seal)
+            * std::f64::consts::PI
+            * p.piston_diameter_m
+            * p.seal_width_m
+            / p.radial_section_m()
+    };
+    p.seal_shear_stiffness_factor * base
+}
+
 /// Eq. 21: radial displacement of the hollow piston surface \[m\] under the seal pressure
 /// (Lamé, external pressure) and temperature (positive = the piston grows).
 pub fn piston_radial_expansion_m(p: &SealParams, p_cyl: f64, t_c: f64) -> f64 {

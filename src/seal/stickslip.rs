@@ -2,9 +2,9 @@
 //! film carried as state and advanced implicitly in time (eqs. 4–5 with their time terms).
 //!
 //! State: axial seal deflection d \[m\] (> 0 towards the disc), piston position x \[m\], stroke
-//! bookkeeping, the per-cell wear depth of the seal surface (eqs. 25–27), and the film state
-//! of the last time level (fluid content ρ·g and separation per cell, the solver's Newton
-//! start, the breakaway f_c·∫p_c of that state).
+//! bookkeeping, the per-cell wear depth of the seal surface (eqs. 25–27), the film of the
+//! last time level ([`FilmLevel`]: fluid content ρ·g and separation per cell, the solver's
+//! Newton start, the breakaway f_c·∫p_c of that state) and the film's [`Lag`] (`multirate.rs`).
 //!
 //! Each step (velocity v, pressure, temperature, Δt) is an **elasto-plastic return mapping**
 //! on the shear of the seal body e = d − s(p), where s(p) is the pressure-driven shift of
@@ -35,7 +35,7 @@
 //!   solves the breakaway and the kinetic friction are extrapolated from the last ones under
 //!   an error control, the next solve integrates the time since the last one, and a step
 //!   that leaves the film's trend first solves the lag at the inputs it had (a catch-up).
-//! * A film step that does not converge is retried as 2, 4, … 2^[`MAX_HALVINGS`] sub-steps
+//! * A film step that does not converge is retried as 2, 4, … 2^[`MAX_HALVINGS`](super::films::MAX_HALVINGS) sub-steps
 //!   from the same state (for a short enough step the storage terms make the Jacobian
 //!   regular: docs/physics.md, "Time terms").
 //! * Strokes (what `retraction`, `restoring_force` and `sliding_resistance` refer to) are
@@ -46,464 +46,41 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::mapping::{self, FilmSolves, FilmStart, Mapped, SlipState, Solved, Step};
-use super::multirate::{Sample, Trend};
-use super::solver::{self, ContactSolution, SolveRequest, Workspace};
+use super::films::{FilmLevel, FilmOut, Films, Scratch};
+use super::mapping::{self, Mapped, SlipState, Step};
+use super::multirate::Lag;
+use super::solver::ContactSolution;
 use super::stroke::StepEvent;
-use super::transient::{self, FilmLevel};
 use crate::numerics;
 
 use super::static_pressure;
-use super::{ParamError, SealInput, SealParams, SolveError, StepOutput, wear};
+use super::{ParamError, SealInput, SealParams, SolveError, StepOutput};
 
-/// A film step that does not converge is retried with up to 2^MAX_HALVINGS sub-steps.
-pub const MAX_HALVINGS: u32 = 12;
-
-/// The film at the last time level: what the next implicit step starts from.
-#[derive(Debug, PartialEq, Serialize, Deserialize)]
-pub struct FilmState {
-    /// Fluid content, separation (full nx·ny grid) and Newton start; empty before the first
-    /// step.
-    level: FilmLevel,
-    /// Breakaway friction f_c·∫p_c of this state [N]: tested by the next step's predictor.
-    breakaway_n: f64,
-    /// Time by which the film lags the seal [s]: the steps since the last film solve
-    /// (`multirate.rs`), integrated by the next one.
-    #[serde(default)]
-    lag_s: f64,
-    /// The inputs (piston velocity, pressure, temperature) and the film's sliding speed
-    /// [m/s] of the last step since the last solve: what a catch-up solves the lag at
-    /// (`multirate.rs`); meaningless at zero lag.
-    #[serde(default = "no_input")]
-    lag_input: SealInput,
-    #[serde(default)]
-    lag_film_speed_mps: f64,
-    /// What the last solves say about the film's rate (`multirate.rs`).
-    #[serde(default)]
-    trend: Trend,
-    /// Wear per metre of slip of each cell [m/m] (eq. 25) at the film of the last solve:
-    /// the slipping steps between solves wear by it.
-    #[serde(default)]
-    wear_per_m: Vec<f64>,
-}
-
-fn no_input() -> SealInput {
-    SealInput {
-        velocity_mps: 0.0,
-        pressure_pa: 0.0,
-        temperature_c: 0.0,
-    }
-}
-
-impl Default for FilmState {
-    fn default() -> Self {
-        Self {
-            level: FilmLevel::default(),
-            breakaway_n: 0.0,
-            lag_s: 0.0,
-            lag_input: no_input(),
-            lag_film_speed_mps: 0.0,
-            trend: Trend::default(),
-            wear_per_m: Vec::new(),
-        }
-    }
-}
-
-impl Clone for FilmState {
-    fn clone(&self) -> Self {
-        let mut c = Self::default();
-        c.clone_from(self);
-        c
-    }
-    /// Field-wise, reusing the buffers (a step's catch-up copies the film state and must not
-    /// allocate).
-    fn clone_from(&mut self, src: &Self) {
-        let Self {
-            level,
-            breakaway_n,
-            lag_s,
-            lag_input,
-            lag_film_speed_mps,
-            trend,
-            wear_per_m,
-        } = src;
-        self.lag_input = *lag_input;
-        self.lag_film_speed_mps = *lag_film_speed_mps;
-        self.level.clone_from(level);
-        self.breakaway_n = *breakaway_n;
-        self.lag_s = *lag_s;
-        self.trend = *trend;
-        self.wear_per_m.clone_from(wear_per_m);
-    }
-}
-
-impl FilmState {
-    fn is_empty(&self) -> bool {
-        self.level.mass_kg_m2.is_empty()
-    }
-
-    /// This state := the end of a converged solve at `input` (buffers reused).
-    fn set_from(
-        &mut self,
-        params: &SealParams,
-        input: &SealInput,
-        sol: &ContactSolution,
-        ws: &Workspace,
-    ) {
-        self.level.set_from(params, input, sol, ws);
-        self.breakaway_n = sol.breakaway_friction_n;
-        self.lag_s = 0.0;
-    }
-
-    /// This state := the film `sol` that a solve over `dt_film` s at `input` reached, as
-    /// the trend sees it (`solved`): the time level, the trend, and the wear per metre of
-    /// slip (eq. 25).
-    fn advance(
-        &mut self,
-        params: &SealParams,
-        input: &SealInput,
-        sol: &ContactSolution,
-        ws: &Workspace,
-        dt_film: f64,
-        solved: Solved,
-    ) {
-        // The trend's q: the breakaway at rest, the kinetic friction of a driven slip.
-        let q_n = if solved.mode == 0 {
-            sol.breakaway_friction_n
-        } else {
-            sol.friction_n.abs()
-        };
-        let sample = Sample {
-            mode: solved.mode,
-            q_n,
-            breakaway_n: sol.breakaway_friction_n,
-            poiseuille_n: sol.friction_poiseuille_n,
-            pressure_pa: input.pressure_pa,
-            temperature_c: input.temperature_c,
-            drive_mps: solved.drive_mps,
-        };
-        self.trend = self
-            .trend
-            .after_solve(&sample, dt_film, &params.lag_params());
-        self.set_from(params, input, sol, ws);
-        let sigma = params.composite_roughness_m();
-        let rate = |(h, pc): (&f64, &f64)| {
-            wear::wear_increment_m(
-                params.wear_coefficient,
-                h / sigma,
-                *pc,
-                params.seal_hardness_pa,
-                1.0,
-            )
-        };
-        let cells = sol.film_m.iter().zip(&sol.asperity_pressure_pa);
-        self.wear_per_m.clear();
-        self.wear_per_m.extend(cells.map(rate));
-    }
-
-    /// Sizes and values a restored state must have (a restored state is host input).
-    fn check(&self, n: usize, ny: usize) -> Result<(), String> {
-        let l = &self.level;
-        if self.is_empty() {
-            // Before the first step: nothing else may be there either.
-            return if l.separation_m.is_empty() && l.warm.is_empty() {
-                Ok(())
-            } else {
-                Err("film state: no fluid content but a separation or warm start".into())
-            };
-        }
-        if l.mass_kg_m2.len() != n || l.separation_m.len() != n {
-            return Err(format!("film state: {n} cells expected"));
-        }
-        if l.warm.len() != 3 * n && l.warm.len() != 3 * ny {
-            return Err(format!(
-                "film state: warm start of 3*{n} or 3*{ny} values expected"
-            ));
-        }
-        if !l.mass_kg_m2.iter().all(|m| m.is_finite() && *m >= 0.0) {
-            return Err("film state: fluid content must be finite and >= 0".into());
-        }
-        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-        if !(finite(&l.separation_m) && finite(&l.warm)) {
-            return Err("film state: separation and warm start must be finite".into());
-        }
-        if !(l.velocity_mps.is_finite() && l.pressure_pa.is_finite() && l.temperature_c.is_finite())
-        {
-            return Err("film state: velocity, pressure and temperature must be finite".into());
-        }
-        if !(self.lag_s.is_finite() && (0.0..=1.0).contains(&self.lag_s)) {
-            return Err("film state: lag must be in [0, 1] s".into());
-        }
-        let li = &self.lag_input;
-        if !(li.velocity_mps.is_finite()
-            && li.pressure_pa.is_finite()
-            && li.temperature_c.is_finite())
-        {
-            return Err("film state: inputs of the lag must be finite".into());
-        }
-        if !(self.breakaway_n.is_finite() && self.breakaway_n >= 0.0) {
-            return Err("film state: breakaway must be finite and >= 0".into());
-        }
-        let w = &self.wear_per_m;
-        if !(w.is_empty() || w.len() == n) || !w.iter().all(|x| x.is_finite() && *x >= 0.0) {
-            return Err(format!(
-                "film state: wear per metre of slip: none or {n} finite values >= 0 expected"
-            ));
-        }
-        self.trend.check()
-    }
-}
-
-/// The stateful seal: parameters, stick/slip deflection, wear, the film state of the last
-/// time level (a restored copy continues bit-for-bit), solver workspace.
+/// The stateful seal: parameters, stick/slip deflection, wear, the film of the last time
+/// level and its lag (a restored copy continues bit-for-bit), the film solves' scratch.
 #[derive(Debug, Serialize, Deserialize)]
 pub struct SealDrag {
     params: SealParams,
     last: StepOutput,
     state: SlipState,
     wear_m: Vec<f64>,
-    film: FilmState,
+    film: FilmLevel,
+    lag: Lag,
+    /// The workspace, the step's solutions and scratch film levels.
     #[serde(skip)]
-    ws: Workspace,
-    /// Solutions of the step in progress: the stuck hypothesis and the slip (scratch).
-    #[serde(skip)]
-    sol_stick: ContactSolution,
-    #[serde(skip)]
-    sol_slip: ContactSolution,
-    /// Scratch film states: the march's intermediate sub-steps, the rest state of a first step.
-    #[serde(skip)]
-    film_tmp: FilmLevel,
-    #[serde(skip)]
-    film_rest: FilmState,
-    /// The film before a catch-up of the step in progress (`multirate.rs`; scratch).
-    #[serde(skip)]
-    film_caught: FilmState,
-    /// Sub-steps of the film solves of the last step (1 per solve when none was split).
-    #[serde(skip)]
-    substeps: u32,
+    scratch: Scratch,
     /// max(wear_m), kept up to date (wear only grows) instead of a scan of every cell in
     /// every step; None = to be recomputed (after a restore).
     #[serde(skip)]
     wear_max_m: Option<f64>,
 }
 
-impl Clone for SealDrag {
-    /// The state; the workspace and the scratch are not copied.
-    fn clone(&self) -> Self {
-        let mut c = Self::empty(self.params.clone());
-        c.clone_from(self);
-        c
-    }
-
-    /// Copy the state into this instance's buffers (no allocation once they are large
-    /// enough).
-    fn clone_from(&mut self, src: &Self) {
-        // Every field is named (no `..`), so a field added to SealDrag fails to compile here
-        // until it is either copied or listed as scratch.
-        let Self {
-            params,
-            last,
-            state,
-            wear_m,
-            film,
-            wear_max_m,
-            ws: _,
-            sol_stick: _,
-            sol_slip: _,
-            film_tmp: _,
-            film_rest: _,
-            film_caught: _,
-            substeps: _,
-        } = src;
-        self.params.clone_from(params);
-        self.last = *last;
-        self.state = *state;
-        self.wear_m.clone_from(wear_m);
-        self.film.clone_from(film);
-        self.wear_max_m = *wear_max_m;
-    }
-}
-
-/// Advance the film from `from` over `dt` at the sliding speed of `input` into `out`, as one
-/// implicit step or, if that does not converge, as 2, 4, … equal sub-steps along which the
-/// sliding speed, pressure and temperature move linearly from those of `from` to the
-/// input's (each sub-step then is a small change of a converged state; the end of the step
-/// is at the input). Returns the number of sub-steps.
-#[allow(clippy::too_many_arguments)]
-fn march(
-    params: &SealParams,
-    input: &SealInput,
-    wear: &[f64],
-    ws: &mut Workspace,
-    from: &FilmLevel,
-    dt: f64,
-    tmp: &mut FilmLevel,
-    out: &mut ContactSolution,
-) -> Result<u32, SolveError> {
-    for halvings in 0..=MAX_HALVINGS {
-        let m = 1u32 << halvings;
-        let h = dt / m as f64;
-        let mut ok = true;
-        for sub in 0..m {
-            let level = if sub == 0 { from } else { &*tmp };
-            let frac = (sub + 1) as f64 / m as f64;
-            let lerp = |a: f64, b: f64| if m == 1 { b } else { a + (b - a) * frac };
-            let at = SealInput {
-                velocity_mps: lerp(from.velocity_mps, input.velocity_mps),
-                pressure_pa: lerp(from.pressure_pa, input.pressure_pa),
-                temperature_c: lerp(from.temperature_c, input.temperature_c),
-            };
-            if !transient::try_step(params, &at, Some(wear), ws, level, h, out)? {
-                ok = false;
-                break;
-            }
-            if sub + 1 < m {
-                tmp.set_from(params, &at, out, ws);
-            }
-        }
-        if ok {
-            return Ok(m);
-        }
-    }
-    Err(SolveError::NotConverged {
-        iterations: out.iterations,
-        residual: f64::INFINITY,
-    })
-}
-
-/// The film solves of one step ([`FilmSolves`]) over the seal's film state, scratch and
-/// workspace: each a [`march`] from the film the step starts from (the last time level, or
-/// on a first step the rest state).
-struct Films<'a> {
-    params: &'a SealParams,
-    wear_m: &'a [f64],
-    film: &'a mut FilmState,
-    film_rest: &'a FilmState,
-    /// The film before a catch-up (swapped back if the step fails).
-    film_caught: &'a mut FilmState,
-    ws: &'a mut Workspace,
-    sol_stick: &'a mut ContactSolution,
-    sol_slip: &'a mut ContactSolution,
-    film_tmp: &'a mut FilmLevel,
-    substeps: &'a mut u32,
-    input: &'a SealInput,
-}
-
-impl Films<'_> {
-    fn from(&self) -> &FilmState {
-        if self.film.is_empty() {
-            self.film_rest
-        } else {
-            self.film
-        }
-    }
-}
-
-impl FilmSolves for Films<'_> {
-    fn start(&self) -> FilmStart {
-        let f = self.from();
-        FilmStart {
-            breakaway_n: f.breakaway_n,
-            lag_s: f.lag_s,
-            trend: f.trend,
-        }
-    }
-
-    /// One solve over the time the film lags, at the sliding speed, pressure and temperature
-    /// of the steps it skipped, in their mode. The film before is kept in `film_caught`.
-    fn catch_up(&mut self) -> Result<(), SolveError> {
-        let film = &mut *self.film;
-        let mode = film.trend.mode();
-        let sol = if mode == 0 {
-            &mut *self.sol_stick
-        } else {
-            &mut *self.sol_slip
-        };
-        let (input, film_speed) = (film.lag_input, film.lag_film_speed_mps);
-        let at = SealInput {
-            velocity_mps: film_speed,
-            ..input
-        };
-        let (params, ws) = (self.params, &mut *self.ws);
-        *self.substeps += march(
-            params,
-            &at,
-            self.wear_m,
-            ws,
-            &film.level,
-            film.lag_s,
-            self.film_tmp,
-            sol,
-        )?;
-        // The skipped steps followed the trend of their drive (module docs of multirate.rs).
-        let solved = Solved {
-            mode,
-            drive_mps: film.trend.drive_ahead(film.lag_s),
-        };
-        self.film_caught.clone_from(film);
-        (self.film_caught).advance(params, &input, sol, ws, film.lag_s, solved);
-        std::mem::swap(film, self.film_caught);
-        Ok(())
-    }
-
-    fn undo_catch_up(&mut self) {
-        std::mem::swap(self.film, self.film_caught);
-    }
-
-    fn at_rest(&mut self, dt_film_s: f64) -> Result<f64, SolveError> {
-        let at = SealInput {
-            velocity_mps: 0.0,
-            ..*self.input
-        };
-        let from = if self.film.is_empty() {
-            &self.film_rest.level
-        } else {
-            &self.film.level
-        };
-        *self.substeps += march(
-            self.params,
-            &at,
-            self.wear_m,
-            self.ws,
-            from,
-            dt_film_s,
-            self.film_tmp,
-            self.sol_stick,
-        )?;
-        Ok(self.sol_stick.breakaway_friction_n)
-    }
-
-    fn sliding(&mut self, v_mps: f64, dt_film_s: f64) -> Result<f64, SolveError> {
-        let at = SealInput {
-            velocity_mps: v_mps,
-            ..*self.input
-        };
-        let from = if self.film.is_empty() {
-            &self.film_rest.level
-        } else {
-            &self.film.level
-        };
-        *self.substeps += march(
-            self.params,
-            &at,
-            self.wear_m,
-            self.ws,
-            from,
-            dt_film_s,
-            self.film_tmp,
-            self.sol_slip,
-        )?;
-        Ok(self.sol_slip.friction_n.abs())
-    }
-
-    fn solution(&self, slipped: bool) -> &ContactSolution {
-        if slipped {
-            self.sol_slip
-        } else {
-            self.sol_stick
-        }
-    }
-}
+// A copy is the state; the scratch is not copied (no allocation once the buffers are large
+// enough).
+clone_by_fields!(SealDrag, new: |s| Self::empty(s.params.clone()),
+    copy: [params, last, state, wear_m, film, lag, wear_max_m],
+    keep: [scratch],
+);
 
 impl SealDrag {
     fn empty(params: SealParams) -> Self {
@@ -512,14 +89,9 @@ impl SealDrag {
             last: StepOutput::default(),
             state: SlipState::default(),
             wear_m: Vec::new(),
-            film: FilmState::default(),
-            ws: Workspace::default(),
-            sol_stick: ContactSolution::default(),
-            sol_slip: ContactSolution::default(),
-            film_tmp: FilmLevel::default(),
-            film_rest: FilmState::default(),
-            film_caught: FilmState::default(),
-            substeps: 0,
+            film: FilmLevel::default(),
+            lag: Lag::default(),
+            scratch: Scratch::default(),
             wear_max_m: None,
         }
     }
@@ -549,9 +121,9 @@ impl SealDrag {
     /// before the first step, an empty solution.
     pub fn last_contact(&self) -> &ContactSolution {
         if self.last.stuck {
-            &self.sol_stick
+            &self.scratch.sol_stick
         } else {
-            &self.sol_slip
+            &self.scratch.sol_slip
         }
     }
 
@@ -563,7 +135,7 @@ impl SealDrag {
     /// Sub-steps the film solves of the last step took (1 per solve when none was split;
     /// 0 for a step of length 0).
     pub fn last_step_substeps(&self) -> u32 {
-        self.substeps
+        self.scratch.substeps
     }
 
     /// Check a restored state against the parameters: grid sizes, finite values, the
@@ -576,6 +148,7 @@ impl SealDrag {
             return Err(format!("wear: {n} finite values >= 0 expected"));
         }
         self.film.check(n, ny)?;
+        self.lag.check(n)?;
         let s = &self.state;
         self.params.check_deflection(s.deflection_m)?;
         let cap = self.params.groove_chamfer_width_m;
@@ -595,22 +168,13 @@ impl SealDrag {
 
     /// Seal shear stiffness k_t [N/m] at temperature `t_c`.
     pub fn shear_stiffness_n_per_m(&self, t_c: f64) -> f64 {
-        let p = &self.params;
-        let base = if p.seal_shear_stiffness_n_per_m > 0.0 {
-            p.seal_shear_stiffness_n_per_m
-        } else {
-            let (e, _) = static_pressure::seal_modulus_pa(p, t_c);
-            static_pressure::seal_shear_modulus_pa(p, e)
-                * std::f64::consts::PI
-                * p.piston_diameter_m
-                * p.seal_width_m
-                / p.radial_section_m()
-        };
-        p.seal_shear_stiffness_factor * base
+        let (e, _) = static_pressure::seal_modulus_pa(&self.params, t_c);
+        static_pressure::seal_shear_stiffness_n_per_m(&self.params, e)
     }
 
-    /// Advance the stick/slip state and the film over a step of `dt_s` seconds (module docs).
-    /// On error the state is left unchanged. A step of length 0 changes nothing.
+    /// Advance the stick/slip state and the film over a step of `dt_s` seconds (module docs):
+    /// the return mapping (`mapping.rs`) over the step's film solves (`films.rs`), then the
+    /// commit. On error the state is left unchanged. A step of length 0 changes nothing.
     pub fn step(&mut self, input: &SealInput, dt_s: f64) -> Result<StepOutput, SolveError> {
         if !(dt_s.is_finite() && dt_s >= 0.0) {
             return Err(SolveError::InvalidInput(format!(
@@ -621,35 +185,20 @@ impl SealDrag {
         if dt_s == 0.0 {
             return Ok(self.last);
         }
-        let kt = self.shear_stiffness_n_per_m(input.temperature_c);
-        self.substeps = 0;
-        // The film the step starts from: the last time level, or on the first step the
-        // steady contact at rest at this step's inputs (the seal installed and held there).
-        if self.film.is_empty() {
-            let rest = SealInput {
-                velocity_mps: 0.0,
-                ..*input
-            };
-            let req = SolveRequest::steady(&self.params, &rest).with_wear(Some(&self.wear_m));
-            solver::solve_contact_into(&req, &mut self.ws, &mut self.sol_stick)?;
-            self.film_rest
-                .set_from(&self.params, &rest, &self.sol_stick, &self.ws);
-        }
+        // E(T), once: the shear stiffness of this step and the clamp flag of its output.
+        let (e_pa, clamped) = static_pressure::seal_modulus_pa(&self.params, input.temperature_c);
+        let kt = static_pressure::seal_shear_stiffness_n_per_m(&self.params, e_pa);
         let s0 = self.state;
         let Self {
             params,
             state,
             wear_m,
             film,
-            ws,
-            sol_stick,
-            sol_slip,
-            film_tmp,
-            film_rest,
-            film_caught,
-            substeps,
+            lag,
+            scratch,
             ..
         } = self;
+        let mut films = Films::begin(params, wear_m, film, lag, scratch, input)?;
         let st = Step {
             params,
             state,
@@ -657,67 +206,40 @@ impl SealDrag {
             dt_s,
             kt_n_per_m: kt,
         };
-        let mut films = Films {
-            params,
-            wear_m,
-            film,
-            film_rest,
-            film_caught,
-            ws,
-            sol_stick,
-            sol_slip,
-            film_tmp,
-            substeps,
-            input,
-        };
         let m = mapping::map(&st, &mut films)?;
-        self.commit(input, dt_s, s0, m);
+        let film_out = films.commit(&m, dt_s);
+        self.commit(input, dt_s, s0, m, film_out, clamped);
         Ok(self.last)
     }
 
-    /// Commit a step: film state, wear (while slipping, over the slip distance), stroke
-    /// bookkeeping and outputs.
-    fn commit(&mut self, input: &SealInput, dt: f64, s0: SlipState, m: Mapped) {
+    /// Commit a mapped step whose film is committed (`film_out`: its outputs if it was
+    /// solved): wear (while slipping, over the slip distance), stroke bookkeeping and outputs.
+    fn commit(
+        &mut self,
+        input: &SealInput,
+        dt: f64,
+        s0: SlipState,
+        m: Mapped,
+        film_out: Option<FilmOut>,
+        clamped: bool,
+    ) {
         let Mapped {
             mut s,
             slipped,
             solved,
             q_n,
             v_slip,
-            mode,
-            drive_mps,
             friction,
+            ..
         } = m;
         // (film ratio min, mean, asperity share, iterations) of this step's film.
-        let film_out = if solved {
-            let sol = if slipped {
-                &self.sol_slip
-            } else {
-                &self.sol_stick
-            };
-            let dt_film = dt + self.film.lag_s;
-            let p = &self.params;
-            let solved_as = Solved { mode, drive_mps };
-            self.film
-                .advance(p, input, sol, &self.ws, dt_film, solved_as);
-            (
-                sol.film_ratio_min,
-                sol.film_ratio_mean,
-                sol.asperity_load_share,
-                sol.iterations,
-            )
-        } else {
-            self.film.lag_s += dt;
-            self.film.lag_input = *input;
-            self.film.lag_film_speed_mps = v_slip;
-            let l = &self.last;
-            (
-                l.film_ratio_min,
-                l.film_ratio_mean,
-                l.asperity_load_share,
-                0,
-            )
-        };
+        let l = &self.last;
+        let film_out = film_out.unwrap_or((
+            l.film_ratio_min,
+            l.film_ratio_mean,
+            l.asperity_load_share,
+            0,
+        ));
         // The breakaway of this step: of its film, or extrapolated while stuck between solves.
         let fb = if solved || slipped {
             self.film.breakaway_n
@@ -729,13 +251,21 @@ impl SealDrag {
             // Wear (eqs. 25–27) over the slip distance |v_slip|·Δt, at the last solved film.
             // Two plain loops, not one with a running max: they vectorise (the max of
             // non-negative finite depths needs no NaN rule).
-            for (w, rate) in self.wear_m.iter_mut().zip(&self.film.wear_per_m) {
+            for (w, rate) in self.wear_m.iter_mut().zip(&self.lag.wear_per_m) {
                 *w += rate * dist;
             }
             if let Some(m) = self.wear_max_m {
                 self.wear_max_m = Some(numerics::largest(&self.wear_m, m));
             }
         }
+        let wear_max = match self.wear_max_m {
+            Some(m) => m,
+            None => {
+                let m = numerics::largest(&self.wear_m, 0.0);
+                self.wear_max_m = Some(m);
+                m
+            }
+        };
         s.position_m = s0.position_m + input.velocity_mps * dt;
         let event = StepEvent {
             position_m: s.position_m,
@@ -745,15 +275,6 @@ impl SealDrag {
             slipped,
         };
         s.strokes.update(&self.params.stroke_limits(), &event);
-        let (_, clamped) = static_pressure::seal_modulus_pa(&self.params, input.temperature_c);
-        let wear_max = match self.wear_max_m {
-            Some(m) => m,
-            None => {
-                let m = numerics::largest(&self.wear_m, 0.0);
-                self.wear_max_m = Some(m);
-                m
-            }
-        };
         self.state = s;
         self.last = StepOutput {
             friction_force_n: friction,

@@ -4,8 +4,9 @@
 //! returns the one the transient reaches from where it started; where the branch it started
 //! on has none (a fold), it returns where the transient goes.
 
-use super::solver::{self, ContactSolution, SolveRequest, Start, TimeStep, Workspace};
-use super::{SealInput, SealParams, SolveError, contact, fluid};
+use super::films::{FilmLevel, rest_level_into, try_step};
+use super::solver::{ContactSolution, Workspace};
+use super::{SealInput, SealParams, SolveError};
 
 /// Step control of [`march_to_steady`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,143 +65,6 @@ pub struct MarchInfo {
     pub settling_time_s: f64,
 }
 
-/// A film state: fluid content ρ·g_s and separation per cell (full grid), the Newton start,
-/// and the sliding speed, pressure and temperature it was solved at.
-#[derive(Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct FilmLevel {
-    pub mass_kg_m2: Vec<f64>,
-    pub separation_m: Vec<f64>,
-    pub warm: Vec<f64>,
-    pub velocity_mps: f64,
-    pub pressure_pa: f64,
-    pub temperature_c: f64,
-}
-
-impl Clone for FilmLevel {
-    fn clone(&self) -> Self {
-        let mut c = Self::default();
-        c.clone_from(self);
-        c
-    }
-    /// Field-wise, reusing the buffers (a step's catch-up copies it and must not allocate). Every
-    /// field is named, so a new one fails to compile here instead of being dropped.
-    fn clone_from(&mut self, src: &Self) {
-        let Self {
-            mass_kg_m2,
-            separation_m,
-            warm,
-            velocity_mps,
-            pressure_pa,
-            temperature_c,
-        } = src;
-        self.mass_kg_m2.clone_from(mass_kg_m2);
-        self.separation_m.clone_from(separation_m);
-        self.warm.clone_from(warm);
-        self.velocity_mps = *velocity_mps;
-        self.pressure_pa = *pressure_pa;
-        self.temperature_c = *temperature_c;
-    }
-}
-
-impl FilmLevel {
-    /// This level := the end of a converged solve at `input` (buffers reused).
-    pub fn set_from(
-        &mut self,
-        params: &SealParams,
-        input: &SealInput,
-        sol: &ContactSolution,
-        ws: &Workspace,
-    ) {
-        fluid_content_into(params, sol, &mut self.mass_kg_m2);
-        self.separation_m.clone_from(&sol.separation_m);
-        ws.warm_state(&mut self.warm);
-        self.velocity_mps = input.velocity_mps;
-        self.pressure_pa = input.pressure_pa;
-        self.temperature_c = input.temperature_c;
-    }
-}
-
-/// The fluid content ρ(p_f)·g_s of every cell of a solution [kg/m²], g_s = σ·F_1(−h/σ) the
-/// real mean gap (the storage of the time term): the film state of the next step.
-pub fn fluid_content_into(params: &SealParams, sol: &ContactSolution, out: &mut Vec<f64>) {
-    let sigma = params.composite_roughness_m();
-    out.clear();
-    // A one-column solve is broadcast along each row, so neighbours repeat bitwise: the GW
-    // integral is evaluated once per distinct (p_f, h) in a run (ny instead of nx·ny times).
-    let mut last: Option<(f64, f64, f64)> = None;
-    out.extend(
-        sol.fluid_pressure_pa
-            .iter()
-            .zip(&sol.separation_m)
-            .map(|(&p, &h)| match last {
-                Some((lp, lh, m)) if lp.to_bits() == p.to_bits() && lh.to_bits() == h.to_bits() => {
-                    m
-                }
-                _ => {
-                    let m =
-                        fluid::density_kg_m3(params, p) * contact::expected_gap_m(sigma, h / sigma);
-                    last = Some((p, h, m));
-                    m
-                }
-            }),
-    );
-}
-
-/// The steady contact at rest (V = 0) at the input's pressure and temperature, as a film
-/// level to march from (the steady solve with its fallbacks; at V = 0 it converges directly
-/// everywhere tried, docs/physics.md).
-pub fn rest_level(
-    params: &SealParams,
-    input: &SealInput,
-    wear: Option<&[f64]>,
-    ws: &mut Workspace,
-) -> Result<FilmLevel, SolveError> {
-    let rest = SealInput {
-        velocity_mps: 0.0,
-        ..*input
-    };
-    let req = SolveRequest::steady(params, &rest).with_wear(wear);
-    let sol = solver::solve_contact(&req, ws)?;
-    let mut level = FilmLevel::default();
-    level.set_from(params, &rest, &sol, ws);
-    Ok(level)
-}
-
-/// One attempted implicit step from `level`: Ok(true) accepted (state advanced, `out` holds the solution),
-/// Ok(false) not converged.
-pub fn try_step(
-    params: &SealParams,
-    input: &SealInput,
-    wear: Option<&[f64]>,
-    ws: &mut Workspace,
-    level: &FilmLevel,
-    dt: f64,
-    out: &mut ContactSolution,
-) -> Result<bool, SolveError> {
-    let start = if ws.load_warm_state(&level.warm, level.warm.len() / 3) {
-        Start::Warm
-    } else {
-        Start::Cold
-    };
-    let ts = TimeStep {
-        dt_s: dt,
-        mass_old_kg_m2: &level.mass_kg_m2,
-        separation_old_m: &level.separation_m,
-    };
-    let req = SolveRequest {
-        params,
-        input: *input,
-        wear_m: wear,
-        start,
-        time: Some(ts),
-    };
-    match solver::solve_transient_into(&req, ws, out) {
-        Ok(()) => Ok(true),
-        Err(SolveError::NotConverged { .. }) => Ok(false),
-        Err(e) => Err(e),
-    }
-}
-
 /// March at constant `input` from `from` (None = from rest) until steady (module docs). If
 /// that does not converge, march again with the inputs ramped (see `march`).
 pub fn march_to_steady(
@@ -213,7 +77,12 @@ pub fn march_to_steady(
     let mut ws = Workspace::default();
     let level = match from {
         Some(l) => l.clone(),
-        None => rest_level(params, input, wear, &mut ws)?,
+        None => {
+            let mut level = FilmLevel::default();
+            let mut sol = ContactSolution::default();
+            rest_level_into(params, input, wear, &mut ws, &mut sol, &mut level)?;
+            level
+        }
     };
     let started_from = if from.is_some() {
         "given state"

@@ -1,5 +1,7 @@
 //! Archard wear of the seal surface with the film-ratio-dependent coefficient (eqs. 25–27).
 
+use super::{ContactSolution, SealParams};
+
 /// Eq. 26: k_w(λ) = k0 for λ < 1/2, (2/7)·k0·(4 − λ) for 1/2 ≤ λ < 4, 0 for λ ≥ 4.
 pub fn wear_coefficient(k0: f64, lambda: f64) -> f64 {
     if lambda < 0.5 {
@@ -14,6 +16,24 @@ pub fn wear_coefficient(k0: f64, lambda: f64) -> f64 {
 /// Eq. 25: wear depth increment h_i = k_w·p_c/H_m·|V|·Δt \[m\] (sliding distance |V|·Δt).
 pub fn wear_increment_m(k0: f64, lambda: f64, p_c: f64, hardness: f64, sliding_m: f64) -> f64 {
     (wear_coefficient(k0, lambda) * p_c.max(0.0) / hardness * sliding_m.abs()).max(0.0)
+}
+
+/// Wear per metre of slip of every cell of a solution [m/m] (eq. 25 with a sliding distance
+/// of 1 m, at the cell's film ratio h/σ and asperity pressure) into `out` (buffer reused).
+pub fn per_metre_of_slip_into(params: &SealParams, sol: &ContactSolution, out: &mut Vec<f64>) {
+    let sigma = params.composite_roughness_m();
+    let rate = |(h, pc): (&f64, &f64)| {
+        wear_increment_m(
+            params.wear_coefficient,
+            h / sigma,
+            *pc,
+            params.seal_hardness_pa,
+            1.0,
+        )
+    };
+    let cells = sol.film_m.iter().zip(&sol.asperity_pressure_pa);
+    out.clear();
+    out.extend(cells.map(rate));
 }
 
 #[cfg(test)]
