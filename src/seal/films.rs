@@ -253,12 +253,12 @@ fn advance(
         temperature_c: input.temperature_c,
         drive_mps: solved.drive_mps,
     };
+    level.set_from(params, input, sol, ws);
+    wear::per_metre_of_slip_into(params, sol, &mut lag.wear_per_m);
     lag.trend = lag
         .trend
         .after_solve(&sample, dt_film, &params.lag_params());
-    level.set_from(params, input, sol, ws);
     lag.time_s = 0.0;
-    wear::per_metre_of_slip_into(params, sol, &mut lag.wear_per_m);
 }
 
 /// What the film solves of a step write and do not keep: the workspace, the stuck and the

@@ -6,7 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::multirate::{Trend, Verdict};
+use super::multirate::{Ask, Between, Skip, Trend};
 use super::solution::ContactSolution;
 use super::stroke::Strokes;
 use super::{SealInput, SealParams, SolveError, groove};
@@ -75,13 +75,26 @@ pub(super) trait FilmSolves {
 /// slipped, the slip speed [m/s] and the force on the piston [N]. A step between film
 /// solves (`multirate.rs`) extrapolates the film; one that leaves the film's trend first
 /// brings the film up to the start of the step (a catch-up). The film solution of a solved
-/// step is the film's [`FilmSolves::solution`]; only the catch-up changes the film, and it is
+/// step is the film's [`FilmSolves::solution`] (a mapping between solves reads none); only the catch-up changes the film, and it is
 /// undone if the step fails.
-pub(super) fn map(st: &Step, film: &mut impl FilmSolves) -> Result<Mapped, SolveError> {
+pub(super) fn map_step(st: &Step, film: &mut impl FilmSolves) -> Result<Mapped, SolveError> {
     let tr = Trial::new(st.params, st.state, st.input, st.dt_s);
     let start = film.start();
-    let (fb_pred, catch_up) = match between_solves(st, &start, &tr) {
-        Between::Skip(m) => return admissible(st.params, &m, film.solution(m.slipped)).map(|()| m),
+    // A step between film solves (`multirate.rs`): skip the solve when the film's trend
+    // allows it, else solve the lag whole if it is due, or the step on its own.
+    let ask = Ask {
+        shear_n: st.kt_n_per_m * tr.e_trial,
+        driven: Slip::driven(&tr),
+        drive_mps: tr.relative_speed_mps,
+        lag_s: st.dt_s + start.lag_s,
+        pressure_pa: st.input.pressure_pa,
+        temperature_c: st.input.temperature_c,
+    };
+    let (fb_pred, catch_up) = match start.trend.between_solves(&ask, &st.params.lag_params()) {
+        Between::Skip(skip) => {
+            let m = skipped(st, &tr, skip);
+            return admissible(st.params, &m, None).map(|()| m);
+        }
         Between::Due(fb_hat) => (Some(fb_hat), false),
         Between::Break => (None, start.lag_s > 0.0),
     };
@@ -89,7 +102,7 @@ pub(super) fn map(st: &Step, film: &mut impl FilmSolves) -> Result<Mapped, Solve
         film.catch_up()?;
     }
     let r = solved_mapping(st, &tr, fb_pred, film)
-        .and_then(|m| admissible(st.params, &m, film.solution(m.slipped)).map(|()| m));
+        .and_then(|m| admissible(st.params, &m, Some(film.solution(m.slipped))).map(|()| m));
     if r.is_err() && catch_up {
         film.undo_catch_up();
     }
@@ -99,19 +112,27 @@ pub(super) fn map(st: &Step, film: &mut impl FilmSolves) -> Result<Mapped, Solve
 /// A mapped step inside the seal's domain, checked before it is committed (so a refused
 /// step leaves the state as it was, and the FMU needs no copy of it): a deflection
 /// within the radial section (a shear strain of 1 of the seal body, far outside its
-/// linear shear law), finite forces and slip speed, and a solved film's finite outputs.
-fn admissible(params: &SealParams, m: &Mapped, sol: &ContactSolution) -> Result<(), SolveError> {
+/// linear shear law), finite forces and slip speed, and the finite outputs of the film
+/// `solved` this step (None: the film was extrapolated).
+fn admissible(
+    params: &SealParams,
+    m: &Mapped,
+    solved: Option<&ContactSolution>,
+) -> Result<(), SolveError> {
     (params)
         .check_deflection(m.s.deflection_m)
         .map_err(SolveError::OutOfDomain)?;
-    let film = [
-        sol.film_ratio_min,
-        sol.film_ratio_mean,
-        sol.asperity_load_share,
-        sol.breakaway_friction_n,
-    ];
+    let film_finite = |sol: &ContactSolution| {
+        let film = [
+            sol.film_ratio_min,
+            sol.film_ratio_mean,
+            sol.asperity_load_share,
+            sol.breakaway_friction_n,
+        ];
+        film.iter().all(|x| x.is_finite())
+    };
     let finite = [m.friction, m.q_n, m.v_slip].iter().all(|x| x.is_finite())
-        && (!m.solved || film.iter().all(|x| x.is_finite()));
+        && solved.is_none_or(film_finite);
     if !finite {
         return Err(SolveError::OutOfDomain(format!(
             "the step gives a friction of {} N at a slip speed of {} m/s, or a film output that is not finite",
@@ -121,63 +142,19 @@ fn admissible(params: &SealParams, m: &Mapped, sol: &ContactSolution) -> Result<
     Ok(())
 }
 
-/// A step between film solves (`multirate.rs`): skip the solve when the film's trend
-/// allows it, else say whether the step follows the trend (the lag is due) or breaks it.
-fn between_solves(st: &Step, film: &FilmStart, tr: &Trial) -> Between {
-    let (kt, state) = (st.kt_n_per_m, st.state);
-    let dt_film = st.dt_s + film.lag_s;
-    let Some(fb_hat) = film.trend.breakaway_ahead(dt_film) else {
-        return Between::Break;
-    };
-    let par = st.params.lag_params();
-    let (p, t_c) = (st.input.pressure_pa, st.input.temperature_c);
-    if (kt * tr.e_trial).abs() <= fb_hat {
-        return match film.trend.classify(0, dt_film, p, t_c, 0.0, &par) {
-            Verdict::Extrapolate(_) => Between::Skip(Mapped::stuck(state, tr, kt, false, fb_hat)),
-            Verdict::Due => Between::Due(fb_hat),
-            Verdict::Break => Between::Break,
-        };
-    }
-    let dir = tr.e_trial.signum() as i8;
-    if !Slip::driven(tr) {
-        return creep_between_solves(st, film, tr, dir, fb_hat);
-    }
-    // A slip the piston drives, in the mode of the last three solves. What drives it, v − ṡ,
-    // is checked against its trend like any input.
-    let Some(q_hat) = film.trend.q_ahead(dir, dt_film) else {
-        return Between::Break;
-    };
-    let sl = Slip::new(state, tr, st.dt_s, q_hat, kt);
-    let drive = tr.relative_speed_mps;
-    match film.trend.classify(dir, dt_film, p, t_c, drive, &par) {
-        Verdict::Extrapolate(q) => Between::Skip(Mapped::slip(state, tr, &sl, kt, q, false)),
-        Verdict::Due => Between::Due(fb_hat),
-        Verdict::Break => Between::Break,
-    }
-}
-
-/// A slip the piston does not drive, between film solves: held at its limit or creeping,
-/// it belongs to the trend at rest (`multirate.rs`), whose kinetic friction at a vanishing
-/// slip speed it ends at. Only near that limit, within the tolerance on `q`: a faster creep
-/// has a Couette part that the trend does not know, and is solved for its consistent speed.
-fn creep_between_solves(st: &Step, film: &FilmStart, tr: &Trial, dir: i8, fb_hat: f64) -> Between {
-    let (kt, dt) = (st.kt_n_per_m, st.dt_s);
-    let dt_film = dt + film.lag_s;
-    let par = st.params.lag_params();
-    let Some(q_hat) = film.trend.creep_q_ahead(dir, dt_film) else {
-        return Between::Break;
-    };
-    let near_limit = (kt * tr.e_trial).abs() - q_hat <= par.tolerance_n(q_hat);
-    let (p, t_c) = (st.input.pressure_pa, st.input.temperature_c);
-    match film.trend.classify(0, dt_film, p, t_c, 0.0, &par) {
-        Verdict::Extrapolate(_) if near_limit => {
-            let sl = Slip::new(st.state, tr, dt, q_hat, kt);
-            Between::Skip(Mapped::creep(st.state, tr, &sl, kt, dt, q_hat, false))
+/// The step mapped with the film extrapolated, as the trend allows ([`Skip`]).
+fn skipped(st: &Step, tr: &Trial, skip: Skip) -> Mapped {
+    let (state, kt, dt) = (st.state, st.kt_n_per_m, st.dt_s);
+    match skip {
+        Skip::Stuck(fb_hat) => Mapped::stuck(state, tr, kt, false, fb_hat),
+        Skip::Slip(q) => {
+            let sl = Slip::new(state, tr, dt, q, kt);
+            Mapped::slip(state, tr, &sl, kt, q, false)
         }
-        // Beyond that limit a due lag is not solved at this step's creep speed either: it
-        // would integrate time at a speed that did not hold during it.
-        Verdict::Due if near_limit => Between::Due(fb_hat),
-        Verdict::Extrapolate(_) | Verdict::Due | Verdict::Break => Between::Break,
+        Skip::Creep(q) => {
+            let sl = Slip::new(state, tr, dt, q, kt);
+            Mapped::creep(state, tr, &sl, kt, dt, q, false)
+        }
     }
 }
 
@@ -353,16 +330,6 @@ impl Slip {
 pub(super) struct Solved {
     pub(super) mode: i8,
     pub(super) drive_mps: f64,
-}
-
-/// What the film's trend lets a step do (`multirate.rs`).
-pub(super) enum Between {
-    /// No solve: the step's mapping with the film extrapolated.
-    Skip(Mapped),
-    /// Solve over the whole lag; the extrapolated breakaway [N] decides the stick test.
-    Due(f64),
-    /// Solve the step on its own (after a catch-up of any lag).
-    Break,
 }
 
 /// The outcome of one return mapping (not yet committed).

@@ -119,6 +119,46 @@ pub enum Verdict {
     Break,
 }
 
+/// A step between film solves as the trend is asked about it ([`Trend::between_solves`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ask {
+    /// The trial shear force k_t·e_trial of the step's elastic predictor [N] (its sign is the
+    /// direction a slip would take).
+    pub shear_n: f64,
+    /// Whether the piston drives a slip (moves the way of the shear relative to the seal's
+    /// neutral position), and that drive v − ṡ [m/s].
+    pub driven: bool,
+    pub drive_mps: f64,
+    /// Time from the last solve to the end of the step [s].
+    pub lag_s: f64,
+    /// The step's pressure \[Pa\] and temperature [°C].
+    pub pressure_pa: f64,
+    pub temperature_c: f64,
+}
+
+/// What the trend lets a step between solves do ([`Trend::between_solves`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Between {
+    /// No solve: the step with the film extrapolated.
+    Skip(Skip),
+    /// Solve over the whole lag; the extrapolated breakaway \[N\] decides the stick test.
+    Due(f64),
+    /// Solve the step on its own (after a catch-up of any lag).
+    Break,
+}
+
+/// A step that skips the solve, with the film's `q` extrapolated \[N\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Skip {
+    /// Stuck within the breakaway.
+    Stuck(f64),
+    /// A slip the piston drives, at the kinetic friction.
+    Slip(f64),
+    /// A slip the piston does not drive, held at its limit or creeping, ending at the kinetic
+    /// friction of a vanishing slip speed ([`Trend::creep_q_ahead`]).
+    Creep(f64),
+}
+
 /// A value at the last solve and its rate over the interval before it.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Linear {
@@ -265,6 +305,50 @@ impl Trend {
             Verdict::Extrapolate(self.q.ahead(lag_s).max(0.0))
         } else {
             Verdict::Due
+        }
+    }
+
+    /// What a step between solves may do (module docs): stuck within the extrapolated
+    /// breakaway, a driven slip in the mode of the last solves, or a slip the piston does not
+    /// drive near its limit may skip the solve while the inputs follow the trend; a due lag is
+    /// solved whole; anything else breaks the trend.
+    pub fn between_solves(&self, ask: &Ask, par: &LagParams) -> Between {
+        let (lag_s, p, t_c) = (ask.lag_s, ask.pressure_pa, ask.temperature_c);
+        let Some(fb_hat) = self.breakaway_ahead(lag_s) else {
+            return Between::Break;
+        };
+        if ask.shear_n.abs() <= fb_hat {
+            return match self.classify(0, lag_s, p, t_c, 0.0, par) {
+                Verdict::Extrapolate(_) => Between::Skip(Skip::Stuck(fb_hat)),
+                Verdict::Due => Between::Due(fb_hat),
+                Verdict::Break => Between::Break,
+            };
+        }
+        let dir = ask.shear_n.signum() as i8;
+        if !ask.driven {
+            // Only near its limit, within the tolerance on `q`: a faster creep has a Couette
+            // part that the trend does not know, and is solved for its consistent speed.
+            // Beyond that limit a due lag is not solved at this step's creep speed either: it
+            // would integrate time at a speed that did not hold during it.
+            let Some(q_hat) = self.creep_q_ahead(dir, lag_s) else {
+                return Between::Break;
+            };
+            let near_limit = ask.shear_n.abs() - q_hat <= par.tolerance_n(q_hat);
+            return match self.classify(0, lag_s, p, t_c, 0.0, par) {
+                Verdict::Extrapolate(_) if near_limit => Between::Skip(Skip::Creep(q_hat)),
+                Verdict::Due if near_limit => Between::Due(fb_hat),
+                Verdict::Extrapolate(_) | Verdict::Due | Verdict::Break => Between::Break,
+            };
+        }
+        // A slip the piston drives, in the mode of the last three solves. What drives it,
+        // v − ṡ, is checked against its trend like any input.
+        if self.q_ahead(dir, lag_s).is_none() {
+            return Between::Break;
+        }
+        match self.classify(dir, lag_s, p, t_c, ask.drive_mps, par) {
+            Verdict::Extrapolate(q) => Between::Skip(Skip::Slip(q)),
+            Verdict::Due => Between::Due(fb_hat),
+            Verdict::Break => Between::Break,
         }
     }
 

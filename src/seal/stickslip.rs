@@ -206,7 +206,7 @@ impl SealDrag {
             dt_s,
             kt_n_per_m: kt,
         };
-        let m = mapping::map(&st, &mut films)?;
+        let m = mapping::map_step(&st, &mut films)?;
         let film_out = films.commit(&m, dt_s);
         self.commit(input, dt_s, s0, m, film_out, clamped);
         Ok(self.last)
