@@ -1,11 +1,11 @@
 //! The film of the seal as time levels, and the film solves of one seal step (eqs. 4–5 with
 //! their time terms).
 //!
-//! A [`FilmLevel`] is what the next implicit step starts from. [`march`] advances a level
+//! A [`FilmLevel`] is what the next implicit step starts from. `march` advances a level
 //! over a step at the step's inputs, as one implicit step or, if that does not converge, as
 //! 2, 4, … 2^[`MAX_HALVINGS`] sub-steps (for a short enough step the storage terms make the
-//! Jacobian regular: docs/physics.md, "Time terms"). [`Films`] is the seal's film over one
-//! step: the [`FilmSolves`] that the return mapping (`mapping.rs`) asks, and the commit of
+//! Jacobian regular: docs/physics.md, "Time terms"). `Films` is the seal's film over one
+//! step: the `FilmSolves` that the return mapping (`mapping.rs`) asks, and the commit of
 //! the film once the step is mapped (the level, and the [`Lag`] of the multi-rate stepping).
 
 use serde::{Deserialize, Serialize};
@@ -29,7 +29,7 @@ pub struct FilmLevel {
     pub velocity_mps: f64,
     pub pressure_pa: f64,
     pub temperature_c: f64,
-    /// Breakaway friction f_c·∫p_c of this state [N]: tested by the next step's predictor.
+    /// Breakaway friction f_c·∫p_c of this state \[N\]: tested by the next step's predictor.
     pub breakaway_n: f64,
 }
 

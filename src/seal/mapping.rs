@@ -55,7 +55,7 @@ pub(super) struct FilmStart {
     pub(super) trend: Trend,
 }
 
-/// The film solves of a step (implemented by the seal over its film state and workspace).
+/// The film solves of a step (implemented over the seal's film by `films::Films`).
 pub(super) trait FilmSolves {
     /// The film the step starts from (after a catch-up: the caught-up film).
     fn start(&self) -> FilmStart;

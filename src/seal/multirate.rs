@@ -17,7 +17,7 @@
 //!   pressure, temperature or of the speed that drives a slip (the piston's speed relative to
 //!   the seal's neutral position, v − ṡ) that `q`'s history cannot know of forces a solve
 //!   ([`Verdict::Break`]). The film is then first brought up to the start of the step at the
-//!   inputs the skipped steps had (`SealDrag`'s catch-up), so that no implicit step
+//!   inputs the skipped steps had (the catch-up of `films.rs`), so that no implicit step
 //!   integrates a stretch of time at inputs that did not hold during it.
 //! * the modes are ±1, a slip the piston drives that way (`q` its kinetic friction), and 0,
 //!   **at rest**: stuck, held at its limit, or creeping under a held shear (`q` the
@@ -122,14 +122,14 @@ pub enum Verdict {
 /// A step between film solves as the trend is asked about it ([`Trend::between_solves`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ask {
-    /// The trial shear force k_t·e_trial of the step's elastic predictor [N] (its sign is the
+    /// The trial shear force k_t·e_trial of the step's elastic predictor \[N\] (its sign is the
     /// direction a slip would take).
     pub shear_n: f64,
     /// Whether the piston drives a slip (moves the way of the shear relative to the seal's
     /// neutral position), and that drive v − ṡ [m/s].
     pub driven: bool,
     pub drive_mps: f64,
-    /// Time from the last solve to the end of the step [s].
+    /// Time from the last solve to the end of the step \[s\].
     pub lag_s: f64,
     /// The step's pressure \[Pa\] and temperature [°C].
     pub pressure_pa: f64,
@@ -381,7 +381,7 @@ impl Trend {
 /// so a restored copy continues bit-for-bit).
 #[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub struct Lag {
-    /// Time by which the film lags the seal [s]: the steps since the last film solve,
+    /// Time by which the film lags the seal \[s\]: the steps since the last film solve,
     /// integrated by the next one.
     pub time_s: f64,
     /// The inputs (piston velocity, pressure, temperature) and the film's sliding speed

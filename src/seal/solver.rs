@@ -14,16 +14,16 @@
 //! Signs at this API: [`super::solution`].
 //!
 //! **A solve, file by file:** the request is checked once ([`SolveRequest::check`]); then
-//! [`super::setup`] (static contact, eqs. 19, 33–34; roughness; the axisymmetric reduction to
+//! `setup.rs` (static contact, eqs. 19, 33–34; roughness; the axisymmetric reduction to
 //! one column when every input is x-invariant; the piston kernel, eqs. 12–14; the start and
-//! the previous time level) → [`super::coupled`] (the Newton system and its globalised solve)
-//! → [`super::output`] (friction, eqs. 31–32; loads; the fields broadcast to the full grid),
-//! in [`super::pipeline`]; the buffers are the [`Workspace`]'s.
+//! the previous time level) → `coupled.rs` (the Newton system and its globalised solve)
+//! → `output.rs` (friction, eqs. 31–32; loads; the fields broadcast to the full grid),
+//! in `pipeline.rs`; the buffers are the [`Workspace`]'s.
 //!
 //! **Entry points.** [`solve_transient_into`]: one implicit time step, no fallback (the
 //! caller shortens the step), the product's path through `SealDrag`. The steady equations:
 //! [`solve_contact`] / [`solve_point`], with continuation in velocity and then pressure when
-//! the direct solve fails ([`super::steady`]; `sealdrag solve --direct`, tests); `sealdrag
+//! the direct solve fails (`steady.rs`; `sealdrag solve --direct`, tests); `sealdrag
 //! solve` without `--direct` marches the time steps to the steady limit instead
 //! ([`super::transient`]).
 
@@ -42,7 +42,7 @@ pub fn solve_point(params: &SealParams, input: &SealInput) -> Result<ContactSolu
 }
 
 /// The steady contact of `req` (its time step, if any, is ignored), with the continuation
-/// fallbacks of [`super::steady`].
+/// fallbacks of `steady.rs`.
 pub fn solve_contact(
     req: &SolveRequest,
     ws: &mut Workspace,
