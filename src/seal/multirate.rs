@@ -17,7 +17,7 @@
 //!   pressure, temperature or of the speed that drives a slip (the piston's speed relative to
 //!   the seal's neutral position, v − ṡ) that `q`'s history cannot know of forces a solve
 //!   ([`Verdict::Break`]). The film is then first brought up to the start of the step at the
-//!   inputs the skipped steps had (`SealDrag`'s catch-up), so that no implicit step
+//!   inputs the skipped steps had (the catch-up of `films.rs`), so that no implicit step
 //!   integrates a stretch of time at inputs that did not hold during it.
 //! * the modes are ±1, a slip the piston drives that way (`q` its kinetic friction), and 0,
 //!   **at rest**: stuck, held at its limit, or creeping under a held shear (`q` the
@@ -36,6 +36,8 @@
 //! step between solves needs it.
 
 use serde::{Deserialize, Serialize};
+
+use super::SealInput;
 
 /// Relative margin of the test lag < allowed. A master's steps are often equal, so the lag
 /// lands on multiples of h, and so does the allowed lag (doubled, or at the cap). Without a
@@ -115,6 +117,46 @@ pub enum Verdict {
     Due,
     /// The step leaves the trend (mode or inputs, or no history yet): solve it on its own.
     Break,
+}
+
+/// A step between film solves as the trend is asked about it ([`Trend::between_solves`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ask {
+    /// The trial shear force k_t·e_trial of the step's elastic predictor \[N\] (its sign is the
+    /// direction a slip would take).
+    pub shear_n: f64,
+    /// Whether the piston drives a slip (moves the way of the shear relative to the seal's
+    /// neutral position), and that drive v − ṡ [m/s].
+    pub driven: bool,
+    pub drive_mps: f64,
+    /// Time from the last solve to the end of the step \[s\].
+    pub lag_s: f64,
+    /// The step's pressure \[Pa\] and temperature [°C].
+    pub pressure_pa: f64,
+    pub temperature_c: f64,
+}
+
+/// What the trend lets a step between solves do ([`Trend::between_solves`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Between {
+    /// No solve: the step with the film extrapolated.
+    Skip(Skip),
+    /// Solve over the whole lag; the extrapolated breakaway \[N\] decides the stick test.
+    Due(f64),
+    /// Solve the step on its own (after a catch-up of any lag).
+    Break,
+}
+
+/// A step that skips the solve, with the film's `q` extrapolated \[N\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Skip {
+    /// Stuck within the breakaway.
+    Stuck(f64),
+    /// A slip the piston drives, at the kinetic friction.
+    Slip(f64),
+    /// A slip the piston does not drive, held at its limit or creeping, ending at the kinetic
+    /// friction of a vanishing slip speed ([`Trend::creep_q_ahead`]).
+    Creep(f64),
 }
 
 /// A value at the last solve and its rate over the interval before it.
@@ -266,6 +308,50 @@ impl Trend {
         }
     }
 
+    /// What a step between solves may do (module docs): stuck within the extrapolated
+    /// breakaway, a driven slip in the mode of the last solves, or a slip the piston does not
+    /// drive near its limit may skip the solve while the inputs follow the trend; a due lag is
+    /// solved whole; anything else breaks the trend.
+    pub fn between_solves(&self, ask: &Ask, par: &LagParams) -> Between {
+        let (lag_s, p, t_c) = (ask.lag_s, ask.pressure_pa, ask.temperature_c);
+        let Some(fb_hat) = self.breakaway_ahead(lag_s) else {
+            return Between::Break;
+        };
+        if ask.shear_n.abs() <= fb_hat {
+            return match self.classify(0, lag_s, p, t_c, 0.0, par) {
+                Verdict::Extrapolate(_) => Between::Skip(Skip::Stuck(fb_hat)),
+                Verdict::Due => Between::Due(fb_hat),
+                Verdict::Break => Between::Break,
+            };
+        }
+        let dir = ask.shear_n.signum() as i8;
+        if !ask.driven {
+            // Only near its limit, within the tolerance on `q`: a faster creep has a Couette
+            // part that the trend does not know, and is solved for its consistent speed.
+            // Beyond that limit a due lag is not solved at this step's creep speed either: it
+            // would integrate time at a speed that did not hold during it.
+            let Some(q_hat) = self.creep_q_ahead(dir, lag_s) else {
+                return Between::Break;
+            };
+            let near_limit = ask.shear_n.abs() - q_hat <= par.tolerance_n(q_hat);
+            return match self.classify(0, lag_s, p, t_c, 0.0, par) {
+                Verdict::Extrapolate(_) if near_limit => Between::Skip(Skip::Creep(q_hat)),
+                Verdict::Due if near_limit => Between::Due(fb_hat),
+                Verdict::Extrapolate(_) | Verdict::Due | Verdict::Break => Between::Break,
+            };
+        }
+        // A slip the piston drives, in the mode of the last three solves. What drives it,
+        // v − ṡ, is checked against its trend like any input.
+        if self.q_ahead(dir, lag_s).is_none() {
+            return Between::Break;
+        }
+        match self.classify(dir, lag_s, p, t_c, ask.drive_mps, par) {
+            Verdict::Extrapolate(q) => Between::Skip(Skip::Slip(q)),
+            Verdict::Due => Between::Due(fb_hat),
+            Verdict::Break => Between::Break,
+        }
+    }
+
     /// A restored trend must hold finite values, a mode of −1/0/1 and a lag within [0, 1] s.
     pub fn check(&self) -> Result<(), String> {
         let lin = [
@@ -287,6 +373,67 @@ impl Trend {
             );
         }
         Ok(())
+    }
+}
+
+/// What stands for the film between two solves: the time it lags the seal, the inputs the
+/// lag is solved at, the trend of its friction and its wear rate (part of the seal's state,
+/// so a restored copy continues bit-for-bit).
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
+pub struct Lag {
+    /// Time by which the film lags the seal \[s\]: the steps since the last film solve,
+    /// integrated by the next one.
+    pub time_s: f64,
+    /// The inputs (piston velocity, pressure, temperature) and the film's sliding speed
+    /// [m/s] of the last step since the last solve: what a catch-up solves the lag at;
+    /// meaningless at zero lag.
+    pub input: SealInput,
+    pub film_speed_mps: f64,
+    /// What the last solves say about the film's rate.
+    pub trend: Trend,
+    /// Wear per metre of slip of each cell [m/m] (eq. 25) at the film of the last solve:
+    /// a slipping step wears by it, solved or not.
+    pub wear_per_m: Vec<f64>,
+}
+
+impl Default for Lag {
+    fn default() -> Self {
+        Self {
+            time_s: 0.0,
+            input: SealInput {
+                velocity_mps: 0.0,
+                pressure_pa: 0.0,
+                temperature_c: 0.0,
+            },
+            film_speed_mps: 0.0,
+            trend: Trend::default(),
+            wear_per_m: Vec::new(),
+        }
+    }
+}
+
+clone_by_fields!(Lag, new: |_| Self::default(), copy: [
+    time_s, input, film_speed_mps, trend, wear_per_m,
+]);
+
+impl Lag {
+    /// Values a restored lag of an `n`-cell grid must have (a restored state is host input).
+    pub fn check(&self, n: usize) -> Result<(), String> {
+        if !(self.time_s.is_finite() && (0.0..=1.0).contains(&self.time_s)) {
+            return Err("film state: lag must be in [0, 1] s".into());
+        }
+        let li = &self.input;
+        let inputs = [li.velocity_mps, li.pressure_pa, li.temperature_c];
+        if !(inputs.iter().all(|x| x.is_finite()) && self.film_speed_mps.is_finite()) {
+            return Err("film state: inputs of the lag must be finite".into());
+        }
+        let w = &self.wear_per_m;
+        if !(w.is_empty() || w.len() == n) || !w.iter().all(|x| x.is_finite() && *x >= 0.0) {
+            return Err(format!(
+                "film state: wear per metre of slip: none or {n} finite values >= 0 expected"
+            ));
+        }
+        self.trend.check()
     }
 }
 
