@@ -54,9 +54,21 @@ impl Host3 {
         }
     }
 
-    pub fn set_int32(&mut self, vr: u32, v: i32) -> fmi3Status {
+    fn set_int32(&mut self, vr: u32, v: i32) -> fmi3Status {
         // SAFETY: live instance; one element each.
         unsafe { x::fmi3SetInt32(self.c, &vr, 1, &v, 1) }
+    }
+
+    /// An Integer parameter as its FMI 3.0 type says: UInt64 for a structural parameter,
+    /// Int32 otherwise.
+    pub fn set_integer(&mut self, vr: u32, v: i32) -> fmi3Status {
+        if self.desc.structural.contains(&vr) {
+            let v = u64::try_from(v).unwrap_or(0);
+            // SAFETY: live instance; one element each.
+            unsafe { x::fmi3SetUInt64(self.c, &vr, 1, &v, 1) }
+        } else {
+            self.set_int32(vr, v)
+        }
     }
 
     /// fmi3SetFloat64 with the counts and NULLs the caller chooses: `vrs`/`vals` may be
@@ -205,7 +217,7 @@ pub fn fmi3_state_blob(subjects: &[Subject], models: &[&'static Fmi3Descriptor],
     let mut h = Host3::new(fmi3_of(&subject, models));
     for (name, v) in subject.caps {
         if let Some(var) = subject.desc.by_name(name) {
-            assert_eq!(h.set_int32(var.vr, *v), fmi3OK, "cap {name}");
+            assert_eq!(h.set_integer(var.vr, *v), fmi3OK, "cap {name}");
         }
     }
     let token = h.desc.instantiation_token;
