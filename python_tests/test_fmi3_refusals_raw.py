@@ -96,10 +96,15 @@ def test_nvalues_mismatch_is_refused_and_named(model, tmp_path):
         n0 = len(fmu.messages)
         assert status_of(lambda: call(s.component, vr, 2, vals, 3)) == ERROR
         text = " | ".join(fmu.messages[n0:])
-        assert f"{fname}: nValues = 3 but nValueReferences = 2" in text, text
+        # Two scalar value references hold two values (a getter counts an array output's
+        # length; what a setter reaches is scalar).
+        held = {"fmi3GetFloat64": "the 2 value references hold 2 values",
+                "fmi3SetFloat64": "nValueReferences = 2"}[fname]
+        assert f"{fname}: nValues = 3 but {held}" in text, text
         n0 = len(fmu.messages)
         assert status_of(lambda: call(s.component, vr, 2, vals, 1)) == ERROR
-        assert "nValues = 1 but nValueReferences = 2" in " | ".join(fmu.messages[n0:])
+        text = " | ".join(fmu.messages[n0:])
+        assert f"nValues = 1 but {held}" in text, text
     # still usable
     s.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e-4)
     s.terminate()

@@ -72,7 +72,8 @@ def test_documentation_tells_how_to_wire_step_and_cite(fmu):
         assert f"{a} {b} {unit} " in text, (a, b)
     assert "<svg" in page, "a diagram"
     assert "positive towards the disc" in text
-    assert "Use 0.1 ms (0.0001 s)" in text
+    # The step and the longest fixed step the models' stiffnesses allow (cosim::step_advice).
+    assert "uses 0.1 ms (0.0001 s); a fixed step up to 1 ms gives its answers" in text
     assert "fmi2Discard" in text and "fmi2SetFMUstate" in text
     # The example shown is the example shipped.
     shown = re.search(r"<pre><code>(.*?)</code></pre>", page, re.S)

@@ -96,7 +96,7 @@ fn check_types(inst: &Instance, fname: &str, vrs: &[u32], ty: VarType) -> Result
 fn scalars(inst: &Instance, fname: &str, nvr: size_t, n_values: size_t) -> bool {
     if n_values != nvr {
         inst.error(&format!(
-            "{fname}: nValues = {n_values} but nValueReferences = {nvr}: every variable of this FMU is a scalar"
+            "{fname}: nValues = {n_values} but nValueReferences = {nvr}: each variable this call reaches is a scalar"
         ));
         return false;
     }
