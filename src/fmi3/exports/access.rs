@@ -291,22 +291,34 @@ fn set_int64(inst: &mut Instance, fname: &str, vrs: &[u32], vals: &[i64]) -> fmi
     if let Err(s) = check_types(inst, fname, vrs, VarType::Enumeration) {
         return s;
     }
+    match narrow(inst, fname, vrs, vals) {
+        Ok(narrow) => inst.set_integer(fname, vrs, &narrow),
+        Err(s) => s,
+    }
+}
+
+/// `vals` as the layer's 32-bit integers; a value outside them is refused with the variable's
+/// name and range (the previous value kept).
+fn narrow<T>(inst: &Instance, fname: &str, vrs: &[u32], vals: &[T]) -> Result<Vec<i32>, fmi3Status>
+where
+    T: Copy + std::fmt::Display + TryInto<i32>,
+{
     let mut narrow = Vec::with_capacity(vals.len());
     for (vr, x) in vrs.iter().zip(vals) {
-        match i32::try_from(*x) {
+        match (*x).try_into() {
             Ok(v) => narrow.push(v),
             Err(_) => {
                 let v = inst.desc.variables.iter().find(|v| v.vr == *vr);
                 let (name, range) = v.map_or(("?".into(), String::new()), |v| {
                     (v.name.to_string(), v.range_text())
                 });
-                return inst.error(&format!(
+                return Err(inst.error(&format!(
                     "{fname}: {name} = {x} rejected: allowed range {range}; previous value kept"
-                ));
+                )));
             }
         }
     }
-    inst.set_integer(fname, vrs, &narrow)
+    Ok(narrow)
 }
 
 /// Every value reference is a structural parameter.
@@ -343,22 +355,10 @@ fn set_uint64(inst: &mut Instance, fname: &str, vrs: &[u32], vals: &[u64]) -> fm
             vrs[0]
         ));
     }
-    let mut narrow = Vec::with_capacity(vals.len());
-    for (vr, x) in vrs.iter().zip(vals) {
-        match i32::try_from(*x) {
-            Ok(v) => narrow.push(v),
-            Err(_) => {
-                let v = inst.desc.variables.iter().find(|v| v.vr == *vr);
-                let (name, range) = v.map_or(("?".into(), String::new()), |v| {
-                    (v.name.to_string(), v.range_text())
-                });
-                return inst.error(&format!(
-                    "{fname}: {name} = {x} rejected: allowed range {range}; previous value kept"
-                ));
-            }
-        }
+    match narrow(inst, fname, vrs, vals) {
+        Ok(narrow) => inst.set_integer(fname, vrs, &narrow),
+        Err(s) => s,
     }
-    inst.set_integer(fname, vrs, &narrow)
 }
 
 fn get_boolean(inst: &mut Instance, fname: &str, vrs: &[u32], out: &mut [u8]) -> fmi3Status {
