@@ -78,12 +78,11 @@ impl PedalProfile {
     /// True when the profile is at or below 0 somewhere in [t0_s, t1_s]: at either end or at a
     /// knot between (it is linear between knots, so its minimum over the interval is there).
     pub fn touches_zero(&self, t0_s: f64, t1_s: f64) -> bool {
+        let k = &self.knots;
+        let inside = k.partition_point(|p| p.0 <= t0_s)..k.partition_point(|p| p.0 < t1_s);
         self.travel_m(t0_s) <= 0.0
             || self.travel_m(t1_s) <= 0.0
-            || self
-                .knots
-                .iter()
-                .any(|&(t, x)| t > t0_s && t < t1_s && x <= 0.0)
+            || k.get(inside).is_some_and(|s| s.iter().any(|p| p.1 <= 0.0))
     }
 
     /// Pedal travel at `t_s` \[m\]: linear between knots, 0 outside.
@@ -92,15 +91,15 @@ impl PedalProfile {
         if k.is_empty() || t_s <= k[0].0 {
             return k.first().map_or(0.0, |p| p.1);
         }
-        // Find the segment containing t (few knots: a linear search is fine).
-        for w in k.windows(2) {
-            let ((t0, x0), (t1, x1)) = (w[0], w[1]);
-            if t_s <= t1 {
-                let s = if t1 > t0 { (t_s - t0) / (t1 - t0) } else { 1.0 };
-                return x0 + s * (x1 - x0);
-            }
+        // The segment ending at the first knot at or after t (a trace has many knots, and this
+        // is read every step: a binary search).
+        let i = k.partition_point(|p| p.0 < t_s);
+        if i == k.len() {
+            return k[i - 1].1;
         }
-        k.last().map_or(0.0, |p| p.1)
+        let ((t0, x0), (t1, x1)) = (k[i - 1], k[i]);
+        let s = if t1 > t0 { (t_s - t0) / (t1 - t0) } else { 1.0 };
+        x0 + s * (x1 - x0)
     }
 
     /// Start of the last release: the last knot at the peak travel \[s\].

@@ -211,7 +211,11 @@ fn stops(profile: &PedalProfile, h: f64) -> Vec<u64> {
 
 /// The ticks to the next of `stops` after `now`, or to `end`, whichever is first.
 fn room(stops: &[u64], now: u64, end: u64) -> u64 {
-    let next = stops.iter().copied().find(|&k| k > now).unwrap_or(u64::MAX);
+    // `stops` is sorted, and a trace has one per row: a binary search.
+    let next = stops
+        .get(stops.partition_point(|&k| k <= now))
+        .copied()
+        .unwrap_or(u64::MAX);
     next.min(end).saturating_sub(now).max(1)
 }
 
