@@ -59,33 +59,11 @@ where
     let mut jac = SMatrix::<f64, N, N>::zeros();
     for it in 1..=params.max_iterations {
         eval(y, &mut r, &mut jac);
-        if r.iter().chain(jac.iter()).any(|v| !v.is_finite()) {
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        if !(finite(r.as_slice()) && finite(jac.as_slice())) {
             return Err(NewtonError::NonFinite);
         }
-        // Row equilibration.
-        for i in 0..N {
-            let s = jac.row(i).amax();
-            if s == 0.0 {
-                return Err(NewtonError::Singular);
-            }
-            let inv = 1.0 / s;
-            for j in 0..N {
-                jac[(i, j)] *= inv;
-            }
-            r[i] *= inv;
-        }
-        // Column equilibration: solve for z = dy / c.
-        let mut col = SVector::<f64, N>::zeros();
-        for j in 0..N {
-            let s = jac.column(j).amax();
-            if s == 0.0 {
-                return Err(NewtonError::Singular);
-            }
-            col[j] = 1.0 / s;
-            for i in 0..N {
-                jac[(i, j)] *= col[j];
-            }
-        }
+        let col = equilibrate::<N>(jac.as_mut_slice(), r.as_mut_slice())?;
         let z = solve_in_place(&mut jac, r)?;
         let mut converged = true;
         for i in 0..N {
@@ -105,42 +83,77 @@ where
     Err(NewtonError::NotConverged)
 }
 
+/// Scale the rows of `a` (N×N, column-major) and `r` by their largest entries, then the
+/// columns of `a` by theirs; return the column factors c, so that the solve gives z = dy / c.
+/// The entries are finite here; plain loops over the slice, as this runs in every Newton
+/// iteration of every hydraulics sub-step.
+fn equilibrate<const N: usize>(a: &mut [f64], r: &mut [f64]) -> Result<[f64; N], NewtonError> {
+    for i in 0..N {
+        let s = (0..N).fold(0.0_f64, |m, j| m.max(a[j * N + i].abs()));
+        if s == 0.0 {
+            return Err(NewtonError::Singular);
+        }
+        let inv = 1.0 / s;
+        for j in 0..N {
+            a[j * N + i] *= inv;
+        }
+        r[i] *= inv;
+    }
+    let mut col = [0.0; N];
+    for (j, c) in col.iter_mut().enumerate() {
+        let column = &mut a[j * N..(j + 1) * N];
+        let s = column.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        if s == 0.0 {
+            return Err(NewtonError::Singular);
+        }
+        *c = 1.0 / s;
+        for x in column {
+            *x *= *c;
+        }
+    }
+    Ok(col)
+}
+
 /// Gaussian elimination with partial pivoting on a small fixed-size system (stack only).
 fn solve_in_place<const N: usize>(
-    a: &mut SMatrix<f64, N, N>,
+    m: &mut SMatrix<f64, N, N>,
     mut b: SVector<f64, N>,
 ) -> Result<SVector<f64, N>, NewtonError> {
+    // Column-major: entry (i, j) at j·N + i.
+    let a = m.as_mut_slice();
     for k in 0..N {
         let mut piv = k;
         for i in k + 1..N {
-            if a[(i, k)].abs() > a[(piv, k)].abs() {
+            if a[k * N + i].abs() > a[k * N + piv].abs() {
                 piv = i;
             }
         }
-        if a[(piv, k)].abs() < 1e-300 {
+        if a[k * N + piv].abs() < 1e-300 {
             return Err(NewtonError::Singular);
         }
         if piv != k {
-            a.swap_rows(k, piv);
+            for j in 0..N {
+                a.swap(j * N + k, j * N + piv);
+            }
             b.swap_rows(k, piv);
         }
-        let inv = 1.0 / a[(k, k)];
+        let inv = 1.0 / a[k * N + k];
         for i in k + 1..N {
-            let m = a[(i, k)] * inv;
-            if m != 0.0 {
+            let f = a[k * N + i] * inv;
+            if f != 0.0 {
                 for j in k..N {
-                    a[(i, j)] -= m * a[(k, j)];
+                    a[j * N + i] -= f * a[j * N + k];
                 }
-                b[i] -= m * b[k];
+                b[i] -= f * b[k];
             }
         }
     }
     for k in (0..N).rev() {
         let mut s = b[k];
         for j in k + 1..N {
-            s -= a[(k, j)] * b[j];
+            s -= a[j * N + k] * b[j];
         }
-        b[k] = s / a[(k, k)];
+        b[k] = s / a[k * N + k];
     }
     Ok(b)
 }

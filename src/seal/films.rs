@@ -145,7 +145,7 @@ pub fn rest_level_into(
 
 /// One attempted implicit step from `level`: Ok(true) accepted (`out` holds the solution),
 /// Ok(false) not converged.
-pub fn try_step(
+pub(super) fn try_step(
     params: &SealParams,
     input: &SealInput,
     wear: Option<&[f64]>,
@@ -171,7 +171,7 @@ pub fn try_step(
         start,
         time: Some(ts),
     };
-    match solver::solve_transient_into(&req, ws, out) {
+    match solver::solve_level_into(&req, ws, out) {
         Ok(()) => Ok(true),
         Err(SolveError::NotConverged { .. }) => Ok(false),
         Err(e) => Err(e),

@@ -86,8 +86,10 @@ pub(super) fn write_solution(
     sol.continuation_steps = 0;
     sol.nx = su.nx_full;
     sol.ny = ny;
+    // The solve grid's fields are checked before they are broadcast (the same values, nx_full
+    // times fewer of them).
+    check_finite(&ws.sol, &[&ws.pf, &ws.pc, &ws.gap], (&ws.t, sigma))?;
     broadcast_fields(su, ws);
-    check_finite(&ws.sol)?;
     Ok(std::mem::take(&mut ws.sol))
 }
 
@@ -118,8 +120,13 @@ fn broadcast_fields(su: &Setup, ws: &mut Workspace) {
     fill(&mut sol.piston_deflection_m, &ws.w, 1.0);
 }
 
-/// No NaN/inf may leave the solver.
-fn check_finite(s: &ContactSolution) -> Result<(), SolveError> {
+/// No NaN/inf may leave the solver: the scalars of `s`, the `fields` and the separation, the
+/// film ratio times σ.
+fn check_finite(
+    s: &ContactSolution,
+    fields: &[&[f64]],
+    (ratio, sigma): (&[f64], f64),
+) -> Result<(), SolveError> {
     let scalars = [
         s.friction_n,
         s.friction_viscous_n,
@@ -133,14 +140,9 @@ fn check_finite(s: &ContactSolution) -> Result<(), SolveError> {
         s.contact_width_m,
         s.residual,
     ];
-    let fields = [
-        &s.fluid_pressure_pa,
-        &s.asperity_pressure_pa,
-        &s.separation_m,
-        &s.film_m,
-    ];
     if scalars.iter().all(|v| v.is_finite())
         && fields.iter().all(|f| f.iter().all(|v| v.is_finite()))
+        && ratio.iter().all(|t| (t * sigma).is_finite())
     {
         Ok(())
     } else {

@@ -77,6 +77,17 @@ impl<'a> SolveRequest<'a> {
         let n = self.params.nx() * self.params.ny();
         check_fields(n, self.wear_m, self.time)
     }
+
+    /// What a step of a checked film level derives: the inputs and, if any, the step length.
+    pub(super) fn check_step(&self) -> Result<(), SolveError> {
+        self.input.check()?;
+        match self.time {
+            Some(ts) if !(ts.dt_s.is_finite() && ts.dt_s > 0.0) => Err(SolveError::InvalidInput(
+                format!("time step: dt_s = {} must be finite and > 0", ts.dt_s),
+            )),
+            _ => Ok(()),
+        }
+    }
 }
 
 /// The per-cell inputs must match the grid, and a time step must be a real one.

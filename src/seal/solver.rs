@@ -76,6 +76,28 @@ pub fn solve_transient_into(
     out: &mut ContactSolution,
 ) -> Result<(), SolveError> {
     req.check()?;
+    step_into(req, ws, out)
+}
+
+/// [`solve_transient_into`] for a film level the seal holds: its parameters and its level
+/// were checked where they entered (`SealDrag::new`, `SealDrag::check_state`,
+/// [`super::transient::march_to_steady`]), so only what the step derives is checked here:
+/// the inputs (a sub-step's or a slip's speed can leave its range) and the step length.
+/// A solve costs about 30 µs; checking the whole request every time cost a tenth of it.
+pub(super) fn solve_level_into(
+    req: &SolveRequest,
+    ws: &mut Workspace,
+    out: &mut ContactSolution,
+) -> Result<(), SolveError> {
+    req.check_step()?;
+    step_into(req, ws, out)
+}
+
+fn step_into(
+    req: &SolveRequest,
+    ws: &mut Workspace,
+    out: &mut ContactSolution,
+) -> Result<(), SolveError> {
     let mut sol = pipeline::solve_once(req, ws)?;
     std::mem::swap(out, &mut sol);
     ws.sol = sol;

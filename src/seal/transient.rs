@@ -5,7 +5,7 @@
 //! on has none (a fold), it returns where the transient goes.
 
 use super::films::{FilmLevel, rest_level_into, try_step};
-use super::solver::{ContactSolution, Workspace};
+use super::solver::{ContactSolution, SolveRequest, Workspace};
 use super::{SealInput, SealParams, SolveError};
 
 /// Step control of [`march_to_steady`].
@@ -74,6 +74,15 @@ pub fn march_to_steady(
     from: Option<&FilmLevel>,
     mp: &MarchParams,
 ) -> Result<(ContactSolution, MarchInfo), SolveError> {
+    // The march solves checked levels (`solver::solve_level_into`): the request and the
+    // given level are checked here, once.
+    SolveRequest::steady(params, input)
+        .with_wear(wear)
+        .check()?;
+    if let Some(l) = from {
+        l.check(params.nx() * params.ny(), params.ny())
+            .map_err(SolveError::InvalidInput)?;
+    }
     let mut ws = Workspace::default();
     let level = match from {
         Some(l) => l.clone(),
