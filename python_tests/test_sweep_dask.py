@@ -7,6 +7,7 @@ A closed-loop condition costs seconds of CPU, so the sweeps here are a few point
 condition (test_closed_loop's: 0.8 s of braking, settle limit 1 s)."""
 
 import json
+import os
 import subprocess
 import sys
 
@@ -191,3 +192,46 @@ def test_ranking_and_plot(tmp_path):
     paths = sealdrag.plot(df, tmp_path)
     assert [p.name for p in paths] == ["sweep_drag.svg", "sweep_drag.png"]
     assert all(p.stat().st_size > 1000 for p in paths)
+
+
+def test_fmu_points_load_the_fmus_once_and_leave_nothing_behind(tmp_path):
+    """`run_point(backend="fmu")` keeps its loaded FMUs for the next point: three points, one
+    load; `release_fmus` (registered with atexit) unloads them and removes their unzipped
+    copies, and the next point loads again. Run in a child with its own TMPDIR, where the
+    importer unzips, so that what is left behind at its exit can be seen."""
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    script = f"""
+import json, os, sys
+from sealdrag import _core
+text = {json.dumps(json.dumps(SHORT))}
+opts = dict(max_settle_s={MAX_SETTLE_S!r}, fmu_dir={str(fh.FMU_DIR)!r})
+def point(squeeze, backend):
+    row = _core.run_point([("seal_squeeze", squeeze)], text, 0, backend=backend, **opts)
+    return json.loads(row)
+rows = [point(s, "fmu") for s in (0.20, 0.25, 0.20)]
+loads = _core.fmu_loads()
+unzipped = sorted(os.listdir({str(tmp)!r}))
+_core.release_fmus()
+after_release = os.listdir({str(tmp)!r})
+again = point(0.25, "fmu")
+print(json.dumps(dict(rows=rows, loads=loads, unzipped=unzipped, after_release=after_release,
+                      again=again, loads_again=_core.fmu_loads(),
+                      in_process=point(0.25, "in-process"))))
+"""
+    env = dict(os.environ, TMPDIR=str(tmp))
+    p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                       timeout=600, env=env)
+    assert p.returncode == 0, p.stderr[-3000:]
+    r = json.loads(p.stdout.strip().splitlines()[-1])
+    assert r["loads"] == 1, r["loads"]
+    assert len(r["unzipped"]) == 2 and all(d.startswith("sealdrag-fmu-") for d in r["unzipped"])
+    assert r["after_release"] == []
+    assert r["loads_again"] == 2
+    # The same point on a reused load, on a fresh one and in-process: the same loop.
+    assert r["rows"][0] == r["rows"][2]
+    for k in ("drag_torque_nm", "piston_advance_mm", "clearance_double_mm"):
+        assert r["again"][k] == r["rows"][1][k], k
+        assert r["again"][k] == pytest.approx(r["in_process"][k], rel=1e-9, abs=1e-12), k
+    # atexit unloaded the FMUs of the last point: nothing is left in the child's TMPDIR.
+    assert os.listdir(tmp) == []

@@ -6,6 +6,7 @@ through the same closed loop and verdict as ``sealdrag assess``; nothing here is
 
 from __future__ import annotations
 
+import atexit
 import itertools
 import json
 import os
@@ -16,6 +17,10 @@ from typing import Any, Iterable, Mapping, Sequence
 import pandas as pd
 
 from . import _core
+
+# FMU points keep their loaded FMUs for the next point (one load per process); unload them and
+# remove their unzipped copies when the interpreter (a worker too) exits.
+atexit.register(_core.release_fmus)
 
 # The columns of `sealdrag assess --json` kept per row (docs/assessment.md), beside the verdict.
 EXTRA_COLUMNS = (

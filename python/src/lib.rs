@@ -4,10 +4,55 @@
 
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use sealdrag::assess::point::{
-    PointOptions, param_names as all_names, run_point as run, setup_with,
-};
+use sealdrag::assess::point::{PointOptions, param_names as all_names, run_point_with, setup_with};
 use sealdrag::assess::{AssessError, Backend, JsonRow, builtin_conditions, conditions_from_json};
+use sealdrag::cosim::fmu::FmuLoader;
+use std::sync::Mutex;
+
+/// The loaders of this process, each holding the FMUs it loaded (`backend="fmu"`): a point
+/// takes one (or a new one) and puts it back, so a worker loads the FMUs once, not per point,
+/// and threads that run points at once do not wait for each other. Python's `atexit` empties
+/// it ([`release_fmus`]), which unloads the FMUs and removes their unzipped copies.
+static LOADERS: Mutex<Vec<FmuLoader>> = Mutex::new(Vec::new());
+/// Loads done by loaders that were released.
+static RELEASED_LOADS: Mutex<usize> = Mutex::new(0);
+
+fn take_loader() -> FmuLoader {
+    LOADERS.lock().map_or_else(
+        |_| FmuLoader::default(),
+        |mut v| v.pop().unwrap_or_default(),
+    )
+}
+
+fn put_loader(l: FmuLoader) {
+    if let Ok(mut v) = LOADERS.lock() {
+        v.push(l);
+    }
+}
+
+/// How many times this process unzipped and loaded the FMU pair for `run_point`.
+#[pyfunction]
+fn fmu_loads() -> usize {
+    let held: usize = LOADERS
+        .lock()
+        .map_or(0, |v| v.iter().map(FmuLoader::loads).sum());
+    held + RELEASED_LOADS.lock().map_or(0, |n| *n)
+}
+
+/// Unload the FMUs `run_point` holds and remove their unzipped copies (registered with
+/// `atexit` by the package; safe to call at any time: the next FMU point loads again).
+#[pyfunction]
+fn release_fmus() {
+    let loaders = LOADERS
+        .lock()
+        .map(|mut v| std::mem::take(&mut *v))
+        .unwrap_or_default();
+    let loads: usize = loaders.iter().map(FmuLoader::loads).sum();
+    drop(loaders);
+    if let Ok(mut n) = RELEASED_LOADS.lock() {
+        *n += loads;
+    }
+}
 
 /// A parameter or condition the caller got wrong is a ValueError; a loop that failed is a
 /// RuntimeError. Both carry the library's one-line message.
@@ -80,7 +125,8 @@ fn condition_names(conditions_json: &str) -> PyResult<Vec<String>> {
 
 /// Run condition `index` of `conditions_json` with `settings` (name, value) applied in order;
 /// returns the `sealdrag assess --json` row of it as JSON text, plus `steady` and `t_end_s`.
-/// The GIL is released while the loop runs.
+/// The GIL is released while the loop runs. With `backend="fmu"` the FMUs are loaded once per
+/// process (and again when `fmu_dir` changes or its FMUs are packaged again).
 #[pyfunction]
 #[pyo3(signature = (settings, conditions_json, index, step_s=PointOptions::default().step_s, max_settle_s=PointOptions::default().max_settle_s, temperature_c=PointOptions::default().temperature_c, backend="in-process", fmu_dir=None))]
 #[allow(clippy::too_many_arguments)] // one Python keyword each
@@ -117,7 +163,14 @@ fn run_point(
     if let Some(d) = fmu_dir {
         o.fmu_dir = d;
     }
-    let r = py.detach(|| run(&o, &settings, spec)).map_err(py_err)?;
+    let r = py
+        .detach(|| {
+            let mut loader = take_loader();
+            let r = run_point_with(&mut loader, &o, &settings, spec);
+            put_loader(loader);
+            r
+        })
+        .map_err(py_err)?;
     let mut v = serde_json::to_value(JsonRow::of(&r))
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     if let Some(m) = v.as_object_mut() {
@@ -135,5 +188,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_settings, m)?)?;
     m.add_function(wrap_pyfunction!(default_tolerances_json, m)?)?;
     m.add_function(wrap_pyfunction!(run_point, m)?)?;
+    m.add_function(wrap_pyfunction!(fmu_loads, m)?)?;
+    m.add_function(wrap_pyfunction!(release_fmus, m)?)?;
     Ok(())
 }

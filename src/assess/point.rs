@@ -1,12 +1,13 @@
 //! One point of a parameter sweep: a list of `name=value` settings and one condition through
 //! the same closed loop as `sealdrag assess` (issue 15, the Python package in `python/` calls
 //! this from its Dask workers). Nothing here is physics: it builds the CLI's [`Setup`] and
-//! calls [`run_one`].
+//! calls [`super::run_one`].
 
 use super::{
     AssessError, Backend, ConditionRun, ConditionSpec, PaperTorque, ProfileRule, RunOptions,
-    SettleParams, Setup, VehicleParams, VerdictLimits, run_one,
+    SettleParams, Setup, VehicleParams, VerdictLimits, run_one_with,
 };
+use crate::cosim::fmu::FmuLoader;
 use crate::cosim::{AdaptiveParams, CosimParams};
 use crate::hydraulics::HydraulicParams;
 use crate::seal::SealParams;
@@ -122,5 +123,16 @@ pub fn run_point(
     settings: &[(String, f64)],
     spec: &ConditionSpec,
 ) -> Result<ConditionRun, AssessError> {
-    run_one(&setup_with(o, settings)?, spec, &mut |_| {})
+    run_point_with(&mut FmuLoader::default(), o, settings, spec)
+}
+
+/// [`run_point`] on `loader`: with the FMU backend, a caller that runs many points (a sweep's
+/// worker) loads the FMUs once and instantiates them per point.
+pub fn run_point_with(
+    loader: &mut FmuLoader,
+    o: &PointOptions,
+    settings: &[(String, f64)],
+    spec: &ConditionSpec,
+) -> Result<ConditionRun, AssessError> {
+    run_one_with(loader, &setup_with(o, settings)?, spec, &mut |_| {})
 }

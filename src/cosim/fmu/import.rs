@@ -185,12 +185,30 @@ fn close_loop<S: LoadSlave>(
 
 /// The two FMI 2.0 FMUs of a directory, each unzipped and loaded once, then instantiated for
 /// every loop a worker runs (a sweep's worker holds one: `assess::run_parallel_with`). A new
-/// directory replaces the FMUs loaded before; dropping the loader unloads them once their
-/// instances are gone.
+/// directory, or FMUs packaged again into it, replaces the FMUs loaded before; dropping the
+/// loader unloads them (and removes their unzipped copies) once their instances are gone.
 #[derive(Default)]
 pub struct FmuLoader {
-    loaded: Option<(PathBuf, [Arc<LoadedFmu2>; 2])>,
+    loaded: Option<(Packaged, [Arc<LoadedFmu2>; 2])>,
     loads: usize,
+}
+
+/// Which pair a loader holds: the directory and each file's length and modification time, so
+/// that FMUs packaged again into the same directory are loaded again.
+#[derive(PartialEq)]
+struct Packaged(PathBuf, [Option<(u64, std::time::SystemTime)>; 2]);
+
+impl Packaged {
+    fn of(dir: &Path) -> Self {
+        let stamp = |f: &str| {
+            let m = std::fs::metadata(dir.join(f)).ok()?;
+            Some((m.len(), m.modified().ok()?))
+        };
+        Packaged(
+            dir.to_path_buf(),
+            [stamp(FMU_FILES[0]), stamp(FMU_FILES[1])],
+        )
+    }
 }
 
 impl FmuLoader {
@@ -207,12 +225,13 @@ impl FmuLoader {
         hydraulics: &crate::hydraulics::HydraulicParams,
         params: crate::cosim::CosimParams,
     ) -> Result<FmuCoSimulation, CosimError> {
+        let key = Packaged::of(dir);
         let units = match &self.loaded {
-            Some((d, units)) if d == dir => units.clone(),
+            Some((k, units)) if *k == key => units.clone(),
             _ => {
                 let open = |f: &str| LoadedFmu2::load(&dir.join(f)).map_err(ie);
                 let units = [open(FMU_FILES[0])?, open(FMU_FILES[1])?];
-                self.loaded = Some((dir.to_path_buf(), units.clone()));
+                self.loaded = Some((key, units.clone()));
                 self.loads += 1;
                 units
             }
