@@ -452,3 +452,53 @@ fn fmi3_arrays_are_the_contact_fields_across_the_seal_width() {
     let mut one = [0.0];
     assert!(s.get_float64s(&[vr], &mut one).is_err());
 }
+
+/// The variable-step master rolls the FMI 3.0 FMUs back with fmi3GetFMUState/SetFMUState
+/// (one slot per instance, updated in place) as it rolls the FMI 2.0 ones back: the same
+/// steps, the same rollbacks, no unlocated event and the same indices.
+#[test]
+fn the_adaptive_master_rolls_the_fmi3_fmus_back_as_the_fmi2_ones() {
+    use sealdrag::assess::{
+        ProfileRule, ProfileSpec, RunOptions, SettleParams, build_profile, run_condition,
+    };
+    let dir = fmi3_dir();
+    let params = CosimParams {
+        adaptive: Some(sealdrag::cosim::AdaptiveParams::default()),
+        ..CosimParams::default()
+    };
+    let spec = ProfileSpec {
+        name: "short".into(),
+        max_pedal_mm: 15.0,
+        avg_pedal_rate_mmps: 30.0,
+        braking_time_s: 1.0,
+        apply_cycles: 1,
+        release_rate_mmps: None,
+        final_hold_mm: 0.0,
+    };
+    let profile = build_profile(&spec, &ProfileRule::default()).unwrap();
+    let opts = RunOptions {
+        settle: SettleParams {
+            min_settle_s: 0.2,
+            max_settle_s: 0.5,
+            ..SettleParams::default()
+        },
+        ..RunOptions::default()
+    };
+    let mut a = fmu::load(&dir, &coarse_params(), &Default::default(), params.clone()).unwrap();
+    let ra = run_condition(&mut a, &profile, &opts, |_| {}).unwrap();
+    let mut b = fmu::load3(
+        &dir.join(sealdrag::package::FMI3_DIR),
+        &coarse_params(),
+        &Default::default(),
+        params,
+    )
+    .unwrap();
+    let rb = run_condition(&mut b, &profile, &opts, |_| {}).unwrap();
+    assert!(
+        ra.rejected_steps > 0,
+        "no step was rolled back: the test shows nothing"
+    );
+    assert_eq!((ra.steps, ra.rejected_steps), (rb.steps, rb.rejected_steps));
+    assert_eq!((a.unlocated_events(), b.unlocated_events()), (0, 0));
+    assert_eq!(format!("{:?}", ra.indices), format!("{:?}", rb.indices));
+}

@@ -291,6 +291,10 @@ pub struct Fmu3Slave {
     description: Description3,
     by_name: HashMap<String, usize>,
     time: f64,
+    /// The one state slot of [`Fmu3Slave::save_state`] (null until the first save) and the
+    /// communication point it was taken at.
+    saved: fmi3FMUState,
+    saved_time: f64,
 }
 
 // Used only through &mut self; our FMUs share no state between instances.
@@ -362,6 +366,8 @@ impl Fmu3Slave {
             description,
             by_name,
             time: 0.0,
+            saved: std::ptr::null_mut(),
+            saved_time: 0.0,
         };
         if instance.is_null() {
             let m = slave.drain_text();
@@ -637,6 +643,29 @@ impl Fmu3Slave {
         self.check("fmi3SetBoolean", s).map(drop)
     }
 
+    /// Save the instance's state and communication point in its one slot, overwriting the
+    /// last save (the master's rollback, as `Fmu2Slave::save_state`).
+    pub fn save_state(&mut self) -> Result<(), ImportError> {
+        // SAFETY: live instance; `saved` is null or a state this instance got from the FMU,
+        // which fmi3GetFMUState then updates in place.
+        let s = unsafe { (self.fns.get_state)(self.instance, &mut self.saved) };
+        self.check("fmi3GetFMUState", s)?;
+        self.saved_time = self.time;
+        Ok(())
+    }
+
+    /// Go back to the last [`Self::save_state`].
+    pub fn restore_state(&mut self) -> Result<(), ImportError> {
+        if self.saved.is_null() {
+            return Err(err("no saved FMU state to restore"));
+        }
+        // SAFETY: live instance and a state it returned.
+        let s = unsafe { (self.fns.set_state)(self.instance, self.saved) };
+        self.check("fmi3SetFMUState", s)?;
+        self.time = self.saved_time;
+        Ok(())
+    }
+
     /// fmi3GetFMUState into a new state (the FMU owns it until [`Fmu3Slave::free_state`]).
     pub fn get_state(&mut self) -> Result<FmuState3, ImportError> {
         let mut st: fmi3FMUState = std::ptr::null_mut();
@@ -691,6 +720,10 @@ pub struct FmuState3(fmi3FMUState);
 impl Drop for Fmu3Slave {
     fn drop(&mut self) {
         if !self.instance.is_null() {
+            if !self.saved.is_null() {
+                // SAFETY: live instance and the state it returned, freed once.
+                unsafe { (self.fns.free_state)(self.instance, &mut self.saved) };
+            }
             // SAFETY: live instance, freed once.
             unsafe { (self.fns.free_instance)(self.instance) };
             self.instance = std::ptr::null_mut();

@@ -52,6 +52,12 @@ impl RealSlave for Fmu3Slave {
         }
         Ok(())
     }
+    fn save_state(&mut self) -> Result<bool, CosimError> {
+        Fmu3Slave::save_state(self).map(|()| true).map_err(ie)
+    }
+    fn restore_state(&mut self) -> Result<(), CosimError> {
+        Fmu3Slave::restore_state(self).map_err(ie)
+    }
     fn get_boolean_output(&mut self, name: &str) -> Result<Option<bool>, CosimError> {
         match self.variable(name) {
             Ok(v) if v.ty == Fmi3Type::Boolean => self.get_boolean(name).map(Some).map_err(ie),
