@@ -85,7 +85,7 @@ impl<'a> Bytes<'a> {
     }
 }
 
-pub(super) fn legal(s: fmi2Status, what: &str) {
+pub(crate) fn legal(s: fmi2Status, what: &str) {
     assert!(
         (fmi2OK..=fmi2Error).contains(&s),
         "{what}: status {s} (a synchronous slave returns OK, Warning, Discard or Error)"
@@ -317,7 +317,7 @@ fn stepped_blob(h: &mut Host) -> Vec<u8> {
 
 /// A hostile host's blob: the real payload with numbers replaced (chosen by the input), in a
 /// valid header with a correct CRC.
-pub(super) fn edited_payload(guid: &str, good: &[u8], b: &mut Bytes) -> Vec<u8> {
+pub(crate) fn edited_payload(guid: &str, good: &[u8], b: &mut Bytes) -> Vec<u8> {
     let Ok(p) = super::blob::decode(good) else {
         return good.to_vec();
     };

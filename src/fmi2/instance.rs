@@ -148,7 +148,7 @@ pub struct Fmi3Extra {
     /// Value reference of the independent variable `time`, read from the layer's clock.
     pub time_vr: Option<u32>,
     /// The model as FMI 3.0 declares it (structural parameters, arrays).
-    pub desc: Option<&'static crate::fmi3::Fmi3Descriptor>,
+    pub desc: Option<&'static super::model::Fmi3Descriptor>,
     /// earlyReturnAllowed, for a model that declares mightReturnEarlyFromDoStep.
     pub early_return: bool,
     /// In Configuration Mode (entered from Instantiated): only structural parameters are set.

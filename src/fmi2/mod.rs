@@ -19,8 +19,6 @@
 pub mod blob;
 #[cfg(any(test, feature = "fuzzing"))]
 pub mod drive;
-#[cfg(any(test, feature = "fuzzing"))]
-pub mod drive3;
 pub mod exports;
 #[cfg(any(test, feature = "fuzzing"))]
 pub mod host;

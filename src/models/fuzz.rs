@@ -3,7 +3,7 @@
 
 use super::{brake_hydraulics, seal_drag};
 use crate::fmi2::drive::{self, Subject};
-use crate::fmi2::drive3;
+use crate::fmi3::drive as fmi3_drive;
 
 /// Every model, with the parameters that bound one input's work: SealDrag on a 4 x 2 grid
 /// with at most 60 coupled and 5000 linear iterations (a 2048 x 2048 grid is a legal value
@@ -39,7 +39,7 @@ pub fn set_inputs(data: &[u8]) {
     drive::set_inputs(SUBJECTS, data);
 }
 
-/// Fuzz target `fmi3_state_blob`: see [`drive3::fmi3_state_blob`].
+/// Fuzz target `fmi3_state_blob`: see [`fmi3_drive::fmi3_state_blob`].
 pub fn fmi3_state_blob(data: &[u8]) {
-    drive3::fmi3_state_blob(SUBJECTS, super::FMI3_DESCRIPTORS, data);
+    fmi3_drive::fmi3_state_blob(SUBJECTS, super::FMI3_DESCRIPTORS, data);
 }

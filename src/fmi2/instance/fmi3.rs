@@ -4,7 +4,7 @@
 //! [`Model::array`](crate::fmi2::Model::array).
 
 use super::*;
-use crate::fmi3::Fmi3Array;
+use crate::fmi2::model::Fmi3Array;
 
 impl Instance {
     /// The state-machine state (one of the state bits).

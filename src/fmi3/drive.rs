@@ -1,7 +1,7 @@
 //! The state-blob fuzz driver on the FMI 3.0 entry points ([`fmi3_state_blob`]), with the
-//! helpers of [`super::drive`] ([`Bytes`], the blob readings): a safe in-process FMI 3.0 host
+//! helpers of [`crate::fmi2::drive`] ([`Bytes`], the blob readings): a safe in-process FMI 3.0 host
 //! ([`Host3`]) drives one instance of a model through the exported `fmi3*` functions, as the
-//! FMI 2.0 [`super::host::Host`] does through `fmi2*`. It names no model: the caller hands it
+//! FMI 2.0 [`crate::fmi2::host::Host`] does through `fmi2*`. It names no model: the caller hands it
 //! the models' FMI 3.0 descriptors.
 //!
 //! Panics (a finding) when the FMU breaks a host-facing promise: a status outside
@@ -11,11 +11,11 @@
 
 use std::ffi::CString;
 
-use super::drive::{Bytes, Subject, edited_payload, legal};
-use super::model::{Causality, VarType};
-use crate::fmi3::Fmi3Descriptor;
-use crate::fmi3::exports as x;
-use crate::fmi3::types::*;
+use super::Fmi3Descriptor;
+use super::exports as x;
+use super::types::*;
+use crate::fmi2::drive::{Bytes, Subject, edited_payload, legal};
+use crate::fmi2::model::{Causality, VarType};
 
 /// One FMI 3.0 instance of one model (logging off, no callback), freed on drop.
 pub struct Host3 {
@@ -223,7 +223,7 @@ pub fn fmi3_state_blob(subjects: &[Subject], models: &[&'static Fmi3Descriptor],
     let token = h.desc.instantiation_token;
     let blob = match mode {
         0 => b.rest().to_vec(),
-        1 => super::blob::encode(token, b.rest()),
+        1 => crate::fmi2::blob::encode(token, b.rest()),
         _ => {
             let good = stepped_blob(&mut h);
             if mode == 3 {
