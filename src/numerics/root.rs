@@ -7,7 +7,8 @@
 //! known, the next point is the secant through the last two (clamped into the interval), or
 //! twice as far out where the secant does not rise; once one is, regula falsi on the
 //! bracket, halving the weight of an end that stays twice (Illinois), so that neither end
-//! sticks.
+//! sticks. [`solve`] evaluates g itself; [`Search`] is the same search for a caller that
+//! evaluates g between the points it asks for.
 
 /// Controls of the root search.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,6 +68,107 @@ fn next_x(lo: Point, hi: Option<Point>, below: Point, last: Point, hi_x: f64) ->
     }
 }
 
+/// What a [`Search`] wants next: g at `x`, or nothing more (its outcome).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Probe {
+    Evaluate(f64),
+    Done(Info),
+}
+
+/// The root search of [`solve`], driven from outside: it names each point to evaluate
+/// ([`Probe::Evaluate`]) and is told g there ([`Search::tell`]), so a caller whose g is a
+/// request to someone else (a film solve) can run it between the points.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Search {
+    par: Params,
+    hi_x: f64,
+    lo: Point,
+    hi: Option<Point>,
+    /// Which end moved last (−1 lo, +1 hi): an end that stays twice gets its g halved.
+    moved: i8,
+    best: Point,
+    /// The point asked for, and the evaluations so far.
+    x: f64,
+    evaluations: u32,
+}
+
+impl Search {
+    /// The search for the root of g in [lo.x, hi_x] (module docs): `lo` with lo.g < 0 is
+    /// known, g(hi_x) ≥ 0 is promised, `guess` is the first point asked for. Returns the
+    /// search and its first probe.
+    pub fn new(lo: Point, hi_x: f64, guess: f64, par: &Params) -> (Self, Probe) {
+        let s = Self {
+            par: *par,
+            hi_x,
+            lo,
+            hi: None,
+            moved: 0,
+            best: lo,
+            x: guess.clamp(lo.x, hi_x),
+            evaluations: 0,
+        };
+        let probe = if lo.g.abs() <= par.tolerance {
+            Probe::Done(Info {
+                best: lo,
+                evaluations: 0,
+                converged: true,
+            })
+        } else {
+            s.next_probe()
+        };
+        (s, probe)
+    }
+
+    /// g at the point last asked for: the next probe.
+    pub fn tell(&mut self, g: f64) -> Probe {
+        let p = Point { x: self.x, g };
+        self.evaluations += 1;
+        if p.g.abs() < self.best.g.abs() {
+            self.best = p;
+        }
+        let (lo, hi) = (self.lo, self.hi);
+        let width = hi.map_or(self.hi_x, |h| h.x) - lo.x;
+        if p.g.abs() <= self.par.tolerance || width <= self.par.x_tolerance {
+            return Probe::Done(Info {
+                best: p,
+                evaluations: self.evaluations,
+                converged: true,
+            });
+        }
+        let below = lo;
+        if p.g < 0.0 {
+            if self.moved == -1 {
+                if let Some(h) = self.hi.as_mut() {
+                    h.g *= 0.5;
+                }
+            }
+            self.lo = p;
+            self.moved = -1;
+        } else {
+            if self.moved == 1 {
+                self.lo.g *= 0.5;
+            }
+            self.hi = Some(p);
+            self.moved = 1;
+        }
+        self.x = next_x(self.lo, self.hi, below, p, self.hi_x);
+        self.next_probe()
+    }
+
+    /// The point asked for, or the best point once the evaluations have run out.
+    fn next_probe(&self) -> Probe {
+        if self.evaluations < self.par.max_evaluations {
+            Probe::Evaluate(self.x)
+        } else {
+            Probe::Done(Info {
+                best: self.best,
+                evaluations: self.par.max_evaluations,
+                converged: false,
+            })
+        }
+    }
+}
+
 /// The root of `g` in [lo.x, hi_x] (module docs): `lo` with lo.g < 0 is known, g(hi_x) ≥ 0
 /// is promised, `guess` is the first point evaluated. An error of `g` ends the search.
 pub fn solve<E>(
@@ -76,55 +178,13 @@ pub fn solve<E>(
     guess: f64,
     par: &Params,
 ) -> Result<Info, E> {
-    let mut lo = lo;
-    let mut hi: Option<Point> = None;
-    // Which end moved last (−1 lo, +1 hi): an end that stays twice gets its g halved.
-    let mut moved = 0i8;
-    if lo.g.abs() <= par.tolerance {
-        return Ok(Info {
-            best: lo,
-            evaluations: 0,
-            converged: true,
-        });
+    let (mut search, mut probe) = Search::new(lo, hi_x, guess, par);
+    loop {
+        match probe {
+            Probe::Evaluate(x) => probe = search.tell(g(x)?),
+            Probe::Done(info) => return Ok(info),
+        }
     }
-    let mut x = guess.clamp(lo.x, hi_x);
-    let mut best = lo;
-    for k in 1..=par.max_evaluations {
-        let p = Point { x, g: g(x)? };
-        if p.g.abs() < best.g.abs() {
-            best = p;
-        }
-        let width = hi.map_or(hi_x, |h| h.x) - lo.x;
-        if p.g.abs() <= par.tolerance || width <= par.x_tolerance {
-            return Ok(Info {
-                best: p,
-                evaluations: k,
-                converged: true,
-            });
-        }
-        let below = lo;
-        if p.g < 0.0 {
-            if moved == -1 {
-                if let Some(h) = hi.as_mut() {
-                    h.g *= 0.5;
-                }
-            }
-            lo = p;
-            moved = -1;
-        } else {
-            if moved == 1 {
-                lo.g *= 0.5;
-            }
-            hi = Some(p);
-            moved = 1;
-        }
-        x = next_x(lo, hi, below, p, hi_x);
-    }
-    Ok(Info {
-        best,
-        evaluations: par.max_evaluations,
-        converged: false,
-    })
 }
 
 #[cfg(test)]
