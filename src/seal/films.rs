@@ -5,12 +5,12 @@
 //! over a step at the step's inputs, as one implicit step or, if that does not converge, as
 //! 2, 4, … 2^[`MAX_HALVINGS`] sub-steps (for a short enough step the storage terms make the
 //! Jacobian regular: docs/physics.md, "Time terms"). `Films` is the seal's film over one
-//! step: the `FilmSolves` that the return mapping (`mapping.rs`) asks, and the commit of
-//! the film once the step is mapped (the level, and the [`Lag`] of the multi-rate stepping).
+//! step: it answers the requests of the return mapping (`mapping.rs`), and commits the film
+//! once the step is mapped (the level, and the [`Lag`] of the multi-rate stepping).
 
 use serde::{Deserialize, Serialize};
 
-use super::mapping::{FilmSolves, FilmStart, Mapped, Solved};
+use super::mapping::{Answer, FilmStart, Mapped, Request, Solved};
 use super::multirate::{Lag, Sample, Trend};
 use super::solver::{self, ContactSolution, SolveRequest, Start, TimeStep, Workspace};
 use super::{SealInput, SealParams, SolveError, contact, fluid, wear};
@@ -263,7 +263,7 @@ fn advance(
 
 /// What the film solves of a step write and do not keep: the workspace, the stuck and the
 /// slip solutions, the march's sub-step level, the rest level of a first step, and the film
-/// before a catch-up (swapped back if the step fails).
+/// and lag caught up to the start of the step (the state's own until the commit).
 #[derive(Debug, Default)]
 pub(super) struct Scratch {
     pub(super) ws: Workspace,
@@ -277,57 +277,87 @@ pub(super) struct Scratch {
     pub(super) substeps: u32,
 }
 
-/// The seal's film over one step ([`FilmSolves`]): each solve a [`march`] from the film the
-/// step starts from (the last time level, or on a first step the rest state).
+/// The seal's film over one step: it answers the return mapping's [`Request`]s, each solve
+/// a [`march`] from the film the step starts from (the last time level, on a first step the
+/// rest state, after a catch-up the caught-up film), and commits the film once the step is
+/// mapped. Only the commit changes the film and its lag: a step that fails leaves them as
+/// they were.
 pub(super) struct Films<'a> {
     params: &'a SealParams,
     wear_m: &'a [f64],
     film: &'a mut FilmLevel,
     lag: &'a mut Lag,
     sc: &'a mut Scratch,
-    input: &'a SealInput,
+    /// The step caught the film up: it starts from the scratch's `caught`, `caught_lag`.
+    caught_up: bool,
 }
 
 /// The film outputs of a solved step: film ratio min and mean, asperity share, iterations.
 pub(super) type FilmOut = (f64, f64, f64, u32);
 
 impl<'a> Films<'a> {
-    /// The film of a step at `input`. On the first step (no time level yet) the film starts
-    /// from the steady contact at rest at this step's inputs (the seal installed and held
-    /// there), solved here.
-    pub(super) fn begin(
+    /// The film of a step, from the seal's film level and lag.
+    pub(super) fn new(
         params: &'a SealParams,
         wear_m: &'a [f64],
         film: &'a mut FilmLevel,
         lag: &'a mut Lag,
         sc: &'a mut Scratch,
-        input: &'a SealInput,
-    ) -> Result<Self, SolveError> {
+    ) -> Self {
         sc.substeps = 0;
-        if film.is_empty() {
-            let (ws, sol, rest) = (&mut sc.ws, &mut sc.sol_stick, &mut sc.rest);
-            rest_level_into(params, input, Some(wear_m), ws, sol, rest)?;
-        }
-        Ok(Self {
+        Self {
             params,
             wear_m,
             film,
             lag,
             sc,
-            input,
-        })
+            caught_up: false,
+        }
     }
 
-    /// Commit the film of the mapped step `m` of `dt` s: a solved film becomes the time
-    /// level (its outputs returned), else the step adds to the lag.
-    pub(super) fn commit(self, m: &Mapped, dt: f64) -> Option<FilmOut> {
+    /// The answer to one request of the return mapping (`mapping.rs`).
+    pub(super) fn solve(&mut self, req: Request) -> Result<Answer<'_>, SolveError> {
+        match req {
+            Request::Start(input) => {
+                if self.film.is_empty() {
+                    // A first step: the film starts from the steady contact at rest at this
+                    // step's inputs (the seal installed and held there).
+                    let (p, w, sc) = (self.params, self.wear_m, &mut *self.sc);
+                    let (ws, sol, rest) = (&mut sc.ws, &mut sc.sol_stick, &mut sc.rest);
+                    rest_level_into(p, &input, Some(w), ws, sol, rest)?;
+                }
+                Ok(Answer::Start(self.start()))
+            }
+            Request::CatchUp => {
+                self.catch_up()?;
+                Ok(Answer::Start(self.start()))
+            }
+            Request::AtRest { at, dt_film_s } => {
+                self.solve_at(&at, dt_film_s, false)?;
+                Ok(Answer::Film(&self.sc.sol_stick))
+            }
+            Request::Sliding { at, dt_film_s } => {
+                self.solve_at(&at, dt_film_s, true)?;
+                Ok(Answer::Film(&self.sc.sol_slip))
+            }
+        }
+    }
+
+    /// Commit the film of the step `m` of `dt` s at `input`: a caught-up film becomes the
+    /// seal's, then a solved film becomes the time level (its outputs returned), else the
+    /// step adds to the lag.
+    pub(super) fn commit(self, input: &SealInput, m: &Mapped, dt: f64) -> Option<FilmOut> {
+        let sc = &mut *self.sc;
+        if self.caught_up {
+            std::mem::swap(self.film, &mut sc.caught);
+            std::mem::swap(self.lag, &mut sc.caught_lag);
+        }
         if !m.solved {
             self.lag.time_s += dt;
-            self.lag.input = *self.input;
+            self.lag.input = *input;
             self.lag.film_speed_mps = m.v_slip;
             return None;
         }
-        let sc = &*self.sc;
         let sol = if m.slipped {
             &sc.sol_slip
         } else {
@@ -338,8 +368,16 @@ impl<'a> Films<'a> {
             mode: m.mode,
             drive_mps: m.drive_mps,
         };
-        let (p, input) = (self.params, self.input);
-        advance(self.film, self.lag, p, input, sol, &sc.ws, dt_film, solved);
+        advance(
+            self.film,
+            self.lag,
+            self.params,
+            input,
+            sol,
+            &sc.ws,
+            dt_film,
+            solved,
+        );
         Some((
             sol.film_ratio_min,
             sol.film_ratio_mean,
@@ -348,33 +386,19 @@ impl<'a> Films<'a> {
         ))
     }
 
-    /// One film solve over `dt_film_s` at the step's inputs with the sliding speed `v_mps`
-    /// (into the slip solution if `slipping`, else the stuck one), from the step's film.
-    fn solve(&mut self, v_mps: f64, dt_film_s: f64, slipping: bool) -> Result<(), SolveError> {
-        let at = SealInput {
-            velocity_mps: v_mps,
-            ..*self.input
-        };
-        let sc = &mut *self.sc;
-        let from = if self.film.is_empty() {
-            &sc.rest
+    /// The film the step starts from and its lag.
+    fn from(&self) -> (&FilmLevel, &Lag) {
+        if self.caught_up {
+            (&self.sc.caught, &self.sc.caught_lag)
         } else {
-            &*self.film
-        };
-        let out = if slipping {
-            &mut sc.sol_slip
-        } else {
-            &mut sc.sol_stick
-        };
-        let (p, w) = (self.params, self.wear_m);
-        sc.substeps += march(p, &at, w, &mut sc.ws, from, dt_film_s, &mut sc.tmp, out)?;
-        Ok(())
+            (self.film, self.lag)
+        }
     }
-}
 
-impl FilmSolves for Films<'_> {
+    /// The film the step starts from, as the mapping reads it.
     fn start(&self) -> FilmStart {
-        if self.film.is_empty() {
+        let (film, lag) = self.from();
+        if film.is_empty() {
             // A first step: the rest state, with no lag and no trend yet.
             return FilmStart {
                 breakaway_n: self.sc.rest.breakaway_n,
@@ -383,16 +407,46 @@ impl FilmSolves for Films<'_> {
             };
         }
         FilmStart {
-            breakaway_n: self.film.breakaway_n,
-            lag_s: self.lag.time_s,
-            trend: self.lag.trend,
+            breakaway_n: film.breakaway_n,
+            lag_s: lag.time_s,
+            trend: lag.trend,
         }
     }
 
+    /// One film solve over `dt_film_s` at `at` (into the slip solution if `slipping`, else
+    /// the stuck one), from the film the step starts from.
+    fn solve_at(
+        &mut self,
+        at: &SealInput,
+        dt_film_s: f64,
+        slipping: bool,
+    ) -> Result<(), SolveError> {
+        let Scratch {
+            ws,
+            sol_stick,
+            sol_slip,
+            tmp,
+            rest,
+            caught,
+            substeps,
+            ..
+        } = &mut *self.sc;
+        let from = if self.caught_up {
+            &*caught
+        } else if self.film.is_empty() {
+            &*rest
+        } else {
+            &*self.film
+        };
+        let out = if slipping { sol_slip } else { sol_stick };
+        *substeps += march(self.params, at, self.wear_m, ws, from, dt_film_s, tmp, out)?;
+        Ok(())
+    }
+
     /// One solve over the time the film lags, at the sliding speed, pressure and temperature
-    /// of the steps it skipped, in their mode. The film before is kept in the scratch.
+    /// of the steps it skipped, in their mode: the caught-up film and lag go to the scratch.
     fn catch_up(&mut self) -> Result<(), SolveError> {
-        let (lag, sc) = (&mut *self.lag, &mut *self.sc);
+        let (lag, sc) = (&*self.lag, &mut *self.sc);
         let mode = lag.trend.mode();
         let sol = if mode == 0 {
             &mut sc.sol_stick
@@ -416,31 +470,7 @@ impl FilmSolves for Films<'_> {
         sc.caught_lag.clone_from(lag);
         let (level, lag_after) = (&mut sc.caught, &mut sc.caught_lag);
         advance(level, lag_after, p, &input, sol, ws, dt_film, solved);
-        std::mem::swap(self.film, &mut sc.caught);
-        std::mem::swap(lag, &mut sc.caught_lag);
+        self.caught_up = true;
         Ok(())
-    }
-
-    fn undo_catch_up(&mut self) {
-        std::mem::swap(self.film, &mut self.sc.caught);
-        std::mem::swap(self.lag, &mut self.sc.caught_lag);
-    }
-
-    fn at_rest(&mut self, dt_film_s: f64) -> Result<f64, SolveError> {
-        self.solve(0.0, dt_film_s, false)?;
-        Ok(self.sc.sol_stick.breakaway_friction_n)
-    }
-
-    fn sliding(&mut self, v_mps: f64, dt_film_s: f64) -> Result<f64, SolveError> {
-        self.solve(v_mps, dt_film_s, true)?;
-        Ok(self.sc.sol_slip.friction_n.abs())
-    }
-
-    fn solution(&self, slipped: bool) -> &ContactSolution {
-        if slipped {
-            &self.sc.sol_slip
-        } else {
-            &self.sc.sol_stick
-        }
     }
 }

@@ -23,7 +23,7 @@
 //!   breakaway fell under its held shear, or the piston moving against the shear) slips at
 //!   the **consistent** speed: the root v of F_k(v) = k_t·(|e_trial| − v·Δt), the film's
 //!   kinetic friction at the slip speed equal to the shear the slip leaves
-//!   (`consistent_slip_speed`, a bracketed root over film solves, `numerics/root.rs`). So
+//!   (a bracketed root over film solves, `numerics/root.rs`). So
 //!   the force changes sign only after the piston has moved 2·F_b/k_t relative to the seal's
 //!   neutral position, whatever the pressure does; what the chamfer stored during the apply
 //!   (s at the peak pressure) comes back as rollback on release.
@@ -47,7 +47,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::films::{FilmLevel, FilmOut, Films, Scratch};
-use super::mapping::{self, Mapped, SlipState, Step};
+use super::mapping::{Answer, Machine, Mapped, Next, SlipState, Step};
 use super::multirate::Lag;
 use super::solver::ContactSolution;
 use super::stroke::StepEvent;
@@ -173,8 +173,9 @@ impl SealDrag {
     }
 
     /// Advance the stick/slip state and the film over a step of `dt_s` seconds (module docs):
-    /// the return mapping (`mapping.rs`) over the step's film solves (`films.rs`), then the
-    /// commit. On error the state is left unchanged. A step of length 0 changes nothing.
+    /// the return mapping (`mapping.rs`), whose requests the step's film (`films.rs`)
+    /// answers, then the commit. On error the state is left unchanged. A step of length 0
+    /// changes nothing.
     pub fn step(&mut self, input: &SealInput, dt_s: f64) -> Result<StepOutput, SolveError> {
         if !(dt_s.is_finite() && dt_s >= 0.0) {
             return Err(SolveError::InvalidInput(format!(
@@ -198,16 +199,23 @@ impl SealDrag {
             scratch,
             ..
         } = self;
-        let mut films = Films::begin(params, wear_m, film, lag, scratch, input)?;
-        let st = Step {
+        let mut films = Films::new(params, wear_m, film, lag, scratch);
+        let mut mapping = Machine::new(Step {
             params,
             state,
             input,
             dt_s,
             kt_n_per_m: kt,
+        });
+        // The mapping asks, the film answers, until the step is mapped.
+        let mut answer = Answer::Begin;
+        let m = loop {
+            answer = match mapping.next(answer)? {
+                Next::Solve(request) => films.solve(request)?,
+                Next::Done(m) => break m,
+            };
         };
-        let m = mapping::map_step(&st, &mut films)?;
-        let film_out = films.commit(&m, dt_s);
+        let film_out = films.commit(input, &m, dt_s);
         self.commit(input, dt_s, s0, m, film_out, clamped);
         Ok(self.last)
     }
