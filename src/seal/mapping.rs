@@ -177,15 +177,11 @@ impl<'a> Machine<'a> {
             (Stage::Start, Answer::Start(start)) => self.between_solves(start),
             (Stage::CaughtUp, Answer::Start(start)) => self.stick_test(start, None),
             (Stage::AtRest { from, dt_film_s }, Answer::Film(sol)) => {
-                let fb = sol.breakaway_friction_n;
-                if (self.st.kt_n_per_m * self.tr.e_trial).abs() > fb {
-                    return self.slip(from, dt_film_s, fb);
-                }
-                let m = Mapped::stuck(self.st.state, &self.tr, self.st.kt_n_per_m, true, fb);
-                self.done(m, Some(sol))
+                self.at_rest(from, dt_film_s, sol)
             }
             (Stage::Driven(sl), Answer::Film(sol)) => self.slipped(sl, true, sol),
             (Stage::Creep(c), Answer::Film(sol)) => self.creep(c, sol),
+            // A driver that answers something else than what was asked (a bug).
             _ => Err(SolveError::OutOfDomain(
                 "the film answered the return mapping out of turn".into(),
             )),
@@ -231,6 +227,21 @@ impl<'a> Machine<'a> {
         self.stage = Stage::AtRest { from, dt_film_s };
         let at = self.at(0.0);
         Ok(Next::Solve(Request::AtRest { at, dt_film_s }))
+    }
+
+    /// The stick test on the breakaway of the film `sol` solved at rest.
+    fn at_rest(
+        &mut self,
+        from: FilmStart,
+        dt_film_s: f64,
+        sol: &ContactSolution,
+    ) -> Result<Next, SolveError> {
+        let fb = sol.breakaway_friction_n;
+        if (self.st.kt_n_per_m * self.tr.e_trial).abs() > fb {
+            return self.slip(from, dt_film_s, fb);
+        }
+        let m = Mapped::stuck(self.st.state, &self.tr, self.st.kt_n_per_m, true, fb);
+        self.done(m, Some(sol))
     }
 
     /// A slip past the breakaway `fb`: the film solved at the slip speed of a slip the piston
