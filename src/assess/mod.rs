@@ -12,6 +12,7 @@
 //! - [`trace`]: a measured pedal or pressure trace replayed instead of a condition;
 //! - [`map`]: the verdict map over parameters the paper leaves open; [`montecarlo`]: P(drag)
 //!   over the stated [`tolerance`]s;
+//! - [`history`]: the time-history files (CSV, Parquet), streamed while a loop runs;
 //! - [`report`]: console table, CSV, `report.md`; [`figures`] (Figs. 17–19, the verdict
 //!   summary, the stick/slip loop) drawn by [`chart`]; [`output`]: the `--json` document and
 //!   the report directory.
@@ -26,6 +27,7 @@ pub mod chart;
 pub mod condition;
 pub mod fields;
 pub mod figures;
+pub mod history;
 pub mod indices;
 pub mod map;
 pub mod montecarlo;
@@ -45,14 +47,15 @@ pub use condition::{
     ConditionSpec, Drive, FAST_RELEASE_FACTOR, STANDSTILL_KMH, builtin_conditions,
     conditions_from_json, drive_of,
 };
+pub use history::{HistoryFormat, HistoryOut, HistorySink, HistoryWriter, NoHistory};
 pub use indices::{
     Criterion, EndState, Indices, Margins, Mechanism, PaperTorque, SettleParams, Verdict,
     VerdictLimits, verdict,
 };
 pub use output::{COMPARISON_NOTES, JsonMargins, JsonOut, JsonRow, json_of, write_outputs};
-pub use parallel::{Task, run_parallel, run_parallel_with, run_task};
+pub use parallel::{Task, run_parallel, run_parallel_with, run_task, run_task_into};
 pub use profile::{PedalProfile, ProfileRule, ProfileSpec, build_profile};
-pub use runner::{ConditionRun, ProfileInput, RunOptions, run_condition};
+pub use runner::{ConditionRun, ProfileInput, RunOptions, run_condition, run_condition_with};
 pub use setup::{Backend, Setup, apply_sets, parse_setting, set_param};
 pub use trace::{Trace, TraceKind, parse_trace, read_trace};
 pub use vehicle::VehicleParams;
@@ -94,9 +97,10 @@ fn run_generic<H: HydraulicsUnit, S: SealUnit>(
     mut sim: CoSimulation<H, S>,
     profile: &PedalProfile,
     opts: &RunOptions,
+    sink: &mut dyn HistorySink,
     on_steps: &mut dyn FnMut(u64),
 ) -> Result<ConditionRun, AssessError> {
-    run_condition(&mut sim, profile, opts, on_steps)
+    run_condition_with(&mut sim, profile, opts, sink, on_steps)
 }
 
 /// Run one condition on a fresh loop of the chosen backend.
@@ -115,6 +119,17 @@ pub fn run_one_with(
     spec: &ConditionSpec,
     on_steps: &mut dyn FnMut(u64),
 ) -> Result<ConditionRun, AssessError> {
+    run_one_into(loader, setup, spec, &mut NoHistory, on_steps)
+}
+
+/// [`run_one_with`] writing the history rows to `sink` while the loop runs.
+pub fn run_one_into(
+    loader: &mut FmuLoader,
+    setup: &Setup,
+    spec: &ConditionSpec,
+    sink: &mut dyn HistorySink,
+    on_steps: &mut dyn FnMut(u64),
+) -> Result<ConditionRun, AssessError> {
     let drive = drive_of(setup, spec)?;
     let opts = RunOptions {
         target_pressure_pa: drive.target_pressure_pa,
@@ -126,6 +141,7 @@ pub fn run_one_with(
         &drive.hydraulics,
         &drive.profile,
         &opts,
+        sink,
         on_steps,
     )?;
     run.target_pressure_pa = drive.target_pressure_pa;
@@ -140,6 +156,16 @@ pub fn run_one_with(
 pub fn run_trace(
     setup: &Setup,
     trace: &Trace,
+    on_steps: &mut dyn FnMut(u64),
+) -> Result<ConditionRun, AssessError> {
+    run_trace_into(setup, trace, &mut NoHistory, on_steps)
+}
+
+/// [`run_trace`] writing the history rows to `sink` while the loop runs.
+pub fn run_trace_into(
+    setup: &Setup,
+    trace: &Trace,
+    sink: &mut dyn HistorySink,
     on_steps: &mut dyn FnMut(u64),
 ) -> Result<ConditionRun, AssessError> {
     let mut hyd = setup.hydraulics.clone();
@@ -158,7 +184,7 @@ pub fn run_trace(
         ..setup.run.clone()
     };
     let loader = &mut FmuLoader::default();
-    run_loop(loader, setup, &hyd, &trace.profile(), &opts, on_steps)
+    run_loop(loader, setup, &hyd, &trace.profile(), &opts, sink, on_steps)
 }
 
 /// One profile through a fresh loop of the setup's backend with hydraulics `hyd`.
@@ -168,6 +194,7 @@ fn run_loop(
     hyd: &HydraulicParams,
     profile: &PedalProfile,
     opts: &RunOptions,
+    sink: &mut dyn HistorySink,
     on_steps: &mut dyn FnMut(u64),
 ) -> Result<ConditionRun, AssessError> {
     match setup.backend {
@@ -175,13 +202,13 @@ fn run_loop(
             let sim =
                 crate::cosim::in_process(setup.seal.clone(), hyd.clone(), setup.cosim.clone())
                     .map_err(AssessError::Cosim)?;
-            run_generic(sim, profile, opts, on_steps)
+            run_generic(sim, profile, opts, sink, on_steps)
         }
         Backend::Fmu => {
             let sim = loader
                 .load(&setup.fmu_dir, &setup.seal, hyd, setup.cosim.clone())
                 .map_err(AssessError::Cosim)?;
-            run_generic(sim, profile, opts, on_steps)
+            run_generic(sim, profile, opts, sink, on_steps)
         }
     }
 }

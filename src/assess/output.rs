@@ -151,7 +151,8 @@ reported beside the verdict, not as one.\n\
 - The paper's Table 6 rows are quoted from the paper for comparison; nothing in the code uses \
 them.\n";
 
-/// Write CSVs, SVGs and report.md into `dir`; returns the report text.
+/// Write the SVGs and report.md into `dir`, beside the history files the runs wrote there
+/// ([`super::history::HistoryWriter`], opened by the caller); returns the report text.
 pub fn write_outputs(
     dir: &Path,
     runs: &[ConditionRun],
@@ -196,7 +197,7 @@ pub fn write_outputs(
     )?;
     md.push_str("\n![rollback budget](rollback_budget.svg)\n\n");
     for r in runs {
-        md.push_str(&write_run(dir, r, setup)?);
+        md.push_str(&write_run(dir, r, setup, trace.is_some())?);
     }
     md.push_str(&write_clearance(dir, runs, setup)?);
     if let Some(s) = sensitivity {
@@ -276,13 +277,30 @@ fn pressure_text(setup: &Setup, trace: Option<&Trace>) -> String {
     }
 }
 
-/// One condition's CSV and figures in `dir`; returns its section of the report.
-fn write_run(dir: &Path, r: &ConditionRun, setup: &Setup) -> Result<String, AssessError> {
+/// The sentence on the history files of the run `stem` (of a trace or a condition).
+fn history_files_text(setup: &Setup, trace: bool, stem: &str) -> String {
+    let out = &setup.run.history_out;
+    let links: Vec<String> = out
+        .formats
+        .iter()
+        .map(|f| format!("[{stem}.{e}]({stem}.{e})", e = f.extension()))
+        .collect();
+    format!(
+        "Time history: {} ({}, and the last step).",
+        links.join(", "),
+        out.interval_text(trace, setup.cosim.step_s)
+    )
+}
+
+/// One run's figures in `dir` (its history files were written while it ran,
+/// [`super::history`]); returns its section of the report.
+fn write_run(
+    dir: &Path,
+    r: &ConditionRun,
+    setup: &Setup,
+    trace: bool,
+) -> Result<String, AssessError> {
     let s = report::slug(&r.name);
-    write(
-        &dir.join(format!("{s}.csv")),
-        &report::history_csv(&r.history),
-    )?;
     write(
         &dir.join(format!("{s}_fig17_velocity.svg")),
         &report::fig17_velocity(r),
@@ -301,7 +319,7 @@ fn write_run(dir: &Path, r: &ConditionRun, setup: &Setup) -> Result<String, Asse
     )?;
     Ok(format!(
         "## {}\n\n{} steps, ended at {:.3} s ({}); restoring force against sliding \
-         resistance (the paper's mechanism): {}. Time history: [{s}.csv]({s}.csv).\n\n\
+         resistance (the paper's mechanism): {}. {}\n\n\
          ![velocity]({s}_fig17_velocity.svg)\n\n![pressure]({s}_fig17_pressure.svg)\n\n\
          ![friction]({s}_fig18_friction.svg)\n\n![stick/slip loop]({s}_friction_loop.svg)\n\n",
         r.name,
@@ -315,6 +333,7 @@ fn write_run(dir: &Path, r: &ConditionRun, setup: &Setup) -> Result<String, Asse
         r.indices
             .mechanism
             .text(setup.run.limits.mechanism_tolerance_n),
+        history_files_text(setup, trace, &s),
     ))
 }
 

@@ -3,7 +3,9 @@
 //! on its own pair of instances (FMU instances share nothing). Each worker holds an
 //! [`FmuLoader`]: it unzips and loads the FMUs once and instantiates them per run.
 
-use super::{AssessError, ConditionRun, ConditionSpec, Setup, run_one_with};
+use super::{
+    AssessError, ConditionRun, ConditionSpec, HistorySink, NoHistory, Setup, run_one_into,
+};
 use crate::cosim::fmu::FmuLoader;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -61,10 +63,20 @@ pub fn run_parallel_with<W, T: Sync, R: Send>(
 /// error names the condition.
 pub fn run_task(
     loader: &mut FmuLoader,
-    (setup, spec): &Task,
+    task: &Task,
     on_steps: &mut dyn FnMut(u64),
 ) -> Result<ConditionRun, AssessError> {
-    run_one_with(loader, setup, spec, on_steps)
+    run_task_into(loader, task, &mut NoHistory, on_steps)
+}
+
+/// [`run_task`] writing the history rows to `sink` while the loop runs.
+pub fn run_task_into(
+    loader: &mut FmuLoader,
+    (setup, spec): &Task,
+    sink: &mut dyn HistorySink,
+    on_steps: &mut dyn FnMut(u64),
+) -> Result<ConditionRun, AssessError> {
+    run_one_into(loader, setup, spec, sink, on_steps)
         .map_err(|e| AssessError::Condition(format!("{}: {e}", spec.condition.name)))
 }
 

@@ -327,53 +327,97 @@ pub fn mechanism_markdown(runs: &[ConditionRun], tol_n: f64) -> String {
 /// A CSV number at 7 significant digits (the solver's tolerances are ~1e-6 relative; full
 /// f64 digits only made the files 3x larger).
 pub fn csv_num(x: f64) -> String {
+    let mut s = String::new();
+    push_csv_num(&mut s, x);
+    s
+}
+
+/// [`csv_num`] appended to `s` (no allocation per value: a long history has millions).
+pub fn push_csv_num(s: &mut String, x: f64) {
     if x == 0.0 {
-        "0".into()
+        s.push('0');
     } else if x.is_finite() {
-        format!("{x:.6e}")
-    } else {
-        String::new()
+        let _ = write!(s, "{x:.6e}");
     }
 }
 
-/// CSV of a history, SI units in the header (`_s`, `_m`, `_mps`, `_pa`, `_n`, `_nm`;
-/// film ratios and the asperity share are dimensionless), 7 significant digits.
+/// The columns of a history file (CSV and Parquet), SI units in the names (`_s`, `_m`,
+/// `_mps`, `_pa`, `_n`, `_nm`; film ratios and the asperity share are dimensionless), in the
+/// order of [`history_values`].
+pub const HISTORY_COLUMNS: [&str; 19] = [
+    "t_s",
+    "pedal_travel_m",
+    "piston_velocity_mps",
+    "piston_displacement_m",
+    "caliper_pressure_pa",
+    "brake_clearance_m",
+    "brake_clearance_double_m",
+    "pad_contact_force_n",
+    "braking_torque_nm",
+    "drag_torque_nm",
+    "residual_pressure_pa",
+    "friction_force_n",
+    "retraction_m",
+    "restoring_force_n",
+    "sliding_resistance_n",
+    "film_ratio_min",
+    "film_ratio_mean",
+    "asperity_load_share",
+    "wear_depth_max_m",
+];
+
+/// One sample as the values of [`HISTORY_COLUMNS`].
+pub fn history_values(x: &Sample) -> [f64; 19] {
+    let h = &x.hydraulics;
+    let e = &x.seal;
+    [
+        x.t_s,
+        x.pedal_travel_m,
+        h.piston_velocity_mps,
+        h.piston_displacement_m,
+        h.caliper_pressure_pa,
+        h.brake_clearance_m,
+        h.brake_clearance_double_m,
+        h.pad_contact_force_n,
+        h.braking_torque_nm,
+        h.drag_torque_nm,
+        h.residual_pressure_pa,
+        e.friction_force_n,
+        e.retraction_m,
+        e.restoring_force_n,
+        e.sliding_resistance_n,
+        e.film_ratio_min,
+        e.film_ratio_mean,
+        e.asperity_load_share,
+        e.wear_depth_max_m,
+    ]
+}
+
+/// The header line of a history CSV ([`HISTORY_COLUMNS`]), with its newline.
+pub fn history_csv_header() -> String {
+    let mut s = HISTORY_COLUMNS.join(",");
+    s.push('\n');
+    s
+}
+
+/// Append one sample to `s` as a CSV row: time at 6 decimals, the rest at 7 significant
+/// digits ([`csv_num`]).
+pub fn history_csv_row(s: &mut String, x: &Sample) {
+    let v = history_values(x);
+    // Time on the 0.1 ms grid of the steps: 6 decimals keep any step >= 1 us exact.
+    let _ = write!(s, "{:.6}", v[0]);
+    for v in &v[1..] {
+        s.push(',');
+        push_csv_num(s, *v);
+    }
+    s.push('\n');
+}
+
+/// CSV of a history ([`history_csv_header`], then a [`history_csv_row`] per sample).
 pub fn history_csv(history: &[Sample]) -> String {
-    let mut s = String::from(
-        "t_s,pedal_travel_m,piston_velocity_mps,piston_displacement_m,caliper_pressure_pa,\
-         brake_clearance_m,brake_clearance_double_m,pad_contact_force_n,braking_torque_nm,drag_torque_nm,\
-         residual_pressure_pa,friction_force_n,retraction_m,restoring_force_n,\
-         sliding_resistance_n,film_ratio_min,film_ratio_mean,asperity_load_share,wear_depth_max_m\n",
-    );
+    let mut s = history_csv_header();
     for x in history {
-        let h = &x.hydraulics;
-        let e = &x.seal;
-        // Time on the 0.1 ms grid of the steps: 6 decimals keep any step >= 1 us exact.
-        let _ = write!(s, "{:.6}", x.t_s);
-        for v in [
-            x.pedal_travel_m,
-            h.piston_velocity_mps,
-            h.piston_displacement_m,
-            h.caliper_pressure_pa,
-            h.brake_clearance_m,
-            h.brake_clearance_double_m,
-            h.pad_contact_force_n,
-            h.braking_torque_nm,
-            h.drag_torque_nm,
-            h.residual_pressure_pa,
-            e.friction_force_n,
-            e.retraction_m,
-            e.restoring_force_n,
-            e.sliding_resistance_n,
-            e.film_ratio_min,
-            e.film_ratio_mean,
-            e.asperity_load_share,
-            e.wear_depth_max_m,
-        ] {
-            s.push(',');
-            s.push_str(&csv_num(v));
-        }
-        s.push('\n');
+        history_csv_row(&mut s, x);
     }
     s
 }

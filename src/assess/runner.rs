@@ -1,6 +1,7 @@
 //! One condition through the closed loop: profile, release, settle to steady state, indices.
 
 use super::AssessError;
+use super::history::{HistoryOut, HistorySink, NoHistory, crosses};
 use super::indices::{
     EndState, Indices, Margins, Mechanism, PaperTorque, SettleParams, VerdictLimits, Window,
     verdict,
@@ -30,9 +31,13 @@ pub struct RunOptions {
     /// Keep every n-th sample in the history (1 = all); the indices use every step.
     pub record_every: u64,
     /// Most samples the history holds: past it, every other sample is dropped and the
-    /// interval doubled, so a long trace's history (its CSV and figures) stays within this
-    /// many rows whatever its length. The default holds 100 s at 1 ms.
+    /// interval doubled, so a long trace's history (its figures) stays within this many rows
+    /// whatever its length. The default holds 100 s at 1 ms. The history files are streamed
+    /// and never thinned ([`super::history`]).
     pub history_cap: usize,
+    /// How the history files are written (the caller opens the sink, [`run_condition_with`]
+    /// writes to it).
+    pub history_out: HistoryOut,
     /// The driver's target caliper pressure \[Pa\] (vehicle route): once the caliper pressure
     /// reaches it in a cycle, the pedal is held where it is until the profile's release comes
     /// down to it (a driver brakes to a deceleration, not to a travel: in a second cycle the
@@ -51,6 +56,7 @@ impl Default for RunOptions {
             // 1 ms at the default 0.1 ms step: smooth plots, CSVs of ~30k rows.
             record_every: 10,
             history_cap: 100_000,
+            history_out: HistoryOut::default(),
             target_pressure_pa: None,
             input: ProfileInput::PedalTravel,
         }
@@ -237,6 +243,18 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
     opts: &RunOptions,
     on_steps: impl FnMut(u64),
 ) -> Result<ConditionRun, AssessError> {
+    run_condition_with(sim, profile, opts, &mut NoHistory, on_steps)
+}
+
+/// [`run_condition`] that also writes the history rows to `sink` as the loop produces them:
+/// the sample that reaches or passes each multiple of the sink's interval, and the last one.
+pub fn run_condition_with<H: HydraulicsUnit, S: SealUnit>(
+    sim: &mut CoSimulation<H, S>,
+    profile: &PedalProfile,
+    opts: &RunOptions,
+    sink: &mut dyn HistorySink,
+    on_steps: impl FnMut(u64),
+) -> Result<ConditionRun, AssessError> {
     opts.settle.validate()?;
     if opts.record_every == 0 || opts.history_cap < 2 {
         return Err(AssessError::Condition(
@@ -246,6 +264,9 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
     let h = sim.params().step_s;
     let mut history = Vec::new();
     let mut every = opts.record_every;
+    let sink_every = sink.every_ticks().max(1);
+    // The time of the last row written to the sink.
+    let mut streamed_t = None;
     let mut progress = Progress {
         pending: 0,
         f: on_steps,
@@ -286,8 +307,12 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
         if let ProfileInput::Pressure { pedal_ratio } = opts.input {
             s.pedal_travel_m = s.hydraulics.master_piston_travel_m * pedal_ratio;
         }
+        if crosses(before, sim.ticks(), sink_every) {
+            sink.write(&s)?;
+            streamed_t = Some(s.t_s);
+        }
         // The history keeps the sample that reaches or passes each `every`-th tick.
-        if sim.ticks() / every > before / every {
+        if crosses(before, sim.ticks(), every) {
             history.push(s);
             if history.len() > opts.history_cap {
                 thin(&mut history);
@@ -355,6 +380,9 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
     progress.flush();
     if history.last().map(|s| s.t_s) != Some(last.t_s) {
         history.push(last);
+    }
+    if streamed_t != Some(last.t_s) {
+        sink.write(&last)?;
     }
     let indices = stroke.indices_at(&last, (reference, reference_gap), opts)?;
     Ok(ConditionRun {

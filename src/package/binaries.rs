@@ -441,10 +441,13 @@ fn cargo_build(
         c.args([subcommand, "--lib", "--target", target]);
         c
     };
+    // No default features: the FMU binary needs none of them (the Parquet history writer is
+    // the command's), and each cross build would compile them for its target.
     cmd.arg("--manifest-path")
         .arg(&manifest)
         .arg("--target-dir")
-        .arg(target_dir);
+        .arg(target_dir)
+        .arg("--no-default-features");
     match profile {
         "debug" => {}
         "release" => {

@@ -52,6 +52,24 @@ pub struct AssessArgs {
     /// Output directory (default out/assess).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Interval of the rows of the history files [s] of simulated time, rounded to whole
+    /// steps; 0: every communication step [default: 0.001 for a condition, 0.01 for a trace].
+    #[arg(long, value_name = "S")]
+    pub history_every: Option<f64>,
+    /// Formats of the history files, written while each loop runs (comma separated):
+    /// `csv`, `parquet` (the `parquet` feature, on by default).
+    #[arg(
+        long,
+        value_name = "FORMATS",
+        value_enum,
+        value_delimiter = ',',
+        default_value = "csv"
+    )]
+    pub history_format: Vec<HistoryFormat>,
+    /// Most samples of the history the figures are drawn from: past it, every other one is
+    /// dropped and the interval doubled (the history files are never thinned).
+    #[arg(long, value_name = "N", default_value_t = sealdrag::assess::RunOptions::default().history_cap)]
+    pub history_cap: usize,
     /// Communication step [s]; with --adaptive the shortest step (h_min).
     #[arg(long, value_name = "S", default_value_t = PointOptions::default().step_s)]
     pub step: f64,
@@ -122,6 +140,24 @@ impl From<Backend> for sealdrag::assess::Backend {
     }
 }
 
+/// `--history-format`: the library's `assess::HistoryFormat` as a clap value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum HistoryFormat {
+    /// Comma-separated text, 7 significant digits.
+    Csv,
+    /// Apache Parquet, one DOUBLE column per CSV column, Snappy-compressed.
+    Parquet,
+}
+
+impl From<HistoryFormat> for sealdrag::assess::HistoryFormat {
+    fn from(f: HistoryFormat) -> Self {
+        match f {
+            HistoryFormat::Csv => Self::Csv,
+            HistoryFormat::Parquet => Self::Parquet,
+        }
+    }
+}
+
 /// `--seal-failure`: the library's `cosim::SealFailure` as a clap value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum SealFailure {
@@ -187,6 +223,22 @@ fn setup_of(args: &AssessArgs) -> anyhow::Result<Setup> {
     setup.follow_hydraulics();
     setup.run.limits.criterion = args.criterion;
     setup.run.limits.disc_runout_m = args.disc_runout;
+    setup.run.history_cap = args.history_cap;
+    let mut formats: Vec<sealdrag::assess::HistoryFormat> =
+        args.history_format.iter().map(|&f| f.into()).collect();
+    formats.sort_by_key(|f| *f as u8);
+    formats.dedup();
+    setup.run.history_out = sealdrag::assess::HistoryOut {
+        every_s: args.history_every,
+        formats,
+    };
+    setup.run.history_out.validate()?;
+    if setup.run.history_cap < 2 {
+        anyhow::bail!(
+            "--history-cap {}: expected at least 2",
+            setup.run.history_cap
+        );
+    }
     setup.cosim.validate()?;
     if setup.cosim.seal_failure == sealdrag::cosim::SealFailure::Hold
         && setup.backend == sealdrag::assess::Backend::Fmu
@@ -245,7 +297,7 @@ impl Maps {
         };
         let run = |axes: &[map::Axis]| {
             map::run_map(setup, specs, axes, |tasks| {
-                progress::run_tasks(setup.jobs, tasks, "verdict map ")
+                progress::run_tasks(setup.jobs, tasks, "verdict map ", None)
             })
         };
         let grid = if axes.is_empty() {
@@ -282,17 +334,18 @@ struct Outcome {
 }
 
 impl Outcome {
-    /// Run the conditions (or the trace), then what builds on them: the sensitivity study, the
-    /// Monte Carlo and the maps.
+    /// Run the conditions (or the trace), their history files streamed into `out`, then what
+    /// builds on them: the sensitivity study, the Monte Carlo and the maps.
     fn run(
         args: &AssessArgs,
         setup: &Setup,
         specs: &[ConditionSpec],
         trace: Option<&Trace>,
+        out: &Path,
     ) -> anyhow::Result<Self> {
         let results = match trace {
-            Some(t) => vec![progress::run_trace(setup, t)],
-            None => progress::run_all(setup, specs, "")?,
+            Some(t) => vec![progress::run_trace(setup, t, out)],
+            None => progress::run_all(setup, specs, "", Some(out))?,
         };
         let attempted = results.len();
         let (mut runs, mut failures) = (Vec::new(), Vec::new());
@@ -323,7 +376,7 @@ impl Outcome {
                 &ok,
                 &tolerance::DEFAULT_TOLERANCES,
                 &p,
-                |tasks| progress::run_tasks(setup.jobs, tasks, "Monte Carlo "),
+                |tasks| progress::run_tasks(setup.jobs, tasks, "Monte Carlo ", None),
             )?)
         } else {
             None
@@ -402,7 +455,7 @@ impl Outcome {
             );
         }
         println!(
-            "Wrote {} (report.md, CSV, SVG). Whole assessment: {:.1} s.",
+            "Wrote {} (report.md, history files, SVG). Whole assessment: {:.1} s.",
             out.display(),
             elapsed
         );
@@ -424,11 +477,13 @@ pub fn run(args: AssessArgs) -> anyhow::Result<()> {
     if setup.backend == sealdrag::assess::Backend::Fmu {
         sealdrag::package::ensure_packaged(&setup.fmu_dir)?;
     }
-    let o = Outcome::run(&args, &setup, &specs, trace.as_ref())?;
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out/assess"));
+    // The history files are written while the loops run.
+    create_dir(&out)?;
+    let o = Outcome::run(&args, &setup, &specs, trace.as_ref(), &out)?;
     let elapsed = started.elapsed().as_secs_f64();
     let extra = o.extra_sections(&out, &setup, &specs, &args.fields)?;
     let mc = o.monte_carlo.as_ref();
@@ -488,6 +543,14 @@ mod tests {
         };
         for f in SealFailure::value_variants() {
             assert_eq!(failure(F::from(*f)), *f);
+        }
+        use sealdrag::assess::HistoryFormat as H;
+        let format = |f: H| match f {
+            H::Csv => HistoryFormat::Csv,
+            H::Parquet => HistoryFormat::Parquet,
+        };
+        for f in HistoryFormat::value_variants() {
+            assert_eq!(format(H::from(*f)), *f);
         }
     }
 }

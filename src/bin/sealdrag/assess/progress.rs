@@ -4,10 +4,11 @@
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use sealdrag::assess::runner::max_steps;
 use sealdrag::assess::{
-    AssessError, ConditionRun, ConditionSpec, Setup, Task, Trace, build_profile, run_parallel_with,
-    run_task,
+    AssessError, ConditionRun, ConditionSpec, HistoryWriter, Setup, Task, Trace, build_profile,
+    report, run_parallel_with, run_task, run_task_into,
 };
 use sealdrag::cosim::fmu::FmuLoader;
+use std::path::Path;
 
 /// One closed loop's result per task, in task order.
 pub type Runs = Vec<Result<ConditionRun, AssessError>>;
@@ -22,28 +23,64 @@ fn bar(total: u64) -> ProgressBar {
     pb
 }
 
-/// [`sealdrag::assess::run_trace`] with a progress bar.
-pub fn run_trace(setup: &Setup, trace: &Trace) -> Result<ConditionRun, AssessError> {
+/// The history files of the run `name` of `setup` in `dir` (`trace`: a trace's interval).
+fn history_writer(
+    dir: &Path,
+    setup: &Setup,
+    name: &str,
+    trace: bool,
+) -> Result<HistoryWriter, AssessError> {
+    let out = &setup.run.history_out;
+    HistoryWriter::create(
+        dir,
+        &report::slug(name),
+        out.every_ticks(trace, setup.cosim.step_s),
+        &out.formats,
+    )
+}
+
+/// [`sealdrag::assess::run_trace_into`] with a progress bar, its history files streamed into
+/// `dir`.
+pub fn run_trace(setup: &Setup, trace: &Trace, dir: &Path) -> Result<ConditionRun, AssessError> {
     let total = max_steps(&trace.profile(), &setup.run.settle, setup.cosim.step_s);
     let pb = bar(total);
     pb.set_message(trace.name.clone());
-    let r = sealdrag::assess::run_trace(setup, trace, &mut |n| pb.inc(n))
-        .map_err(|e| AssessError::Condition(format!("{}: {e}", trace.name)));
+    let r = history_writer(dir, setup, &trace.name, true).and_then(|mut files| {
+        let r = sealdrag::assess::run_trace_into(setup, trace, &mut files, &mut |n| pb.inc(n))?;
+        files.finish()?;
+        Ok(r)
+    });
     pb.finish_and_clear();
-    r
+    r.map_err(|e| AssessError::Condition(format!("{}: {e}", trace.name)))
 }
 
 /// Run all conditions of one setup with one progress bar; one result per condition, in
-/// order (a failed condition does not stop the others).
-pub fn run_all(setup: &Setup, specs: &[ConditionSpec], label: &str) -> Result<Runs, AssessError> {
+/// order (a failed condition does not stop the others). With `dir`, each run's history
+/// files are streamed there.
+pub fn run_all(
+    setup: &Setup,
+    specs: &[ConditionSpec],
+    label: &str,
+    dir: Option<&Path>,
+) -> Result<Runs, AssessError> {
     let tasks: Vec<Task> = specs.iter().map(|s| (setup, s)).collect();
     let names: Vec<&str> = specs.iter().map(|s| s.condition.name.as_str()).collect();
-    run_tasks(setup.jobs, &tasks, &format!("{label}{}", names.join(", ")))
+    run_tasks(
+        setup.jobs,
+        &tasks,
+        &format!("{label}{}", names.join(", ")),
+        dir,
+    )
 }
 
 /// Run independent (setup, condition) loops on `jobs` threads with one progress bar; results
-/// in task order.
-pub fn run_tasks(jobs: usize, tasks: &[Task], label: &str) -> Result<Runs, AssessError> {
+/// in task order. With `dir`, each run's history files are streamed there.
+pub fn run_tasks(
+    jobs: usize,
+    tasks: &[Task],
+    label: &str,
+    dir: Option<&Path>,
+) -> Result<Runs, AssessError> {
     // The Table 5 profile's length bounds each task's steps (the vehicle route keeps its
     // times).
     let mut budgeted = Vec::with_capacity(tasks.len());
@@ -56,10 +93,21 @@ pub fn run_tasks(jobs: usize, tasks: &[Task], label: &str) -> Result<Runs, Asses
     pb.set_message(label.to_string());
     let results = run_parallel_with(jobs, &budgeted, FmuLoader::default, |fmus, (t, budget)| {
         let mut done = 0;
-        let r = run_task(fmus, t, &mut |n| {
+        let mut on_steps = |n| {
             done += n;
             pb.inc(n);
-        })?;
+        };
+        let r = match dir {
+            Some(dir) => {
+                let (setup, spec) = t;
+                let mut files = history_writer(dir, setup, &spec.condition.name, false)
+                    .map_err(|e| AssessError::Condition(format!("{}: {e}", spec.condition.name)))?;
+                let r = run_task_into(fmus, t, &mut files, &mut on_steps)?;
+                files.finish()?;
+                r
+            }
+            None => run_task(fmus, t, &mut on_steps)?,
+        };
         // A run that settled early: count the steps it did not need.
         pb.inc(budget.saturating_sub(done));
         Ok(r)

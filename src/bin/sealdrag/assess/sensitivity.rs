@@ -45,7 +45,7 @@ pub fn study(
             st.seal
                 .set(name, v0 * f)
                 .map_err(|e| AssessError::Parameter(format!("sensitivity: {e}")))?;
-            let results = run_all(&st, specs, &format!("{name}×{f} "))?;
+            let results = run_all(&st, specs, &format!("{name}×{f} "), None)?;
             let changed: Vec<&str> = results
                 .iter()
                 .zip(base)
