@@ -19,6 +19,10 @@
 //!    ready process, and `--mc-samples` Latin-hypercube samples × the three conditions on 2
 //!    workers and on 1 (`loop_cpu_s_condition_2`, `mc_wall_s_200x3`, `mc_scaling_2_over_1`).
 //!
+//! 7. A long measured trace (bench/trace.rs): an hour of pressure with 198 brake events,
+//!    replayed as `sealdrag assess --trace --adaptive --backend in-process` in a child process:
+//!    its wall time and peak memory (`trace_hour_wall_s`, `trace_hour_peak_rss_mb`).
+//!
 //! Each headline figure is printed with its target and pass/fail (`targets` in the JSON);
 //! the bench reports them, it asserts none.
 //!
@@ -30,6 +34,7 @@ use std::time::Instant;
 use anyhow::Context;
 
 mod montecarlo;
+mod trace;
 
 use sealdrag::seal::{SealDrag, SealInput, SealParams, SolverKind, solve_point};
 
@@ -64,6 +69,21 @@ pub struct BenchArgs {
     /// `mc_wall_s_200x3` has its target at 200.
     #[arg(long, default_value_t = 200)]
     pub mc_samples: usize,
+    /// Seconds of item 7's pressure trace (its brake events in proportion: 198 in an hour);
+    /// `trace_hour_wall_s` and `trace_hour_peak_rss_mb` have their targets at 3600.
+    #[arg(long, value_name = "S", default_value_t = trace::HOUR_S)]
+    pub trace_s: f64,
+    /// Internal: replay this trace as item 7's child and print its peak memory.
+    #[arg(
+        long,
+        hide = true,
+        value_name = "FILE.csv",
+        requires = "trace_child_out"
+    )]
+    pub trace_child: Option<std::path::PathBuf>,
+    /// Internal, with `--trace-child`: the child's output directory.
+    #[arg(long, hide = true, value_name = "DIR")]
+    pub trace_child_out: Option<std::path::PathBuf>,
     /// Internal: time one reference cold solve of BENCH_POINTS[i] in this process and print
     /// `{"s": seconds, "friction_n": F}` (or `{"error": ...}`).
     #[arg(long, hide = true)]
@@ -786,6 +806,7 @@ struct Figures {
     lps: LoopFigures,
     closed: ClosedLoopFigures,
     mc: montecarlo::McFigures,
+    trace: trace::TraceFigures,
 }
 
 impl Figures {
@@ -900,6 +921,15 @@ fn measure(args: &BenchArgs, want: &impl Fn(u32) -> bool) -> anyhow::Result<Figu
     } else {
         montecarlo::McFigures::nan(args.mc_samples)
     };
+    let trace = if want(7) {
+        report(
+            "item 7",
+            trace::measure(args.trace_s).context("item 7 (long trace)"),
+            || trace::TraceFigures::nan(args.trace_s),
+        )
+    } else {
+        trace::TraceFigures::nan(args.trace_s)
+    };
     Ok(Figures {
         pts,
         pts_r,
@@ -912,6 +942,7 @@ fn measure(args: &BenchArgs, want: &impl Fn(u32) -> bool) -> anyhow::Result<Figu
         lps,
         closed,
         mc,
+        trace,
     })
 }
 
@@ -975,6 +1006,18 @@ fn targets(f: &Figures, want: &impl Fn(u32) -> bool) -> Vec<TargetRow> {
             f.mc.scaling(),
             Target::AtLeast(1.8),
             want(6),
+        ),
+        (
+            "trace_hour_wall_s",
+            f.trace.wall_s,
+            Target::AtMost(60.0),
+            want(7) && f.trace.trace_s == trace::HOUR_S,
+        ),
+        (
+            "trace_hour_peak_rss_mb",
+            f.trace.peak_rss_mb,
+            Target::AtMost(200.0),
+            want(7) && f.trace.trace_s == trace::HOUR_S,
         ),
     ]
     .into_iter()
@@ -1063,6 +1106,15 @@ fn figures_json(
             "via": "in-process, variable-step master (AdaptiveParams::default), \
                     the default tolerances, seed 22",
         },
+        "long_trace": {
+            "trace_s": f.trace.trace_s,
+            "events": f.trace.events,
+            "wall_s": f.trace.wall_s,
+            "peak_rss_mb": f.trace.peak_rss_mb,
+            "csv_bytes": f.trace.csv_bytes,
+            "via": "`sealdrag assess --trace --adaptive --backend in-process` in a child process, \
+                    pressure trace at 0.01 s rows, history CSV at its default 10 ms",
+        },
         "targets": targets_json,
         "items_run": items_run,
         "cores": cores,
@@ -1142,6 +1194,18 @@ fn print_text(
             mc.scaling()
         );
     }
+    if want(7) {
+        let t = &f.trace;
+        println!(
+            "7. a {} s pressure trace, {} brake events, `sealdrag assess --trace --adaptive \
+             --backend in-process`: {:.1} s wall, peak memory {:.1} MB, history CSV {:.1} MB",
+            t.trace_s,
+            t.events,
+            t.wall_s,
+            t.peak_rss_mb,
+            t.csv_bytes as f64 / 1e6
+        );
+    }
     if !targets.is_empty() {
         println!("targets:");
         for (k, v, t, pass) in targets {
@@ -1178,8 +1242,11 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     if let Some(i) = args.reference_point {
         return reference_point_child(i, args.roughness);
     }
-    if let Some(i) = args.items.iter().find(|i| !(1..=6).contains(*i)) {
-        anyhow::bail!("--items: there is no item {i} (items are 1, 2, 3, 4, 5, 6)");
+    if let (Some(t), Some(out)) = (&args.trace_child, &args.trace_child_out) {
+        return trace::child(t, out);
+    }
+    if let Some(i) = args.items.iter().find(|i| !(1..=7).contains(*i)) {
+        anyhow::bail!("--items: there is no item {i} (items are 1, 2, 3, 4, 5, 6, 7)");
     }
     let want = |i: u32| args.items.is_empty() || args.items.contains(&i);
     let load_before = load_average();
@@ -1187,7 +1254,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
     let targets = targets(&f, &want);
     if args.json {
-        let items_run = (1..=6).filter(|&i| want(i)).collect();
+        let items_run = (1..=7).filter(|&i| want(i)).collect();
         println!(
             "{}",
             figures_json(&f, &targets, items_run, cores, &load_before)
