@@ -8,6 +8,7 @@
 mod common;
 
 mod assess_figures;
+mod assess_history;
 mod assess_inputs;
 mod assess_layout;
 mod assess_montecarlo;

@@ -93,16 +93,17 @@ impl HistoryOut {
         if let Some(s) = self.every_s {
             if !(s.is_finite() && s >= 0.0) {
                 return bad(format!(
-                    "history interval {s} s: expected a finite number >= 0 (0: every step)"
+                    "--history-every {s}: expected a finite number of seconds >= 0 (0: every \
+                     step)"
                 ));
             }
         }
         if self.formats.is_empty() {
-            return bad("history formats: none given (csv, parquet)".into());
+            return bad("--history-format: none given (csv, parquet)".into());
         }
         if let Some(f) = self.formats.iter().find(|f| !f.available()) {
             return bad(format!(
-                "history format {}: this build has no `parquet` feature",
+                "--history-format {}: this build has no `parquet` feature",
                 f.extension()
             ));
         }
