@@ -235,6 +235,60 @@ fn thin(history: &mut Vec<Sample>) {
     });
 }
 
+/// The two histories of a run: the capped one in memory (the figures') and the rows streamed
+/// to the sink (the files'), each keeping the step that reaches or passes each multiple of
+/// its interval ([`crosses`]) and the last sample.
+struct Histories<'a> {
+    kept: Vec<Sample>,
+    every: u64,
+    cap: usize,
+    sink: &'a mut dyn HistorySink,
+    sink_every: u64,
+    /// The time of the last row written to the sink.
+    streamed_t: Option<f64>,
+}
+
+impl<'a> Histories<'a> {
+    fn new(opts: &RunOptions, sink: &'a mut dyn HistorySink) -> Self {
+        let sink_every = sink.every_ticks().max(1);
+        Self {
+            kept: Vec::new(),
+            every: opts.record_every,
+            cap: opts.history_cap,
+            sink,
+            sink_every,
+            streamed_t: None,
+        }
+    }
+
+    /// The sample `s` of a step from tick `before` to tick `after`.
+    fn step(&mut self, before: u64, after: u64, s: &Sample) -> Result<(), AssessError> {
+        if crosses(before, after, self.sink_every) {
+            self.sink.write(s)?;
+            self.streamed_t = Some(s.t_s);
+        }
+        if crosses(before, after, self.every) {
+            self.kept.push(*s);
+            if self.kept.len() > self.cap {
+                thin(&mut self.kept);
+                self.every = self.every.saturating_mul(2);
+            }
+        }
+        Ok(())
+    }
+
+    /// Both histories with the run's last sample; the kept one.
+    fn end(mut self, last: &Sample) -> Result<Vec<Sample>, AssessError> {
+        if self.kept.last().map(|s| s.t_s) != Some(last.t_s) {
+            self.kept.push(*last);
+        }
+        if self.streamed_t != Some(last.t_s) {
+            self.sink.write(last)?;
+        }
+        Ok(self.kept)
+    }
+}
+
 /// Run `profile` through `sim` (a fresh loop at t = 0), settle, and compute the indices.
 /// `on_steps(n)` is called with the number of h_min ticks done since its last call.
 pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
@@ -262,11 +316,7 @@ pub fn run_condition_with<H: HydraulicsUnit, S: SealUnit>(
         ));
     }
     let h = sim.params().step_s;
-    let mut history = Vec::new();
-    let mut every = opts.record_every;
-    let sink_every = sink.every_ticks().max(1);
-    // The time of the last row written to the sink.
-    let mut streamed_t = None;
+    let mut histories = Histories::new(opts, sink);
     let mut progress = Progress {
         pending: 0,
         f: on_steps,
@@ -307,18 +357,7 @@ pub fn run_condition_with<H: HydraulicsUnit, S: SealUnit>(
         if let ProfileInput::Pressure { pedal_ratio } = opts.input {
             s.pedal_travel_m = s.hydraulics.master_piston_travel_m * pedal_ratio;
         }
-        if crosses(before, sim.ticks(), sink_every) {
-            sink.write(&s)?;
-            streamed_t = Some(s.t_s);
-        }
-        // The history keeps the sample that reaches or passes each `every`-th tick.
-        if crosses(before, sim.ticks(), every) {
-            history.push(s);
-            if history.len() > opts.history_cap {
-                thin(&mut history);
-                every = every.saturating_mul(2);
-            }
-        }
+        histories.step(before, sim.ticks(), &s)?;
         progress.add(sim.ticks() - before);
         Ok(s)
     };
@@ -378,12 +417,7 @@ pub fn run_condition_with<H: HydraulicsUnit, S: SealUnit>(
         }
     }
     progress.flush();
-    if history.last().map(|s| s.t_s) != Some(last.t_s) {
-        history.push(last);
-    }
-    if streamed_t != Some(last.t_s) {
-        sink.write(&last)?;
-    }
+    let history = histories.end(&last)?;
     let indices = stroke.indices_at(&last, (reference, reference_gap), opts)?;
     Ok(ConditionRun {
         name: profile.name.clone(),
