@@ -81,3 +81,27 @@ fn bench_item_6_reports_the_monte_carlo_keys() {
     );
     assert_eq!(v["items_run"], serde_json::json!([6]));
 }
+
+/// Item 7 (a long trace's wall time and peak memory, issue 23) on a 60 s trace: its figures
+/// from the child process, and no targets, which are for the hour only.
+#[test]
+fn bench_item_7_reports_the_long_traces_figures() {
+    let o = Command::new(env!("CARGO_BIN_EXE_sealdrag"))
+        .args(["bench", "--items", "7", "--trace-s", "60", "--json"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let t = &v["long_trace"];
+    assert_eq!(t["trace_s"], 60.0);
+    // 198 events an hour, in proportion.
+    assert_eq!(t["events"], 3);
+    for key in ["wall_s", "peak_rss_mb"] {
+        assert!(t[key].as_f64().is_some_and(|x| x > 0.0), "{key}: {t}");
+    }
+    // A 60 s CSV at 10 ms: 6000 rows and more of settling, ~200 B each.
+    assert!(t["csv_bytes"].as_u64().is_some_and(|b| b > 6000 * 150), "{t}");
+    assert!(v["targets"].get("trace_hour_wall_s").is_none(), "{v}");
+    assert_eq!(v["items_run"], serde_json::json!([7]));
+}
