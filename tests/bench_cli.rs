@@ -101,7 +101,10 @@ fn bench_item_7_reports_the_long_traces_figures() {
         assert!(t[key].as_f64().is_some_and(|x| x > 0.0), "{key}: {t}");
     }
     // A 60 s CSV at 10 ms: 6000 rows and more of settling, ~200 B each.
-    assert!(t["csv_bytes"].as_u64().is_some_and(|b| b > 6000 * 150), "{t}");
+    assert!(
+        t["csv_bytes"].as_u64().is_some_and(|b| b > 6000 * 150),
+        "{t}"
+    );
     assert!(v["targets"].get("trace_hour_wall_s").is_none(), "{v}");
     assert_eq!(v["items_run"], serde_json::json!([7]));
 }
