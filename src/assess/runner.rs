@@ -1,6 +1,7 @@
 //! One condition through the closed loop: profile, release, settle to steady state, indices.
 
 use super::AssessError;
+use super::history::{HistoryOut, HistorySink, NoHistory, crosses};
 use super::indices::{
     EndState, Indices, Margins, Mechanism, PaperTorque, SettleParams, VerdictLimits, Window,
     verdict,
@@ -30,9 +31,13 @@ pub struct RunOptions {
     /// Keep every n-th sample in the history (1 = all); the indices use every step.
     pub record_every: u64,
     /// Most samples the history holds: past it, every other sample is dropped and the
-    /// interval doubled, so a long trace's history (its CSV and figures) stays within this
-    /// many rows whatever its length. The default holds 100 s at 1 ms.
+    /// interval doubled, so a long trace's history (its figures) stays within this many rows
+    /// whatever its length. The default holds 100 s at 1 ms. The history files are streamed
+    /// and never thinned ([`super::history`]).
     pub history_cap: usize,
+    /// How the history files are written (the caller opens the sink, [`run_condition_with`]
+    /// writes to it).
+    pub history_out: HistoryOut,
     /// The driver's target caliper pressure \[Pa\] (vehicle route): once the caliper pressure
     /// reaches it in a cycle, the pedal is held where it is until the profile's release comes
     /// down to it (a driver brakes to a deceleration, not to a travel: in a second cycle the
@@ -51,6 +56,7 @@ impl Default for RunOptions {
             // 1 ms at the default 0.1 ms step: smooth plots, CSVs of ~30k rows.
             record_every: 10,
             history_cap: 100_000,
+            history_out: HistoryOut::default(),
             target_pressure_pa: None,
             input: ProfileInput::PedalTravel,
         }
@@ -229,12 +235,78 @@ fn thin(history: &mut Vec<Sample>) {
     });
 }
 
+/// The two histories of a run: the capped one in memory (the figures') and the rows streamed
+/// to the sink (the files'), each keeping the step that reaches or passes each multiple of
+/// its interval ([`crosses`]) and the last sample.
+struct Histories<'a> {
+    kept: Vec<Sample>,
+    every: u64,
+    cap: usize,
+    sink: &'a mut dyn HistorySink,
+    sink_every: u64,
+    /// The time of the last row written to the sink.
+    streamed_t: Option<f64>,
+}
+
+impl<'a> Histories<'a> {
+    fn new(opts: &RunOptions, sink: &'a mut dyn HistorySink) -> Self {
+        let sink_every = sink.every_ticks().max(1);
+        Self {
+            kept: Vec::new(),
+            every: opts.record_every,
+            cap: opts.history_cap,
+            sink,
+            sink_every,
+            streamed_t: None,
+        }
+    }
+
+    /// The sample `s` of a step from tick `before` to tick `after`.
+    fn step(&mut self, before: u64, after: u64, s: &Sample) -> Result<(), AssessError> {
+        if crosses(before, after, self.sink_every) {
+            self.sink.write(s)?;
+            self.streamed_t = Some(s.t_s);
+        }
+        if crosses(before, after, self.every) {
+            self.kept.push(*s);
+            if self.kept.len() > self.cap {
+                thin(&mut self.kept);
+                self.every = self.every.saturating_mul(2);
+            }
+        }
+        Ok(())
+    }
+
+    /// Both histories with the run's last sample; the kept one.
+    fn end(mut self, last: &Sample) -> Result<Vec<Sample>, AssessError> {
+        if self.kept.last().map(|s| s.t_s) != Some(last.t_s) {
+            self.kept.push(*last);
+        }
+        if self.streamed_t != Some(last.t_s) {
+            self.sink.write(last)?;
+        }
+        Ok(self.kept)
+    }
+}
+
 /// Run `profile` through `sim` (a fresh loop at t = 0), settle, and compute the indices.
 /// `on_steps(n)` is called with the number of h_min ticks done since its last call.
 pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
     sim: &mut CoSimulation<H, S>,
     profile: &PedalProfile,
     opts: &RunOptions,
+    on_steps: impl FnMut(u64),
+) -> Result<ConditionRun, AssessError> {
+    run_condition_with(sim, profile, opts, &mut NoHistory, on_steps)
+}
+
+/// [`run_condition`] that also writes the history rows to `sink` as the loop produces them:
+/// the sample that reaches or passes each multiple of the sink's interval, and the last one.
+pub fn run_condition_with<H: HydraulicsUnit, S: SealUnit>(
+    sim: &mut CoSimulation<H, S>,
+    profile: &PedalProfile,
+    opts: &RunOptions,
+    sink: &mut dyn HistorySink,
     on_steps: impl FnMut(u64),
 ) -> Result<ConditionRun, AssessError> {
     opts.settle.validate()?;
@@ -244,8 +316,7 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
         ));
     }
     let h = sim.params().step_s;
-    let mut history = Vec::new();
-    let mut every = opts.record_every;
+    let mut histories = Histories::new(opts, sink);
     let mut progress = Progress {
         pending: 0,
         f: on_steps,
@@ -286,14 +357,7 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
         if let ProfileInput::Pressure { pedal_ratio } = opts.input {
             s.pedal_travel_m = s.hydraulics.master_piston_travel_m * pedal_ratio;
         }
-        // The history keeps the sample that reaches or passes each `every`-th tick.
-        if sim.ticks() / every > before / every {
-            history.push(s);
-            if history.len() > opts.history_cap {
-                thin(&mut history);
-                every = every.saturating_mul(2);
-            }
-        }
+        histories.step(before, sim.ticks(), &s)?;
         progress.add(sim.ticks() - before);
         Ok(s)
     };
@@ -353,9 +417,7 @@ pub fn run_condition<H: HydraulicsUnit, S: SealUnit>(
         }
     }
     progress.flush();
-    if history.last().map(|s| s.t_s) != Some(last.t_s) {
-        history.push(last);
-    }
+    let history = histories.end(&last)?;
     let indices = stroke.indices_at(&last, (reference, reference_gap), opts)?;
     Ok(ConditionRun {
         name: profile.name.clone(),
