@@ -80,7 +80,7 @@ run_asan() {
     so=fuzz/target/x86_64-unknown-linux-gnu/release/deps/libsealdrag.so
   else
     say "AddressSanitizer build of the cdylib ($found)"
-    RUSTFLAGS="-Zsanitizer=address" cargo +nightly build --release --lib \
+    RUSTFLAGS="-Zsanitizer=address" cargo +nightly build --release --lib --no-default-features \
       --target x86_64-unknown-linux-gnu --target-dir target/asan >"$LOGDIR/asan-build.log" 2>&1 ||
       die "ASan build (log: $LOGDIR/asan-build.log)"
     so=target/asan/x86_64-unknown-linux-gnu/release/libsealdrag.so
