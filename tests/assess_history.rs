@@ -4,7 +4,7 @@
 //! interval. The Parquet file against an independent reader is python_tests/test_history.py.
 
 use sealdrag::assess::history::{CONDITION_EVERY_S, TRACE_EVERY_S};
-use sealdrag::assess::report::{HISTORY_COLUMNS, history_csv, history_csv_header};
+use sealdrag::assess::report::{history_csv, history_csv_header};
 use sealdrag::assess::{
     Backend, ConditionRun, HistoryFormat, HistoryOut, HistoryWriter, ProfileRule, RunOptions,
     SettleParams, Setup, Trace, VehicleParams, parse_trace, run_trace_into,
@@ -169,6 +169,7 @@ fn an_unfinished_writer_leaves_only_part_files() {
 #[test]
 fn the_parquet_file_has_the_csvs_columns_and_rows() {
     use parquet::file::reader::{FileReader, SerializedFileReader};
+    use sealdrag::assess::report::HISTORY_COLUMNS;
     let s = setup(false);
     let dir = temp_dir("parquet");
     let r = run(&s, &dir, 1, &[HistoryFormat::Csv, HistoryFormat::Parquet]);
