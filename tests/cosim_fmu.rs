@@ -164,28 +164,7 @@ fn a_worker_loads_the_fmus_once_for_many_points() {
 #[test]
 fn the_adaptive_master_rolls_the_fmus_back_as_the_models() {
     let dir = fmu_dir();
-    let params = CosimParams {
-        adaptive: Some(sealdrag::cosim::AdaptiveParams::default()),
-        ..CosimParams::default()
-    };
-    let spec = ProfileSpec {
-        name: "short".into(),
-        max_pedal_mm: 15.0,
-        avg_pedal_rate_mmps: 30.0,
-        braking_time_s: 1.0,
-        apply_cycles: 1,
-        release_rate_mmps: None,
-        final_hold_mm: 0.0,
-    };
-    let profile = build_profile(&spec, &ProfileRule::default()).unwrap();
-    let opts = RunOptions {
-        settle: SettleParams {
-            min_settle_s: 0.2,
-            max_settle_s: 0.5,
-            ..SettleParams::default()
-        },
-        ..RunOptions::default()
-    };
+    let (params, profile, opts) = common::short_adaptive_case();
     let mut a = in_process(coarse_params(), Default::default(), params.clone()).unwrap();
     let ra = run_condition(&mut a, &profile, &opts, |_| {}).unwrap();
     let mut b = fmu::load(&dir, &coarse_params(), &Default::default(), params).unwrap();

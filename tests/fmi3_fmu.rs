@@ -14,6 +14,17 @@ fn fmi3_dir() -> std::path::PathBuf {
     fmus::packaged_into("fmu-fmi3-test")
 }
 
+/// The closed loop of the FMI 3.0 FMUs packaged under `dir`, on the coarse seal.
+fn load3(dir: &std::path::Path, params: CosimParams) -> fmu::Fmu3CoSimulation {
+    fmu::load3(
+        &dir.join(sealdrag::package::FMI3_DIR),
+        &coarse_params(),
+        &Default::default(),
+        params,
+    )
+    .unwrap()
+}
+
 fn entry(fmu: &std::path::Path, name: &str) -> Option<Vec<u8>> {
     let f = std::fs::File::open(fmu).unwrap();
     let mut z = zip::ZipArchive::new(f).unwrap();
@@ -105,13 +116,7 @@ fn fmi3_loop_equals_the_fmi2_loop() {
     let dir = fmi3_dir();
     let params = CosimParams::default();
     let mut a = fmu::load(&dir, &coarse_params(), &Default::default(), params.clone()).unwrap();
-    let mut b = fmu::load3(
-        &dir.join(sealdrag::package::FMI3_DIR),
-        &coarse_params(),
-        &Default::default(),
-        params,
-    )
-    .unwrap();
+    let mut b = load3(&dir, params);
     let (mut ra, mut rb) = (Vec::new(), Vec::new());
     // 0.4 s of the 15 mm pedal triangle (apply, stick, slide, release), 0.1 ms steps.
     for k in 1..=4000 {
@@ -458,41 +463,12 @@ fn fmi3_arrays_are_the_contact_fields_across_the_seal_width() {
 /// steps, the same rollbacks, no unlocated event and the same indices.
 #[test]
 fn the_adaptive_master_rolls_the_fmi3_fmus_back_as_the_fmi2_ones() {
-    use sealdrag::assess::{
-        ProfileRule, ProfileSpec, RunOptions, SettleParams, build_profile, run_condition,
-    };
+    use sealdrag::assess::run_condition;
     let dir = fmi3_dir();
-    let params = CosimParams {
-        adaptive: Some(sealdrag::cosim::AdaptiveParams::default()),
-        ..CosimParams::default()
-    };
-    let spec = ProfileSpec {
-        name: "short".into(),
-        max_pedal_mm: 15.0,
-        avg_pedal_rate_mmps: 30.0,
-        braking_time_s: 1.0,
-        apply_cycles: 1,
-        release_rate_mmps: None,
-        final_hold_mm: 0.0,
-    };
-    let profile = build_profile(&spec, &ProfileRule::default()).unwrap();
-    let opts = RunOptions {
-        settle: SettleParams {
-            min_settle_s: 0.2,
-            max_settle_s: 0.5,
-            ..SettleParams::default()
-        },
-        ..RunOptions::default()
-    };
+    let (params, profile, opts) = common::short_adaptive_case();
     let mut a = fmu::load(&dir, &coarse_params(), &Default::default(), params.clone()).unwrap();
     let ra = run_condition(&mut a, &profile, &opts, |_| {}).unwrap();
-    let mut b = fmu::load3(
-        &dir.join(sealdrag::package::FMI3_DIR),
-        &coarse_params(),
-        &Default::default(),
-        params,
-    )
-    .unwrap();
+    let mut b = load3(&dir, params);
     let rb = run_condition(&mut b, &profile, &opts, |_| {}).unwrap();
     assert!(
         ra.rejected_steps > 0,

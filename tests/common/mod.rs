@@ -180,3 +180,37 @@ pub fn run_of(
         held_seal_steps: 0,
     }
 }
+
+/// The short braking of the rollback tests (a 15 mm apply at 30 mm/s over 1 s, one cycle,
+/// then at most 0.5 s of settling) and the variable-step master's parameters: long enough
+/// for the master to roll steps back at the stick/slip and pad events.
+pub fn short_adaptive_case() -> (
+    sealdrag::cosim::CosimParams,
+    sealdrag::assess::PedalProfile,
+    sealdrag::assess::RunOptions,
+) {
+    use sealdrag::assess::{ProfileRule, ProfileSpec, RunOptions, SettleParams, build_profile};
+    let params = sealdrag::cosim::CosimParams {
+        adaptive: Some(sealdrag::cosim::AdaptiveParams::default()),
+        ..Default::default()
+    };
+    let spec = ProfileSpec {
+        name: "short".into(),
+        max_pedal_mm: 15.0,
+        avg_pedal_rate_mmps: 30.0,
+        braking_time_s: 1.0,
+        apply_cycles: 1,
+        release_rate_mmps: None,
+        final_hold_mm: 0.0,
+    };
+    let profile = build_profile(&spec, &ProfileRule::default()).expect("short profile");
+    let opts = RunOptions {
+        settle: SettleParams {
+            min_settle_s: 0.2,
+            max_settle_s: 0.5,
+            ..SettleParams::default()
+        },
+        ..RunOptions::default()
+    };
+    (params, profile, opts)
+}
