@@ -127,6 +127,25 @@ def test_cli_on_a_running_scheduler(cluster, cond_file, grid_df, tmp_path):
         assert (out / f).stat().st_size > 1000, f
 
 
+def test_run_defaults_are_the_commands():
+    """The package's run defaults (None in sweep and in the sweep command) are the ones
+    `sealdrag assess --help` prints: both read `PointOptions::default()`, so a change there
+    reaches both; the help of `python -m sealdrag sweep` shows them too."""
+    text = subprocess.run([str(fh.SEALDRAG_BIN), "assess", "--help"], capture_output=True,
+                          text=True, check=True).stdout
+
+    def cli_default(flag):
+        block = text.split(f"  {flag} <", 1)[1].split("\n  -", 1)[0]
+        return float(block.split("[default: ", 1)[1].split("]", 1)[0])
+
+    d = sealdrag.point_defaults()
+    assert d == {"step_s": cli_default("--step"), "max_settle_s": cli_default("--max-settle"),
+                 "temperature_c": cli_default("--temperature")}
+    help_text = subprocess.run([sys.executable, "-m", "sealdrag", "sweep", "--help"],
+                               capture_output=True, text=True, check=True).stdout
+    assert f"(default {d['step_s']:g})" in help_text
+
+
 def test_unknown_parameter_lists_close_matches():
     with pytest.raises(ValueError, match=r"seal_sqeeze.*did you mean.*seal_squeeze"):
         sealdrag.sweep(grid={"seal_sqeeze": [0.2]}, progress=False)

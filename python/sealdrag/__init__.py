@@ -9,7 +9,7 @@ extension); this package builds the parameter sets, distributes them and analyse
     sealdrag.ranking(df); sealdrag.plot(df, "out/sweep")
 """
 
-from ._sweep import conditions_json, grid_rows, param_names, sweep
+from ._sweep import conditions_json, grid_rows, param_names, point_defaults, sweep
 from .analysis import parameters, plot, ranking
 from .sampling import DEFAULT_TOLERANCES, TOLERANCE_SOURCES, latin_hypercube, monte_carlo
 
@@ -23,6 +23,7 @@ __all__ = [
     "param_names",
     "parameters",
     "plot",
+    "point_defaults",
     "ranking",
     "sweep",
 ]

@@ -63,9 +63,13 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--scheduler", metavar="tcp://HOST:8786",
                    help="a running Dask scheduler (default: a LocalCluster)")
     s.add_argument("--workers", type=int, help="LocalCluster workers (default: CPU count)")
-    s.add_argument("--step", type=float, default=1e-4, help="communication step [s]")
-    s.add_argument("--max-settle", type=float, default=5.0, help="longest settle time [s]")
-    s.add_argument("--temperature", type=float, default=23.0, help="seal temperature [degC]")
+    d = _sweep.point_defaults()
+    s.add_argument("--step", type=float,
+                   help=f"communication step [s] (default {d['step_s']:g})")
+    s.add_argument("--max-settle", type=float,
+                   help=f"longest settle time [s] (default {d['max_settle_s']:g})")
+    s.add_argument("--temperature", type=float,
+                   help=f"seal temperature [degC] (default {d['temperature_c']:g})")
     s.add_argument("--backend", choices=["in-process", "fmu"], default="in-process")
     s.add_argument("--fmu-dir", help="folder of the packaged FMUs (--backend fmu)")
     s.add_argument("--out", default="out/sweep", help="output folder (default out/sweep)")

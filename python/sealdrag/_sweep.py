@@ -37,6 +37,12 @@ def param_names() -> list[str]:
     return list(_core.param_names())
 
 
+def point_defaults() -> dict[str, float]:
+    """The run defaults of ``sealdrag assess`` that :func:`sweep` takes when given None:
+    ``step_s`` [s], ``max_settle_s`` [s] and ``temperature_c`` [degC]."""
+    return dict(_core.point_defaults())
+
+
 def conditions_json(conditions: Any = None) -> str:
     """The JSON text of a conditions file from ``conditions``: None (the built-in Table 5
     conditions), a path to a conditions file, a conditions-file dict, or a list of condition
@@ -101,9 +107,9 @@ def sweep(
     scheduler: Any = None,
     *,
     n_workers: int | None = None,
-    step_s: float = 1e-4,
-    max_settle_s: float = 5.0,
-    temperature_c: float = 23.0,
+    step_s: float | None = None,
+    max_settle_s: float | None = None,
+    temperature_c: float | None = None,
     backend: str = "in-process",
     fmu_dir: str | os.PathLike | None = None,
     progress: bool = True,
@@ -120,7 +126,8 @@ def sweep(
     scheduler: None (a LocalCluster of ``n_workers``, default the CPU count), an address such
     as ``"tcp://host:8786"`` (its workers need this package installed), or a
     ``dask.distributed.Client``.
-    step_s, max_settle_s, temperature_c: ``sealdrag assess --step/--max-settle/--temperature``.
+    step_s, max_settle_s, temperature_c: ``sealdrag assess --step/--max-settle/--temperature``;
+    None takes that command's default (:func:`point_defaults`).
     backend: "in-process" (default; the models called directly, the same numbers as the
     FMUs) or "fmu" with ``fmu_dir`` holding SealDrag.fmu and BrakeHydraulics.fmu.
 
@@ -135,8 +142,9 @@ def sweep(
         _core.check_settings(list(r.items()))
     text = conditions_json(conditions)
     names = _core.condition_names(text)
-    options = dict(step_s=step_s, max_settle_s=max_settle_s, temperature_c=temperature_c,
-                   backend=backend, fmu_dir=None if fmu_dir is None else str(fmu_dir))
+    given = dict(step_s=step_s, max_settle_s=max_settle_s, temperature_c=temperature_c)
+    options = {k: v for k, v in given.items() if v is not None}
+    options.update(backend=backend, fmu_dir=None if fmu_dir is None else str(fmu_dir))
     tasks = [(k, c) for k in range(len(rows)) for c in range(len(names))]
 
     from dask.distributed import Client, as_completed

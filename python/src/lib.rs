@@ -123,6 +123,19 @@ fn condition_names(conditions_json: &str) -> PyResult<Vec<String>> {
     Ok(specs.into_iter().map(|s| s.condition.name).collect())
 }
 
+/// The run defaults of `sealdrag assess` (`PointOptions::default()`, their one home):
+/// `step_s` [s], `max_settle_s` [s] and `temperature_c` [°C].
+#[pyfunction]
+fn point_defaults() -> std::collections::BTreeMap<&'static str, f64> {
+    let o = PointOptions::default();
+    [
+        ("step_s", o.step_s),
+        ("max_settle_s", o.max_settle_s),
+        ("temperature_c", o.temperature_c),
+    ]
+    .into()
+}
+
 /// Run condition `index` of `conditions_json` with `settings` (name, value) applied in order;
 /// returns the `sealdrag assess --json` row of it as JSON text, plus `steady` and `t_end_s`.
 /// The GIL is released while the loop runs. With `backend="fmu"` the FMUs are loaded once per
@@ -187,6 +200,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(condition_names, m)?)?;
     m.add_function(wrap_pyfunction!(check_settings, m)?)?;
     m.add_function(wrap_pyfunction!(default_tolerances_json, m)?)?;
+    m.add_function(wrap_pyfunction!(point_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(run_point, m)?)?;
     m.add_function(wrap_pyfunction!(fmu_loads, m)?)?;
     m.add_function(wrap_pyfunction!(release_fmus, m)?)?;
