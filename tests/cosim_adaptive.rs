@@ -21,11 +21,12 @@ fn setup(adaptive: bool) -> sealdrag::assess::Setup {
 }
 
 /// A free pad's gap (the fixed answer has no pad force) \[m\]: where the piston stops on the
-/// release is where the seal sticks again, which either master places to within one step; at
-/// the piston's return speed of about 1 mm/s, 0.1 ms is 0.1 µm. Halving the fixed step moves
-/// this gap by 0.08 µm (condition 1 at squeeze 0.2, 2750 kg), the variable step by up to
-/// 0.24 µm over the default map. It is no margin of a verdict (a free pad is micrometres
-/// from the disc), but it is over the 0.1 µm: the variable step stays opt-in.
+/// release is where the seal sticks again, and the numerics do not fix that point to 0.1 µm
+/// (docs/cosim.md, "Where it is weaker"; `scripts/free_pad_gaps.sh` over the default map):
+/// halving the fixed step moves this gap by up to 0.09 µm, solving the film at every step
+/// (`film_lag_max_s = 0`) by up to 0.36 µm, the variable step by up to 0.24 µm. It is no
+/// margin of a verdict (a free pad is micrometres from the disc), but it is over the issue's
+/// 0.1 µm: the variable step stays opt-in.
 const FREE_PAD_GAP_TOLERANCE_M: f64 = 0.3e-6;
 
 /// `a` (variable step) gives `f`'s (fixed step) answers within the module's tolerances;
