@@ -573,3 +573,40 @@ fn sliding_steps_do_not_freeze_short_of_the_steady_state() {
         steady.friction_n
     );
 }
+
+/// A slow slip that the piston drives does not stick and slip on alternate steps at a short
+/// step. The history is condition 1's from 3.4 s on (the loop's own figures at the default
+/// step): the piston at 0.10666 mm/s, the pressure rising at 0.4564 MPa/s from 79 kPa. The
+/// seal first sticks until its shear reaches the breakaway (58.5 N at k_t ≈ 2.53e5 N/m: about
+/// 0.23 mm of travel, 2.2 s), then slides with a kinetic friction within a millinewton under
+/// the breakaway. At 25 µs k_t·v·Δt is 0.7 mN. Without the stick test's margin for a
+/// continuing slip (`mapping::stick_margin_n`) the seal sticks and slips on alternate steps
+/// here at 25 µs: 12,242 switches, and an end friction 0.38 N off the 0.1 ms one (measured
+/// with the margin set to 0). So the test asks for one switch (the breakaway) at either
+/// step, and the same end friction within 0.05 N: ten times the difference that first-order
+/// time stepping gives between these steps (the film's time term,
+/// `time_step_convergence_is_first_order`: ~3e-3 N per halving at 0.1 ms), and an eighth of
+/// the chatter's. Measured with the margin: 6e-4 N.
+#[test]
+fn a_slow_driven_slip_does_not_chatter_at_a_short_step() {
+    let p = SealParams::default();
+    let at = |t: f64| input(1.0666e-4, 7.9131e4 + 4.5634e5 * t, 23.0);
+    let run_h = |h: f64| -> (usize, f64) {
+        let mut seal = SealDrag::new(p.clone()).unwrap();
+        let n = (3.2 / h).round() as usize;
+        let (mut switches, mut stuck, mut f) = (0, true, 0.0);
+        for k in 0..n {
+            let o = seal
+                .step(&at((k + 1) as f64 * h), h)
+                .unwrap_or_else(|e| panic!("h = {h}, step {k}: {e:?}"));
+            switches += usize::from(o.stuck != stuck);
+            (stuck, f) = (o.stuck, o.friction_force_n);
+        }
+        (switches, f)
+    };
+    let (coarse, fine) = (run_h(1e-4), run_h(2.5e-5));
+    eprintln!("0.1 ms: {coarse:?}; 25 us: {fine:?}");
+    assert_eq!(coarse.0, 1, "{coarse:?}");
+    assert_eq!(fine.0, 1, "{fine:?}");
+    assert!((coarse.1 - fine.1).abs() < 0.05, "{coarse:?} vs {fine:?}");
+}

@@ -195,6 +195,7 @@ impl<'a> Machine<'a> {
         let (st, tr) = (&self.st, &self.tr);
         let ask = Ask {
             shear_n: st.kt_n_per_m * tr.e_trial,
+            stick_margin_n: stick_margin_n(st, tr),
             driven: Slip::driven(tr),
             drive_mps: tr.relative_speed_mps,
             lag_s: st.dt_s + start.lag_s,
@@ -221,7 +222,7 @@ impl<'a> Machine<'a> {
         // The film's step: this one and the ones since the last solve.
         let dt_film_s = self.st.dt_s + from.lag_s;
         let fb = fb_pred.unwrap_or(from.breakaway_n);
-        if (self.st.kt_n_per_m * self.tr.e_trial).abs() > fb {
+        if slips(&self.st, &self.tr, fb) {
             return self.slip(from, dt_film_s, fb);
         }
         self.stage = Stage::AtRest { from, dt_film_s };
@@ -237,7 +238,7 @@ impl<'a> Machine<'a> {
         sol: &ContactSolution,
     ) -> Result<Next, SolveError> {
         let fb = sol.breakaway_friction_n;
-        if (self.st.kt_n_per_m * self.tr.e_trial).abs() > fb {
+        if slips(&self.st, &self.tr, fb) {
             return self.slip(from, dt_film_s, fb);
         }
         let m = Mapped::stuck(self.st.state, &self.tr, self.st.kt_n_per_m, true, fb);
@@ -444,6 +445,26 @@ impl Trial {
             relative_speed_mps: input.velocity_mps - (shift - s.shift_m) / dt,
         }
     }
+}
+
+/// How far below the breakaway the trial shear of this step still slips \[N\]: for a slip
+/// that goes on ([`Slip::continuing`]) the force resolution of a slip solve
+/// ([`SLIP_FORCE_REL_TOL`]·shear + [`SLIP_FORCE_ABS_TOL_N`]), else 0. A continuing slip
+/// holds its shear at the kinetic friction, so its next trial exceeds that by k_t·v·Δt.
+/// Where the kinetic friction lies within that resolution below the breakaway, a bare
+/// comparison would stick and slip on alternate steps once k_t·v·Δt falls under the
+/// difference, so the film would see a chatter set by Δt instead of the slip.
+fn stick_margin_n(st: &Step, tr: &Trial) -> f64 {
+    if Slip::continuing(st.state, tr) {
+        SLIP_FORCE_REL_TOL * (st.kt_n_per_m * tr.e_trial).abs() + SLIP_FORCE_ABS_TOL_N
+    } else {
+        0.0
+    }
+}
+
+/// The stick test of a step on the breakaway `fb` \[N\]: does its trial shear slip?
+fn slips(st: &Step, tr: &Trial, fb: f64) -> bool {
+    (st.kt_n_per_m * tr.e_trial).abs() > fb - stick_margin_n(st, tr)
 }
 
 /// A slipping step: its direction and slip speed.
@@ -701,6 +722,49 @@ mod tests {
             solved(45.0, f64::NAN)
         });
         assert!(matches!(r, Err(SolveError::NotConverged { .. })), "{r:?}");
+    }
+
+    /// By hand: a seal that slipped towards the disc last step, its shear held at 49.990 N
+    /// (d = 49.99 µm), is driven on at v = 1 µm/s. Over 1 ms the trial shear is
+    /// k_t·(d + v·Δt) = 49.991 N, 9 mN under the breakaway of 50 N. The slip solve's force
+    /// resolution is 1e-4·49.991 + 1e-3 ≈ 6.0 mN, so the seal sticks. From d = 49.996 µm the
+    /// trial is 49.997 N, 3 mN under: within the resolution, the slip goes on at the drive
+    /// speed (the shear returns to the last: 1 µm/s) and the film is solved sliding. The same
+    /// 49.997 N from a stuck seal meets the bare breakaway and sticks.
+    #[test]
+    fn a_continuing_slip_goes_on_within_the_slip_resolution_under_the_breakaway() {
+        let slipping = |d_m: f64| SlipState {
+            deflection_m: d_m,
+            slip_dir: 1,
+            ..Default::default()
+        };
+        let at_rest_film = |_: &Request| solved(50.0, -49.99);
+        // 9 mN under the breakaway: outside the resolution, stuck.
+        let (m, asked) = run(
+            &slipping(49.99e-6),
+            1e-6,
+            [start(50.0, 0.0); 2],
+            at_rest_film,
+        );
+        let m = m.unwrap();
+        assert!(!m.slipped, "{m:?}");
+        assert!(matches!(asked[1], Request::AtRest { .. }));
+        // 3 mN under: the slip goes on at the drive speed.
+        let (m, asked) = run(&slipping(49.996e-6), 1e-6, [start(50.0, 0.0); 2], |_| {
+            solved(50.0, -49.996)
+        });
+        let m = m.unwrap();
+        assert!(m.slipped && m.mode == 1, "{m:?}");
+        assert!(matches!(asked[1], Request::Sliding { .. }), "{asked:?}");
+        assert!((m.v_slip - 1e-6).abs() < 1e-15, "{}", m.v_slip);
+        assert!((m.s.deflection_m - 49.996e-6).abs() < 1e-15);
+        // The same trial from a stuck seal: the bare breakaway, stuck.
+        let stuck = SlipState {
+            deflection_m: 49.996e-6,
+            ..Default::default()
+        };
+        let (m, _) = run(&stuck, 1e-6, [start(50.0, 0.0); 2], |_| solved(50.0, 0.0));
+        assert!(!m.unwrap().slipped);
     }
 
     /// By hand: a still piston and a held shear of 60 N (d = 60 µm) past a breakaway of

@@ -125,6 +125,9 @@ pub struct Ask {
     /// The trial shear force k_t·e_trial of the step's elastic predictor \[N\] (its sign is the
     /// direction a slip would take).
     pub shear_n: f64,
+    /// How far below the breakaway the shear still slips \[N\]: the slip solve's force
+    /// resolution for a slip that goes on, 0 otherwise (`mapping::stick_margin_n`).
+    pub stick_margin_n: f64,
     /// Whether the piston drives a slip (moves the way of the shear relative to the seal's
     /// neutral position), and that drive v − ṡ [m/s].
     pub driven: bool,
@@ -150,7 +153,7 @@ pub enum Between {
 /// A step that skips the solve, with the film's `q` extrapolated \[N\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Skip {
-    /// Stuck within the breakaway.
+    /// Stuck within the breakaway (less [`Ask::stick_margin_n`]).
     Stuck(f64),
     /// A slip the piston drives, at the kinetic friction.
     Slip(f64),
@@ -317,7 +320,7 @@ impl Trend {
         let Some(fb_hat) = self.breakaway_ahead(lag_s) else {
             return Between::Break;
         };
-        if ask.shear_n.abs() <= fb_hat {
+        if ask.shear_n.abs() <= fb_hat - ask.stick_margin_n {
             return match self.classify(0, lag_s, p, t_c, 0.0, par) {
                 Verdict::Extrapolate(_) => Between::Skip(Skip::Stuck(fb_hat)),
                 Verdict::Due => Between::Due(fb_hat),

@@ -13,7 +13,10 @@
 //! * elastic predictor: the seal tip moves with the piston, d_trial = d + v·Δt, and the
 //!   neutral position moves with the pressure, e_trial = d_trial − s(p);
 //! * if |k_t·e_trial| ≤ F_b (the breakaway of the film at zero sliding speed, from a time
-//!   step of the film at V = 0) the seal sticks: d = d_trial, force on the piston −k_t·e;
+//!   step of the film at V = 0) the seal sticks: d = d_trial, force on the piston −k_t·e. A
+//!   slip that goes on keeps slipping down to F_b less the slip solve's force resolution
+//!   (`mapping::stick_margin_n`), so a kinetic friction just under the breakaway does not
+//!   stick and slip on alternate steps;
 //! * else it slips **in the direction of its shear**, never of the piston velocity, and
 //!   the force is the kinetic friction F_k of the film step at the slip speed, opposing the
 //!   slip: e = sign(e_trial)·F_k/k_t (F_k capped at k_t·|e_trial|: a slip only relaxes the
