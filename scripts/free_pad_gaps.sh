@@ -8,7 +8,7 @@
 # more than 0.1 um, and the largest difference of a drag torque beyond 1 % or 0.01 N m (the
 # variable-step master's agreement test, tests/cosim_adaptive.rs) as a multiple of that.
 #
-#   scripts/free_pad_gaps.sh            # about 4 minutes on 2 cores
+#   scripts/free_pad_gaps.sh            # about 2 minutes on 2 cores
 #   SEALDRAG=path/to/sealdrag scripts/free_pad_gaps.sh
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)

@@ -5,7 +5,7 @@
 # 0.0125 ms. Prints per condition and run the verdict, the drag torque, both pad forces and
 # the advance margin.
 #
-#   scripts/step_convergence.sh            # about 1 minute on 2 cores
+#   scripts/step_convergence.sh            # about 20 s on 2 cores
 #   SEALDRAG=path/to/sealdrag scripts/step_convergence.sh
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
