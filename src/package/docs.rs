@@ -121,7 +121,9 @@ a period of {period_ms:.1} ms. A one-step lag of a spring is stable below 2/&ome
 {stable_ms:.1} ms; {max_ms} ms is a tenth of the period, rounded down. The stiff pair, the pads
 on the piston (a {pad_ms:.2} ms period), is inside BrakeHydraulics and integrated there on its
 own sub-steps, so it does not bound the step. A stiffer or colder seal shortens the period
-(k_t grows with the seal's modulus); scale the step with √(m/k_t). The FMUs accept a variable
+(k_t grows with the seal's modulus); scale the step with √(m/k_t). Shorter steps are fine:
+from 0.2 down to 0.0125 ms the project's built-in conditions move their drag torques by at
+most 1.4 % (the project's scripts/step_convergence.sh). The FMUs accept a variable
 step (the project's variable-step master runs 0.1 to 2 ms). Inputs are held over a step
 (<code>canInterpolateInputs="false"</code>): set them as step values, not as ramps.</p>"#,
         h_ms = h * 1e3,
