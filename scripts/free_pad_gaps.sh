@@ -11,24 +11,13 @@
 #   scripts/free_pad_gaps.sh            # about 2 minutes on 2 cores
 #   SEALDRAG=path/to/sealdrag scripts/free_pad_gaps.sh
 set -euo pipefail
-ROOT=$(cd "$(dirname "$0")/.." && pwd)
-BIN=${SEALDRAG:-$ROOT/target/release/sealdrag}
-[[ -x "$BIN" ]] || { echo "no $BIN: run 'cargo build --release' first" >&2; exit 2; }
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+source "$(dirname "$0")/assess_runs.sh"
 map=(--map seal_squeeze=0.1,0.15,0.2,0.25 --map vehicle_mass_kg=2000,2750,3500)
-run() {
-  local name=$1
-  shift
-  echo "  $name: sealdrag assess --backend in-process ${map[*]} $*" >&2
-  "$BIN" assess --backend in-process --json --samples 0 "${map[@]}" --out "$out/$name" "$@" \
-    >"$out/$name.json"
-}
 echo "running the default verdict map four times:" >&2
-run reference
-run half-step --step 5e-5
-run film-every-step --set film_lag_max_s=0
-run variable-step --adaptive
+run reference "${map[@]}"
+run half-step "${map[@]}" --step 5e-5
+run film-every-step "${map[@]}" --set film_lag_max_s=0
+run variable-step "${map[@]}" --adaptive
 python3 - "$out" <<'EOF'
 import json
 import sys

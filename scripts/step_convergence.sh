@@ -8,23 +8,12 @@
 #   scripts/step_convergence.sh            # about 20 s on 2 cores
 #   SEALDRAG=path/to/sealdrag scripts/step_convergence.sh
 set -euo pipefail
-ROOT=$(cd "$(dirname "$0")/.." && pwd)
-BIN=${SEALDRAG:-$ROOT/target/release/sealdrag}
-[[ -x "$BIN" ]] || { echo "no $BIN: run 'cargo build --release' first" >&2; exit 2; }
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+source "$(dirname "$0")/assess_runs.sh"
 steps=(2e-4 1e-4 5e-5 2.5e-5 1.25e-5)
-run() {
-  local name=$1
-  shift
-  echo "  sealdrag assess --backend in-process --no-map $*" >&2
-  "$BIN" assess --backend in-process --no-map --samples 0 --fields none --json "$@" \
-    --out "$out/$name" >"$out/$name.json"
-}
 for h in "${steps[@]}"; do
-  run "$h" --step "$h"
+  run "$h" --no-map --fields none --step "$h"
 done
-run adaptive --adaptive --step 1.25e-5
+run adaptive --no-map --fields none --adaptive --step 1.25e-5
 python3 - "$out" "${steps[@]}" <<'EOF'
 import json
 import sys
