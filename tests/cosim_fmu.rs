@@ -3,9 +3,7 @@
 //! same library code with the same inputs in the same order, so they must agree bit for bit;
 //! any difference means the FMU binding or the adapter changes a number.
 
-use sealdrag::assess::{
-    ProfileRule, ProfileSpec, RunOptions, SettleParams, build_profile, run_condition,
-};
+use sealdrag::assess::run_condition;
 use sealdrag::cosim::{CosimError, CosimParams, fmu, in_process};
 use std::path::PathBuf;
 
@@ -31,24 +29,7 @@ fn fmu_loop_matches_in_process_loop_bitwise() {
 #[test]
 fn fmu_assessment_indices_match_in_process() {
     let dir = fmu_dir();
-    let spec = ProfileSpec {
-        name: "short".into(),
-        max_pedal_mm: 15.0,
-        avg_pedal_rate_mmps: 30.0,
-        braking_time_s: 1.0,
-        apply_cycles: 1,
-        release_rate_mmps: None,
-        final_hold_mm: 0.0,
-    };
-    let profile = build_profile(&spec, &ProfileRule::default()).unwrap();
-    let opts = RunOptions {
-        settle: SettleParams {
-            min_settle_s: 0.2,
-            max_settle_s: 0.5,
-            ..SettleParams::default()
-        },
-        ..RunOptions::default()
-    };
+    let (profile, opts) = common::short_case();
     let params = CosimParams::default();
     let mut a = in_process(coarse_params(), Default::default(), params.clone()).unwrap();
     let mut b = fmu::load(&dir, &coarse_params(), &Default::default(), params).unwrap();
@@ -106,24 +87,7 @@ fn fmu_parameters_set_by_name_reach_the_model() {
 fn a_worker_loads_the_fmus_once_for_many_points() {
     let dir = fmu_dir();
     let params = CosimParams::default();
-    let spec = ProfileSpec {
-        name: "short".into(),
-        max_pedal_mm: 15.0,
-        avg_pedal_rate_mmps: 30.0,
-        braking_time_s: 1.0,
-        apply_cycles: 1,
-        release_rate_mmps: None,
-        final_hold_mm: 0.0,
-    };
-    let profile = build_profile(&spec, &ProfileRule::default()).unwrap();
-    let opts = RunOptions {
-        settle: SettleParams {
-            min_settle_s: 0.2,
-            max_settle_s: 0.5,
-            ..SettleParams::default()
-        },
-        ..RunOptions::default()
-    };
+    let (profile, opts) = common::short_case();
     let unzipped = || {
         let prefix = format!("sealdrag-fmu-{}-", std::process::id());
         std::fs::read_dir(std::env::temp_dir())

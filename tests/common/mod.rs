@@ -181,19 +181,10 @@ pub fn run_of(
     }
 }
 
-/// The short braking of the rollback tests (a 15 mm apply at 30 mm/s over 1 s, one cycle,
-/// then at most 0.5 s of settling) and the variable-step master's parameters: long enough
-/// for the master to roll steps back at the stick/slip and pad events.
-pub fn short_adaptive_case() -> (
-    sealdrag::cosim::CosimParams,
-    sealdrag::assess::PedalProfile,
-    sealdrag::assess::RunOptions,
-) {
+/// A short braking: a 15 mm apply at 30 mm/s over 1 s, one cycle, then at most 0.5 s of
+/// settling (the FMU-against-in-process assessment and the rollback tests).
+pub fn short_case() -> (sealdrag::assess::PedalProfile, sealdrag::assess::RunOptions) {
     use sealdrag::assess::{ProfileRule, ProfileSpec, RunOptions, SettleParams, build_profile};
-    let params = sealdrag::cosim::CosimParams {
-        adaptive: Some(sealdrag::cosim::AdaptiveParams::default()),
-        ..Default::default()
-    };
     let spec = ProfileSpec {
         name: "short".into(),
         max_pedal_mm: 15.0,
@@ -212,5 +203,20 @@ pub fn short_adaptive_case() -> (
         },
         ..RunOptions::default()
     };
+    (profile, opts)
+}
+
+/// [`short_case`] with the variable-step master's parameters: long enough for the master to
+/// roll steps back at the stick/slip and pad events.
+pub fn short_adaptive_case() -> (
+    sealdrag::cosim::CosimParams,
+    sealdrag::assess::PedalProfile,
+    sealdrag::assess::RunOptions,
+) {
+    let params = sealdrag::cosim::CosimParams {
+        adaptive: Some(sealdrag::cosim::AdaptiveParams::default()),
+        ..Default::default()
+    };
+    let (profile, opts) = short_case();
     (params, profile, opts)
 }
