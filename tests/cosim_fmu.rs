@@ -82,22 +82,13 @@ fn fmu_parameters_set_by_name_reach_the_model() {
 /// A sweep's worker loads the FMUs once (issue 23, item 4): one `FmuLoader` runs four
 /// points, unzipping and loading the pair once and instantiating it per run, and each run
 /// equals a loop of freshly loaded FMUs bit for bit (an instance of a loaded library starts
-/// from nothing of the previous run). Dropping the loader leaves no unzipped directory.
+/// from nothing of the previous run). The loader holds the loaded pair, whose unzipped copies go
+/// with the last handle (`fmi_import_own::a_loaded_fmu_removes_its_unzipped_copy_with_its_last_instance`).
 #[test]
 fn a_worker_loads_the_fmus_once_for_many_points() {
     let dir = fmu_dir();
     let params = CosimParams::default();
     let (profile, opts) = common::short_case();
-    let unzipped = || {
-        let prefix = format!("sealdrag-fmu-{}-", std::process::id());
-        std::fs::read_dir(std::env::temp_dir())
-            .unwrap()
-            .filter(|e| {
-                e.as_ref()
-                    .is_ok_and(|e| e.file_name().to_string_lossy().starts_with(&prefix))
-            })
-            .count()
-    };
     let mut loader = fmu::FmuLoader::default();
     for friction in [0.05, 0.07, 0.09, 0.07] {
         let seal = sealdrag::seal::SealParams {
@@ -118,8 +109,6 @@ fn a_worker_loads_the_fmus_once_for_many_points() {
         assert_eq!(a.steps, b.steps);
     }
     assert_eq!(loader.loads(), 1);
-    drop(loader);
-    assert_eq!(unzipped(), 0, "unzipped FMUs left behind");
 }
 
 /// The variable-step master rolls the FMUs back with fmi2GetFMUstate/fmi2SetFMUstate as it

@@ -4,7 +4,7 @@
 
 use crate::common::{self, fmus};
 
-use sealdrag::fmi2::import::Fmu2Slave;
+use sealdrag::fmi2::import::{Fmu2Slave, LoadedFmu2};
 use sealdrag::fmi2::types::{fmi2Discard, fmi2Error};
 use sealdrag::seal::{SealDrag, SealInput};
 use sealdrag::units::KELVIN_OFFSET;
@@ -53,6 +53,32 @@ fn seal_fmu_through_own_importer_matches_physics() {
     assert!((s.time() - 0.02).abs() < 1e-12);
     assert!((s.last_successful_time().unwrap() - 0.02).abs() < 1e-12);
     s.terminate().unwrap();
+}
+
+/// A loaded FMU's unzipped copy lives while a handle or an instance does, and is removed
+/// with the last of them: a sweep that loads once per worker leaves nothing in the temporary
+/// directory. (Each load has a directory of its own, so this holds whatever other tests of
+/// the process unzip meanwhile.)
+#[test]
+fn a_loaded_fmu_removes_its_unzipped_copy_with_its_last_instance() {
+    let unit = LoadedFmu2::load(&fmus::seal_fmu()).unwrap();
+    let dir = unit.dir().to_path_buf();
+    assert!(
+        dir.join("modelDescription.xml").is_file(),
+        "{}",
+        dir.display()
+    );
+    let a = Fmu2Slave::instantiate(&unit, "a").unwrap();
+    let b = Fmu2Slave::instantiate(&unit, "b").unwrap();
+    drop(unit);
+    drop(a);
+    assert!(dir.is_dir(), "removed while an instance still uses it");
+    drop(b);
+    assert!(
+        !dir.exists(),
+        "unzipped copy left behind: {}",
+        dir.display()
+    );
 }
 
 #[test]

@@ -362,6 +362,12 @@ impl LoadedFmu2 {
         &self.description
     }
 
+    /// The directory the FMU is unzipped into (its `resources/` are there): removed when the
+    /// last instance and handle are dropped.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
     fn load_into(fmu: &Path, dir: &Path) -> Result<Self, ImportError> {
         let description = ImportedDescription::parse(&unzip_model_description(fmu, dir)?)?;
         let so = dir
