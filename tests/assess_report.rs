@@ -266,8 +266,12 @@ fn verdict_map_json_shape_and_svg_cells() {
     assert_eq!(c["drag_torque_nm"], 12.0);
     assert_eq!(pts[1]["conditions"][0]["error"], "seal step failed");
     assert!(v["conditions"].as_array().unwrap().is_empty());
-    let s = svg(&m, 5.0);
+    let s = svg(&m, "Rollback map: k_t × pad", 5.0);
     assert!(s.starts_with("<svg") && s.trim_end().ends_with("</svg>"));
+    assert!(
+        s.contains(">Rollback map: k_t × pad (drag: thick frame"),
+        "its own title"
+    );
     assert_eq!(
         s.matches("<rect class=\"cell\"").count(),
         2,

@@ -412,8 +412,8 @@ fn esc(s: &str) -> String {
         .replace('>', "&gt;")
 }
 
-/// The map as SVG: a column per grid point, a row per condition.
-pub fn svg(m: &VerdictMap, threshold_nm: f64) -> String {
+/// The map as SVG under `title`: a column per grid point, a row per condition.
+pub fn svg(m: &VerdictMap, title: &str, threshold_nm: f64) -> String {
     let (cw, ch, left, top) = (100.0, 56.0, 130.0, 120.0);
     let w = (left + cw * m.points.len() as f64 + 20.0).max(700.0);
     let h = top + ch * m.conditions.len() as f64 + 120.0;
@@ -428,7 +428,8 @@ pub fn svg(m: &VerdictMap, threshold_nm: f64) -> String {
     let mut s = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" \
          font-family=\"sans-serif\" font-size=\"11\">\n<rect width=\"{w}\" height=\"{h}\" fill=\"white\"/>\n\
-         <text x=\"10\" y=\"18\" font-size=\"14\">Verdict map: drag (thick frame) / clear, steady drag torque as colour</text>\n"
+         <text x=\"10\" y=\"18\" font-size=\"14\">{} (drag: thick frame; steady drag torque as colour)</text>\n",
+        esc(title)
     );
     for (k, p) in m.points.iter().enumerate() {
         let x = left + cw * k as f64;

@@ -404,7 +404,7 @@ impl Outcome {
         let mut extra = String::new();
         for (m, title, file) in self.maps.titled() {
             create_dir(out)?;
-            let svg = map::svg(m, setup.run.limits.drag_torque_nm);
+            let svg = map::svg(m, title, setup.run.limits.drag_torque_nm);
             sealdrag::assess::output::write(&out.join(file), &svg)?;
             extra.push_str(&map::markdown(m, title, file));
         }
