@@ -1104,7 +1104,8 @@ fn figures_json(
             "wall_s_1_worker": f.mc.wall_s_1,
             "scaling_2_over_1": f.mc.scaling(),
             "via": "in-process, variable-step master (AdaptiveParams::default), \
-                    the default tolerances, seed 22",
+                    the default tolerances, seed 22; a loop's CPU time: the median of 5 \
+                    loops after an untimed one",
         },
         "long_trace": {
             "trace_s": f.trace.trace_s,

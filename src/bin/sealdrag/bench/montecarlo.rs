@@ -16,7 +16,7 @@ use std::time::Instant;
 /// The figures of item 6.
 #[derive(Debug, Clone, Copy)]
 pub struct McFigures {
-    /// CPU seconds of one condition-2 loop, variable-step master.
+    /// CPU seconds of one condition-2 loop, variable-step master (median of [`TIMED_LOOPS`]).
     pub loop_cpu_s: f64,
     /// The same loop at the fixed step (no target; for comparison).
     pub loop_cpu_s_fixed: f64,
@@ -59,8 +59,12 @@ fn setup(adaptive: bool) -> Setup {
     })
 }
 
-/// CPU seconds of the second condition-2 loop in this thread (the first pays what a process
-/// builds once).
+/// Timed loops of [`loop_cpu`], after one untimed loop.
+const TIMED_LOOPS: usize = 5;
+
+/// CPU seconds of one condition-2 loop in this thread: the median of [`TIMED_LOOPS`] loops
+/// after a first one, which pays what a process builds once. The same loop costs the same
+/// instructions every time, so the spread is the machine's (a shared host's neighbours).
 fn loop_cpu(adaptive: bool) -> anyhow::Result<f64> {
     let setup = setup(adaptive);
     let spec = builtin_conditions()
@@ -68,10 +72,14 @@ fn loop_cpu(adaptive: bool) -> anyhow::Result<f64> {
         .find(|c| c.condition.name == "condition 2")
         .context("no built-in condition 2")?;
     run_one(&setup, &spec, &mut |_| {})?;
-    let t0 = Instant::now();
-    let c0 = thread_cpu_s(t0);
-    run_one(&setup, &spec, &mut |_| {})?;
-    Ok(thread_cpu_s(t0) - c0)
+    let mut cpu = Vec::with_capacity(TIMED_LOOPS);
+    for _ in 0..TIMED_LOOPS {
+        let t0 = Instant::now();
+        let c0 = thread_cpu_s(t0);
+        run_one(&setup, &spec, &mut |_| {})?;
+        cpu.push(thread_cpu_s(t0) - c0);
+    }
+    Ok(super::median(&mut cpu))
 }
 
 /// Wall seconds of the Monte Carlo of `samples` on `jobs` workers.
