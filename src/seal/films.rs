@@ -100,25 +100,11 @@ impl FilmLevel {
 /// real mean gap (the storage of the time term): the film state of the next step.
 pub fn fluid_content_into(params: &SealParams, sol: &ContactSolution, out: &mut Vec<f64>) {
     let sigma = params.composite_roughness_m();
-    out.clear();
-    // A one-column solve is broadcast along each row, so neighbours repeat bitwise: the GW
-    // integral is evaluated once per distinct (p_f, h) in a run (ny instead of nx·ny times).
-    let mut last: Option<(f64, f64, f64)> = None;
-    out.extend(
-        sol.fluid_pressure_pa
-            .iter()
-            .zip(&sol.separation_m)
-            .map(|(&p, &h)| match last {
-                Some((lp, lh, m)) if lp.to_bits() == p.to_bits() && lh.to_bits() == h.to_bits() => {
-                    m
-                }
-                _ => {
-                    let m =
-                        fluid::density_kg_m3(params, p) * contact::expected_gap_m(sigma, h / sigma);
-                    last = Some((p, h, m));
-                    m
-                }
-            }),
+    let fields = (&sol.fluid_pressure_pa[..], &sol.separation_m[..]);
+    sol.per_cell_into(
+        fields,
+        |p, h| fluid::density_kg_m3(params, p) * contact::expected_gap_m(sigma, h / sigma),
+        out,
     );
 }
 

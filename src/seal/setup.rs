@@ -86,10 +86,11 @@ pub(super) fn setup(req: &SolveRequest, ws: &mut Workspace, kernel: &mut PistonK
     let p_sc_max = stat.profile_pa.iter().cloned().fold(0.0, f64::max);
     let dx_full = std::f64::consts::PI * params.piston_diameter_m / nx_full as f64;
     let dy = wc / ny as f64;
-    ensure_roughness(params, nx_full * ny, ws);
+    ensure_roughness(params, (nx_full, ny), ws);
     let reduce = nx_full > 1
         && params.solver_kind() == SolverKind::Fast
-        && x_invariant(&ws.rough, wear, nx_full, ny);
+        && ws.rough_x_invariant
+        && wear.is_none_or(|w| x_invariant(w, nx_full));
     ws.reduced = reduce;
     let (nx, dx) = if reduce {
         (1, dx_full * nx_full as f64)
@@ -136,8 +137,10 @@ pub(super) fn setup(req: &SolveRequest, ws: &mut Workspace, kernel: &mut PistonK
     }
 }
 
-/// The roughness realisation (eq. 6): depends on the parameters and the grid only.
-fn ensure_roughness(params: &SealParams, n: usize, ws: &mut Workspace) {
+/// The roughness realisation (eq. 6) and whether it is x-invariant: they depend on the
+/// parameters and the grid only.
+fn ensure_roughness(params: &SealParams, (nx_full, ny): (usize, usize), ws: &mut Workspace) {
+    let n = nx_full * ny;
     let rough_key = (
         params.roughness_seed,
         params.roughness_realisation_scale,
@@ -147,6 +150,7 @@ fn ensure_roughness(params: &SealParams, n: usize, ws: &mut Workspace) {
     );
     if ws.rough_key != Some(rough_key) {
         ws.rough = film::roughness_realisation(params, n);
+        ws.rough_x_invariant = x_invariant(&ws.rough, nx_full);
         ws.rough_key = Some(rough_key);
     }
 }
@@ -155,12 +159,13 @@ fn ensure_roughness(params: &SealParams, n: usize, ws: &mut Workspace) {
 /// every input of the discrete 2-D problem is x-invariant, so is its solution, and it is the
 /// solution of the one-column problem with the x terms dropped and the piston kernel summed
 /// over the periodic row (PistonKernel::reduced: the full grid's x-uniform kernel, to
-/// rounding). Detected exactly (bitwise equal columns); else the solve is 2-D.
-fn x_invariant(rough: &[f64], wear: Option<&[f64]>, nx_full: usize, ny: usize) -> bool {
-    (0..ny).all(|j| {
-        let row = j * nx_full;
-        let (r0, w0) = (rough[row], wear.map_or(0.0, |w| w[row]));
-        (1..nx_full).all(|i| rough[row + i] == r0 && wear.is_none_or(|w| w[row + i] == w0))
+/// rounding). Detected exactly (equal columns of the row-major `field`, rows of `nx_full`);
+/// else the solve is 2-D.
+fn x_invariant(field: &[f64], nx_full: usize) -> bool {
+    // A fold without early exit: it vectorises, and a solve asks it of the wear every time.
+    field.chunks_exact(nx_full).all(|row| {
+        let v0 = row[0];
+        row.iter().fold(true, |same, &v| same & (v == v0))
     })
 }
 

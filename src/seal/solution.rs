@@ -73,3 +73,32 @@ pub struct ContactSolution {
     pub seal_deflection_m: Vec<f64>,
     pub piston_deflection_m: Vec<f64>,
 }
+
+impl ContactSolution {
+    /// `f(a, b)` of every cell into `out` (buffer reused), for two of this solution's fields.
+    /// A row whose `a` and `b` are each the same in every column (every row of a one-column
+    /// solve, which is broadcast) is evaluated once and filled: the same values, `nx` times
+    /// fewer evaluations.
+    pub(super) fn per_cell_into(
+        &self,
+        (a, b): (&[f64], &[f64]),
+        f: impl Fn(f64, f64) -> f64,
+        out: &mut Vec<f64>,
+    ) {
+        out.clear();
+        let nx = self.nx.max(1);
+        for (ra, rb) in a.chunks(nx).zip(b.chunks(nx)) {
+            let (a0, b0) = (ra[0], rb[0]);
+            // A fold without early exit: it vectorises.
+            let uniform = ra.iter().zip(rb).fold(true, |same, (&x, &y)| {
+                same & (x.to_bits() == a0.to_bits()) & (y.to_bits() == b0.to_bits())
+            });
+            if uniform && ra.len() == rb.len() {
+                let v = f(a0, b0);
+                out.extend(std::iter::repeat_n(v, ra.len()));
+            } else {
+                out.extend(ra.iter().zip(rb).map(|(&x, &y)| f(x, y)));
+            }
+        }
+    }
+}

@@ -22,18 +22,16 @@ pub fn wear_increment_m(k0: f64, lambda: f64, p_c: f64, hardness: f64, sliding_m
 /// of 1 m, at the cell's film ratio h/σ and asperity pressure) into `out` (buffer reused).
 pub fn per_metre_of_slip_into(params: &SealParams, sol: &ContactSolution, out: &mut Vec<f64>) {
     let sigma = params.composite_roughness_m();
-    let rate = |(h, pc): (&f64, &f64)| {
+    let rate = |h: f64, pc: f64| {
         wear_increment_m(
             params.wear_coefficient,
             h / sigma,
-            *pc,
+            pc,
             params.seal_hardness_pa,
             1.0,
         )
     };
-    let cells = sol.film_m.iter().zip(&sol.asperity_pressure_pa);
-    out.clear();
-    out.extend(cells.map(rate));
+    sol.per_cell_into((&sol.film_m, &sol.asperity_pressure_pa), rate, out);
 }
 
 #[cfg(test)]

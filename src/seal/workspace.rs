@@ -53,6 +53,8 @@ pub struct Workspace {
     pub(super) kernel_key: Option<KernelKey>,
     pub(super) rough: Vec<f64>,
     pub(super) rough_key: Option<(f64, f64, f64, f64, usize)>,
+    /// The roughness is the same in every column of each row (checked once per realisation).
+    pub(super) rough_x_invariant: bool,
     /// The solution buffers: filled by the solve, swapped with the caller's in
     /// [`solve_contact_into`] (ping-pong, so neither side allocates after the first solves).
     pub(super) sol: ContactSolution,
