@@ -610,3 +610,46 @@ fn a_slow_driven_slip_does_not_chatter_at_a_short_step() {
     assert_eq!(fine.0, 1, "{fine:?}");
     assert!((coarse.1 - fine.1).abs() < 0.05, "{coarse:?} vs {fine:?}");
 }
+
+/// The multi-rate film stepping in a steady driven slip at the variable-step master's longest
+/// step (2 ms). The history is condition 1's slow slip of
+/// `a_slow_driven_slip_does_not_chatter_at_a_short_step`, and after 2.6 s the piston's speed
+/// steps up by dv and then rises at a. Each history's drive v − ṡ is then linear in time,
+/// so the film's trend holds after its restart. A solve is due when the lag reaches the
+/// 5 ms cap: at every third step (lags of 2, 4 and 6 ms), a third of the steps.
+///
+/// When a catch-up recorded the drive's extrapolation instead of the drive that the skipped
+/// steps had, the error of that extrapolation (up to the drive's tolerance) became a rate
+/// over the 2 ms to the next solve. The trend's drive then swung to either side of the true
+/// one at every solve, and every other step left the trend: a catch-up and a solve per two
+/// steps. Measured with that catch-up: 482 film solves in 650 steps at dv = 10 µm/s,
+/// a = 1 mm/s² (the other histories here happened not to start the swing); now 216.
+#[test]
+fn a_steady_driven_slip_solves_the_film_when_the_lag_is_due() {
+    let h = 2e-3;
+    for (dv, a) in [(0.0, 0.0), (1e-5, 1e-4), (1e-5, 1e-3), (2e-5, 1e-3)] {
+        let at = |t: f64| {
+            let kink = if t > 2.6 { dv + a * (t - 2.6) } else { 0.0 };
+            input(1.0666e-4 + kink, 7.9131e4 + 4.5634e5 * t, 23.0)
+        };
+        let mut seal = SealDrag::new(SealParams::default()).unwrap();
+        let (mut slipping, mut solves) = (0usize, 0usize);
+        for k in 0..2000 {
+            let t = (k + 1) as f64 * h;
+            let o = seal.step(&at(t), h).unwrap();
+            if !o.stuck && t > 2.7 {
+                slipping += 1;
+                solves += seal.last_step_substeps() as usize;
+            }
+        }
+        eprintln!("dv = {dv}, a = {a}: {solves} film solves in {slipping} slipping steps");
+        assert!(
+            slipping > 500,
+            "the history slips for over a second: {slipping} steps"
+        );
+        assert!(
+            solves * 5 <= slipping * 2,
+            "dv = {dv}, a = {a}: {solves} film solves in {slipping} steps (a third expected)"
+        );
+    }
+}

@@ -342,6 +342,7 @@ impl<'a> Films<'a> {
             self.lag.time_s += dt;
             self.lag.input = *input;
             self.lag.film_speed_mps = m.v_slip;
+            self.lag.drive_mps = m.drive_mps;
             return None;
         }
         let sol = if m.slipped {
@@ -446,10 +447,14 @@ impl<'a> Films<'a> {
         };
         let (p, w, ws) = (self.params, self.wear_m, &mut sc.ws);
         sc.substeps += march(p, &at, w, ws, self.film, lag.time_s, &mut sc.tmp, sol)?;
-        // The skipped steps followed the trend of their drive (module docs of multirate.rs).
+        // The trend records the drive the last skipped step had, as it records its pressure
+        // and temperature. Its extrapolation would do as an input (the skipped steps kept
+        // within its tolerance), but not as a sample: over the short interval to the next
+        // solve, that tolerance becomes a rate, and the trend's drive swings from one side
+        // of the true one to the other at every solve.
         let solved = Solved {
             mode,
-            drive_mps: lag.trend.drive_ahead(lag.time_s),
+            drive_mps: lag.drive_mps,
         };
         let dt_film = lag.time_s;
         sc.caught.clone_from(self.film);

@@ -261,11 +261,6 @@ impl Trend {
         (self.solves >= 3).then(|| self.breakaway.ahead(lag_s).max(0.0))
     }
 
-    /// The drive of a slip (v − ṡ; 0 at rest) extrapolated to `lag_s` after the last solve.
-    pub fn drive_ahead(&self, lag_s: f64) -> f64 {
-        self.drive.ahead(lag_s)
-    }
-
     /// The kinetic friction \[N\] of a slip in direction `dir` (±1) that the piston does not
     /// drive, extrapolated to `lag_s` after the last solve, if the last three solves were at
     /// rest: the film's friction at a vanishing slip speed, |P − dir·F_b| with P the
@@ -387,11 +382,15 @@ pub struct Lag {
     /// Time by which the film lags the seal \[s\]: the steps since the last film solve,
     /// integrated by the next one.
     pub time_s: f64,
-    /// The inputs (piston velocity, pressure, temperature) and the film's sliding speed
-    /// [m/s] of the last step since the last solve: what a catch-up solves the lag at;
-    /// meaningless at zero lag.
+    /// The inputs (piston velocity, pressure, temperature), the film's sliding speed [m/s]
+    /// and the drive of a slip v − ṡ [m/s] (0 at rest) of the last step since the last solve:
+    /// what a catch-up solves the lag at and records in the trend; meaningless at zero lag.
     pub input: SealInput,
     pub film_speed_mps: f64,
+    // A state of an older build has none: its catch-up records 0, and the next solve the
+    // drive itself.
+    #[serde(default)]
+    pub drive_mps: f64,
     /// What the last solves say about the film's rate.
     pub trend: Trend,
     /// Wear per metre of slip of each cell [m/m] (eq. 25) at the film of the last solve:
@@ -409,6 +408,7 @@ impl Default for Lag {
                 temperature_c: 0.0,
             },
             film_speed_mps: 0.0,
+            drive_mps: 0.0,
             trend: Trend::default(),
             wear_per_m: Vec::new(),
         }
@@ -416,7 +416,7 @@ impl Default for Lag {
 }
 
 clone_by_fields!(Lag, new: |_| Self::default(), copy: [
-    time_s, input, film_speed_mps, trend, wear_per_m,
+    time_s, input, film_speed_mps, drive_mps, trend, wear_per_m,
 ]);
 
 impl Lag {
@@ -427,7 +427,8 @@ impl Lag {
         }
         let li = &self.input;
         let inputs = [li.velocity_mps, li.pressure_pa, li.temperature_c];
-        if !(inputs.iter().all(|x| x.is_finite()) && self.film_speed_mps.is_finite()) {
+        let speeds = [self.film_speed_mps, self.drive_mps];
+        if !(inputs.iter().all(|x| x.is_finite()) && speeds.iter().all(|x| x.is_finite())) {
             return Err("film state: inputs of the lag must be finite".into());
         }
         let w = &self.wear_per_m;
@@ -593,9 +594,20 @@ mod tests {
             lin(0.01)
         );
         let t: Trend = serde_json::from_str(&old).unwrap();
-        assert_eq!(t.drive_ahead(0.0), 0.01);
+        assert_eq!(t.drive.at, 0.01);
         assert_eq!(t.poiseuille, Linear::default());
         assert!(t.check().is_ok());
+    }
+
+    /// A lag saved before it kept the drive of its last step loads with a drive of 0 (what a
+    /// step at rest has; the next solve records the drive itself).
+    #[test]
+    fn a_lag_of_an_older_build_loads() {
+        let mut v = serde_json::to_value(Lag::default()).unwrap();
+        v.as_object_mut().unwrap().remove("drive_mps").unwrap();
+        let lag: Lag = serde_json::from_value(v).unwrap();
+        assert_eq!(lag, Lag::default());
+        assert!(lag.check(0).is_ok());
     }
 
     /// An input jump that q's history cannot know of, or a change of mode, breaks the trend at
