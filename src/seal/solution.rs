@@ -88,17 +88,19 @@ impl ContactSolution {
         out.clear();
         let nx = self.nx.max(1);
         for (ra, rb) in a.chunks(nx).zip(b.chunks(nx)) {
-            let (a0, b0) = (ra[0], rb[0]);
-            // A fold without early exit: it vectorises.
-            let uniform = ra.iter().zip(rb).fold(true, |same, (&x, &y)| {
-                same & (x.to_bits() == a0.to_bits()) & (y.to_bits() == b0.to_bits())
-            });
-            if uniform && ra.len() == rb.len() {
-                let v = f(a0, b0);
+            if ra.len() == rb.len() && uniform(ra) && uniform(rb) {
+                let v = f(ra[0], rb[0]);
                 out.extend(std::iter::repeat_n(v, ra.len()));
             } else {
                 out.extend(ra.iter().zip(rb).map(|(&x, &y)| f(x, y)));
             }
         }
     }
+}
+
+/// Every value of `row` has the bits of its first. An OR of XORs without early exit: it
+/// vectorises, and a solve asks it of every row of two fields twice.
+fn uniform(row: &[f64]) -> bool {
+    let b0 = row.first().map_or(0, |v| v.to_bits());
+    row.iter().fold(0u64, |acc, v| acc | (v.to_bits() ^ b0)) == 0
 }
