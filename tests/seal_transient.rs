@@ -574,6 +574,12 @@ fn sliding_steps_do_not_freeze_short_of_the_steady_state() {
     );
 }
 
+/// Condition 1's slow driven slip (`a_slow_driven_slip_does_not_chatter_at_a_short_step`) at
+/// `t` [s], with the piston `dv_mps` faster.
+fn condition1_slow_slip(t: f64, dv_mps: f64) -> SealInput {
+    input(1.0666e-4 + dv_mps, 7.9131e4 + 4.5634e5 * t, 23.0)
+}
+
 /// A slow slip that the piston drives does not stick and slip on alternate steps at a short
 /// step. The history is condition 1's from 3.4 s on (the loop's own figures at the default
 /// step): the piston at 0.10666 mm/s, the pressure rising at 0.4564 MPa/s from 79 kPa. The
@@ -590,7 +596,7 @@ fn sliding_steps_do_not_freeze_short_of_the_steady_state() {
 #[test]
 fn a_slow_driven_slip_does_not_chatter_at_a_short_step() {
     let p = SealParams::default();
-    let at = |t: f64| input(1.0666e-4, 7.9131e4 + 4.5634e5 * t, 23.0);
+    let at = |t: f64| condition1_slow_slip(t, 0.0);
     let run_h = |h: f64| -> (usize, f64) {
         let mut seal = SealDrag::new(p.clone()).unwrap();
         let n = (3.2 / h).round() as usize;
@@ -630,7 +636,7 @@ fn a_steady_driven_slip_solves_the_film_when_the_lag_is_due() {
     for (dv, a) in [(0.0, 0.0), (1e-5, 1e-4), (1e-5, 1e-3), (2e-5, 1e-3)] {
         let at = |t: f64| {
             let kink = if t > 2.6 { dv + a * (t - 2.6) } else { 0.0 };
-            input(1.0666e-4 + kink, 7.9131e4 + 4.5634e5 * t, 23.0)
+            condition1_slow_slip(t, kink)
         };
         let mut seal = SealDrag::new(SealParams::default()).unwrap();
         let (mut slipping, mut solves) = (0usize, 0usize);

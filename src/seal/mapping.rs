@@ -107,6 +107,8 @@ pub(super) enum Next {
 pub(super) struct Machine<'a> {
     st: Step<'a>,
     tr: Trial,
+    /// The step's [`stick_margin_n`] \[N\]: one per step, whichever breakaway it is tested on.
+    margin_n: f64,
     stage: Stage,
 }
 
@@ -160,9 +162,11 @@ impl Creep {
 impl<'a> Machine<'a> {
     pub(super) fn new(st: Step<'a>) -> Self {
         let tr = Trial::new(st.params, st.state, st.input, st.dt_s);
+        let margin_n = stick_margin_n(&st, &tr);
         Self {
             st,
             tr,
+            margin_n,
             stage: Stage::Begin,
         }
     }
@@ -195,7 +199,7 @@ impl<'a> Machine<'a> {
         let (st, tr) = (&self.st, &self.tr);
         let ask = Ask {
             shear_n: st.kt_n_per_m * tr.e_trial,
-            stick_margin_n: stick_margin_n(st, tr),
+            stick_margin_n: self.margin_n,
             driven: Slip::driven(tr),
             drive_mps: tr.relative_speed_mps,
             lag_s: st.dt_s + start.lag_s,
@@ -222,7 +226,7 @@ impl<'a> Machine<'a> {
         // The film's step: this one and the ones since the last solve.
         let dt_film_s = self.st.dt_s + from.lag_s;
         let fb = fb_pred.unwrap_or(from.breakaway_n);
-        if slips(&self.st, &self.tr, fb) {
+        if self.slips(fb) {
             return self.slip(from, dt_film_s, fb);
         }
         self.stage = Stage::AtRest { from, dt_film_s };
@@ -238,7 +242,7 @@ impl<'a> Machine<'a> {
         sol: &ContactSolution,
     ) -> Result<Next, SolveError> {
         let fb = sol.breakaway_friction_n;
-        if slips(&self.st, &self.tr, fb) {
+        if self.slips(fb) {
             return self.slip(from, dt_film_s, fb);
         }
         let m = Mapped::stuck(self.st.state, &self.tr, self.st.kt_n_per_m, true, fb);
@@ -362,6 +366,11 @@ impl<'a> Machine<'a> {
         Ok(Next::Done(m))
     }
 
+    /// The stick test of the step on the breakaway `fb` \[N\]: does its trial shear slip?
+    fn slips(&self, fb: f64) -> bool {
+        (self.st.kt_n_per_m * self.tr.e_trial).abs() > fb - self.margin_n
+    }
+
     /// The film's inputs of a solve at the sliding speed `v_mps`: the step's pressure and
     /// temperature.
     fn at(&self, v_mps: f64) -> SealInput {
@@ -460,11 +469,6 @@ fn stick_margin_n(st: &Step, tr: &Trial) -> f64 {
     } else {
         0.0
     }
-}
-
-/// The stick test of a step on the breakaway `fb` \[N\]: does its trial shear slip?
-fn slips(st: &Step, tr: &Trial, fb: f64) -> bool {
-    (st.kt_n_per_m * tr.e_trial).abs() > fb - stick_margin_n(st, tr)
 }
 
 /// A slipping step: its direction and slip speed.
