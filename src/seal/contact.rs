@@ -100,6 +100,31 @@ impl GwTable {
             + (s3 - s2) * d1
     }
 
+    /// Two interpolants at one t, sharing the node and the weights ([`Self::hermite`] each,
+    /// to the bit).
+    fn hermite2(
+        (va, da): (&[f64], impl Fn(usize) -> f64),
+        (vb, db): (&[f64], impl Fn(usize) -> f64),
+        t: f64,
+    ) -> (f64, f64) {
+        let x = (t - TABLE_T_MIN) / TABLE_STEP;
+        let k = (x as usize).min(va.len() - 2);
+        let s = x - k as f64;
+        let s2 = s * s;
+        let s3 = s2 * s;
+        let (h00, h10, h01, h11) = (
+            2.0 * s3 - 3.0 * s2 + 1.0,
+            s3 - 2.0 * s2 + s,
+            -2.0 * s3 + 3.0 * s2,
+            s3 - s2,
+        );
+        let one = |v: &[f64], d: &dyn Fn(usize) -> f64| {
+            let (d0, d1) = (d(k) * TABLE_STEP, d(k + 1) * TABLE_STEP);
+            h00 * v[k] + h10 * d0 + h01 * v[k + 1] + h11 * d1
+        };
+        (one(va, &da), one(vb, &db))
+    }
+
     fn inside(t: f64) -> bool {
         (TABLE_T_MIN..TABLE_T_MAX).contains(&t)
     }
@@ -148,6 +173,36 @@ impl GwTable {
         }
         Self::hermite(self.f1, |k| -self.f0[k], t)
     }
+    /// (F_{3/2}(t), F_{1/2}(t)) in one lookup: [`Self::f32`] and [`Self::f12`] to the bit.
+    pub fn f32_f12(&self, t: f64) -> (f64, f64) {
+        if t >= TABLE_T_MAX {
+            return (gw_integral_tail(1.5, t), gw_integral_tail(0.5, t));
+        }
+        if !Self::inside(t) {
+            return (
+                gw_integral_quadrature(1.5, t),
+                gw_integral_quadrature(0.5, t),
+            );
+        }
+        Self::hermite2(
+            (self.f32, |k| -1.5 * self.f12[k]),
+            (self.f12, |k| -0.5 * self.fm12[k]),
+            t,
+        )
+    }
+    /// (F_1(t), F_0(t)) in one lookup: [`Self::f1`] and [`Self::f0`] to the bit.
+    pub fn f1_f0(&self, t: f64) -> (f64, f64) {
+        if t >= TABLE_T_MAX {
+            return (gw_integral_tail(1.0, t), gw_integral_tail(0.0, t));
+        }
+        if !Self::inside(t) {
+            return (
+                gw_integral_quadrature(1.0, t),
+                gw_integral_quadrature(0.0, t),
+            );
+        }
+        Self::hermite2((self.f1, |k| -self.f0[k]), (self.f0, |k| -self.phi[k]), t)
+    }
     /// F_0(t) = P(Z > t).
     pub fn f0(&self, t: f64) -> f64 {
         if t >= TABLE_T_MAX {
@@ -193,6 +248,12 @@ impl Asperity {
     /// −dp_c/dh [Pa/m] ≥ 0.
     pub fn stiffness(&self, t: f64) -> f64 {
         self.k_gw_pa * 1.5 * GwTable::get().f12(t) / self.sigma_m
+    }
+
+    /// ([`Self::pressure`], [`Self::stiffness`]) in one table lookup.
+    pub fn pressure_and_stiffness(&self, t: f64) -> (f64, f64) {
+        let (f32, f12) = GwTable::get().f32_f12(t);
+        (self.k_gw_pa * f32, self.k_gw_pa * 1.5 * f12 / self.sigma_m)
     }
 
     /// The separation t (in σ) at which p_c = `p` (inverse of eq. 10), capped at [`T_MAX`].
@@ -245,6 +306,13 @@ pub fn expected_gap_m(sigma: f64, t: f64) -> f64 {
 /// Fraction of the nominal area where the surfaces are apart, P(z < h) = F_0(−t).
 pub fn open_fraction(t: f64) -> f64 {
     GwTable::get().f0(-t)
+}
+
+/// ([`expected_gap_m`], [`open_fraction`]) in one table lookup: the stored gap and its
+/// derivative d/dh.
+pub fn gap_and_open_fraction(sigma: f64, t: f64) -> (f64, f64) {
+    let (f1, f0) = GwTable::get().f1_f0(-t);
+    (sigma * f1, f0)
 }
 
 #[cfg(test)]

@@ -69,13 +69,13 @@ impl CoupledFilm<'_> {
         for k in 0..su.n {
             let t = su.film_ratio(ws, k);
             ws.t[k] = t;
-            ws.pc[k] = su.asp.pressure(t);
-            ws.c[k] = su.asp.stiffness(t);
-            (ws.gap[k], ws.dgap[k]) = film::flow_gap(su.sigma, t, su.floor, su.flow_model);
+            (ws.pc[k], ws.c[k]) = su.asp.pressure_and_stiffness(t);
+            let stored = contact::gap_and_open_fraction(su.sigma, t);
+            (ws.gap[k], ws.dgap[k]) =
+                film::flow_gap_with(su.sigma, t, su.floor, su.flow_model, stored);
             ws.drho[k] = fluid::density_derivative(self.params, ws.pf[k]);
             if su.inv_dt > 0.0 {
-                ws.gs[k] = contact::expected_gap_m(su.sigma, t);
-                ws.dgs[k] = contact::open_fraction(t);
+                (ws.gs[k], ws.dgs[k]) = stored;
             }
         }
     }

@@ -64,6 +64,24 @@ pub fn roughness_realisation(p: &SealParams, n: usize) -> Vec<f64> {
 /// the floor's, g³ = σ³·c_e(t) + f³ (conductances of parallel paths add): f alone below the
 /// percolation threshold t = 0, where the open area does not connect.
 pub fn flow_gap(sigma: f64, t: f64, floor: f64, model: FlowModel) -> (f64, f64) {
+    flow_gap_with(
+        sigma,
+        t,
+        floor,
+        model,
+        contact::gap_and_open_fraction(sigma, t),
+    )
+}
+
+/// [`flow_gap`] given the expected gap and the open fraction at t
+/// ([`contact::gap_and_open_fraction`]), for a caller that needs them too.
+pub fn flow_gap_with(
+    sigma: f64,
+    t: f64,
+    floor: f64,
+    model: FlowModel,
+    (g, open): (f64, f64),
+) -> (f64, f64) {
     if model == FlowModel::Percolation {
         let (c, dc) = percolation::conductance(t);
         let g3 = sigma * sigma * sigma * c + floor * floor * floor;
@@ -71,9 +89,8 @@ pub fn flow_gap(sigma: f64, t: f64, floor: f64, model: FlowModel) -> (f64, f64) 
         // d g/dh = σ²·c_e'(t) / (3 g²) (t = h/σ)
         return (g, sigma * sigma * dc / (3.0 * g * g));
     }
-    let g = contact::expected_gap_m(sigma, t);
     if floor <= 0.0 {
-        return (g, contact::open_fraction(t));
+        return (g, open);
     }
     let (r, rf) = (g / floor, 1.0);
     let s4 = r.powi(4) + rf;
@@ -81,7 +98,7 @@ pub fn flow_gap(sigma: f64, t: f64, floor: f64, model: FlowModel) -> (f64, f64) 
     // several times cheaper (this runs for every cell at every merit evaluation).
     let ge = floor * s4.sqrt().sqrt();
     // d ge/dg = (g/ge)³
-    let d = (g / ge).powi(3) * contact::open_fraction(t);
+    let d = (g / ge).powi(3) * open;
     (ge, d)
 }
 
