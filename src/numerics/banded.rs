@@ -78,22 +78,35 @@ impl BandedLu {
         r * self.w + (c + self.kl - r)
     }
 
+    /// The offset of (r, c) in row r's storage, if the entry is inside the band: c − r + kl
+    /// in 0 ..= kl + ku, as one unsigned comparison (a column left of the band wraps around).
+    #[inline]
+    fn band_offset(&self, r: usize, c: usize) -> Option<usize> {
+        let d = (c + self.kl).wrapping_sub(r);
+        (r < self.n && c < self.n && d <= self.kl + self.ku).then_some(d)
+    }
+
     fn in_band(&self, r: usize, c: usize) -> bool {
-        r < self.n && c < self.n && c + self.kl >= r && c <= r + self.ku
+        self.band_offset(r, c).is_some()
     }
 
     /// Add `v` to entry (r, c) of the (unfactored) matrix.
+    #[inline]
     pub fn add(&mut self, r: usize, c: usize, v: f64) -> Result<(), BandedError> {
-        if !self.in_band(r, c) {
-            return Err(BandedError::Shape(format!(
-                "entry ({r}, {c}) outside the band (n={}, kl={}, ku={})",
-                self.n, self.kl, self.ku
-            )));
-        }
-        let p = self.pos(r, c);
-        self.ab[p] += v;
+        let Some(d) = self.band_offset(r, c) else {
+            return Err(self.outside(r, c));
+        };
+        self.ab[r * self.w + d] += v;
         self.factored = false;
         Ok(())
+    }
+
+    #[cold]
+    fn outside(&self, r: usize, c: usize) -> BandedError {
+        BandedError::Shape(format!(
+            "entry ({r}, {c}) outside the band (n={}, kl={}, ku={})",
+            self.n, self.kl, self.ku
+        ))
     }
 
     /// Entry (r, c) of the unfactored matrix (0 outside the band).
@@ -118,7 +131,11 @@ impl BandedLu {
             )));
         }
         for (row, br) in self.ab.chunks_exact_mut(self.w).zip(b.iter_mut()) {
-            let d = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            // `f64::max`'s NaN rule costs a compare per entry; a NaN entry is skipped either
+            // way (and then fails the solve).
+            let d = row
+                .iter()
+                .fold(0.0f64, |m, v| if v.abs() > m { v.abs() } else { m });
             if d > 0.0 {
                 row.iter_mut().for_each(|v| *v /= d);
                 *br /= d;
@@ -149,41 +166,46 @@ impl BandedLu {
     /// LU-factor in place with partial pivoting. After an error the matrix must be re-assembled.
     pub fn factor(&mut self) -> Result<(), BandedError> {
         let (n, kl, ku) = (self.n, self.kl, self.ku);
+        // From entry (r, c) to (r + 1, c) in the storage (`pos`).
+        let down = self.w - 1;
         for k in 0..n {
-            let last_row = (k + kl).min(n - 1);
-            // Columns k ..= last_col of the pivot row: `len` entries from the diagonal.
+            // Rows below the pivot that reach column k, and the columns k ..= k + len − 1 of
+            // the pivot row: `len` entries from the diagonal.
+            let below = (k + kl).min(n - 1) - k;
             let len = (k + kl + ku).min(n - 1) - k + 1;
-            let mut p = k;
-            let mut best = self.ab[self.pos(k, k)].abs();
-            for r in k + 1..=last_row {
-                let v = self.ab[self.pos(r, k)].abs();
+            let kk = self.pos(k, k);
+            // Column k from the diagonal down: rows k ..= k + below, `down` apart.
+            let col = &self.ab[kk..];
+            let mut p = 0;
+            let mut best = col[0].abs();
+            for i in 1..=below {
+                let v = col[i * down].abs();
                 if v > best {
                     best = v;
-                    p = r;
+                    p = i;
                 }
             }
             if !(best > 0.0 && best.is_finite()) {
                 return Err(BandedError::Singular { column: k });
             }
-            self.piv[k] = p;
-            let kk = self.pos(k, k);
-            if p != k {
-                // Row p's columns k.. start (p − k)·(w − 1) after row k's (`pos`).
-                let pk = self.pos(p, k);
-                let (head, tail) = self.ab.split_at_mut(pk);
-                head[kk..kk + len].swap_with_slice(&mut tail[..len]);
+            self.piv[k] = k + p;
+            if below == 0 {
+                continue;
             }
-            let inv = 1.0 / self.ab[kk];
-            for r in k + 1..=last_row {
-                let rk = self.pos(r, k);
-                let f = self.ab[rk] * inv;
-                self.ab[rk] = f;
+            // The pivot row's segment and the rows below: each row's segment starts `down`
+            // after the previous one's and is `len` ≤ `down` long (kl ≥ 1 here), so the
+            // segments are disjoint.
+            let (pivot, rest) = self.ab[kk..].split_at_mut(down);
+            if p != 0 {
+                pivot[..len].swap_with_slice(&mut rest[(p - 1) * down..][..len]);
+            }
+            let inv = 1.0 / pivot[0];
+            let pivot = &pivot[1..len];
+            for seg in rest.chunks_mut(down).take(below) {
+                let f = seg[0] * inv;
+                seg[0] = f;
                 if f != 0.0 {
-                    // Row r's segment lies after the pivot row's (rk − kk = (r − k)·(w − 1)
-                    // ≥ len), so the two are disjoint slices.
-                    let (head, tail) = self.ab.split_at_mut(rk);
-                    let pivot_row = &head[kk + 1..kk + len];
-                    for (a, u) in tail[1..len].iter_mut().zip(pivot_row) {
+                    for (a, u) in seg[1..len].iter_mut().zip(pivot) {
                         *a -= f * u;
                     }
                 }

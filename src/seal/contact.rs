@@ -277,13 +277,14 @@ impl Asperity {
             }
         };
         for _ in 0..200 {
-            let f = tab.f32(t) - q;
+            let (f32, f12) = tab.f32_f12(t);
+            let f = f32 - q;
             if f > 0.0 {
                 lo = t;
             } else {
                 hi = t;
             }
-            let d = -1.5 * tab.f12(t);
+            let d = -1.5 * f12;
             let mut tn = if d < 0.0 { t - f / d } else { f64::NAN };
             if !(tn > lo && tn < hi) {
                 tn = 0.5 * (lo + hi);
