@@ -43,13 +43,16 @@ impl McFigures {
     }
 }
 
-/// CPU time of the calling thread \[s\]: the first field of Linux's
-/// /proc/thread-self/schedstat (ns on the CPU); wall time where there is none.
+/// CPU time of the calling thread \[s\]: `clock_gettime(CLOCK_THREAD_CPUTIME_ID)`, which
+/// brings the running thread's account up to date (Linux's /proc/thread-self/schedstat is
+/// updated only at scheduler ticks, 4 ms apart on a 250 Hz kernel: ±4 ms on a 0.1 s loop);
+/// wall time where there is no such clock.
 fn thread_cpu_s(wall: Instant) -> f64 {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
-        .map_or_else(|| wall.elapsed().as_secs_f64(), |ns| ns * 1e-9)
+    #[cfg(target_os = "linux")]
+    if let Ok(t) = nix::time::clock_gettime(nix::time::ClockId::CLOCK_THREAD_CPUTIME_ID) {
+        return t.tv_sec() as f64 + t.tv_nsec() as f64 * 1e-9;
+    }
+    wall.elapsed().as_secs_f64()
 }
 
 fn setup(adaptive: bool) -> Setup {
