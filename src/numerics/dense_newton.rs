@@ -59,7 +59,8 @@ where
     let mut jac = SMatrix::<f64, N, N>::zeros();
     for it in 1..=params.max_iterations {
         eval(y, &mut r, &mut jac);
-        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        // A fold without early exit: it vectorises (this runs in every iteration).
+        let finite = |v: &[f64]| v.iter().fold(true, |ok, x| ok & x.is_finite());
         if !(finite(r.as_slice()) && finite(jac.as_slice())) {
             return Err(NewtonError::NonFinite);
         }
@@ -88,16 +89,25 @@ where
 /// The entries are finite here; plain loops over the slice, as this runs in every Newton
 /// iteration of every hydraulics sub-step.
 fn equilibrate<const N: usize>(a: &mut [f64], r: &mut [f64]) -> Result<[f64; N], NewtonError> {
-    for i in 0..N {
-        let s = (0..N).fold(0.0_f64, |m, j| m.max(a[j * N + i].abs()));
-        if s == 0.0 {
-            return Err(NewtonError::Singular);
+    // The rows' largest entries, gathered column by column (contiguous in column-major
+    // storage; a maximum does not depend on the order it is taken in).
+    let mut row_max = [0.0_f64; N];
+    for column in a.chunks_exact(N) {
+        for (m, x) in row_max.iter_mut().zip(column) {
+            *m = m.max(x.abs());
         }
-        let inv = 1.0 / s;
-        for j in 0..N {
-            a[j * N + i] *= inv;
+    }
+    if row_max.contains(&0.0) {
+        return Err(NewtonError::Singular);
+    }
+    let inv = row_max.map(|s| 1.0 / s);
+    for column in a.chunks_exact_mut(N) {
+        for (x, f) in column.iter_mut().zip(&inv) {
+            *x *= f;
         }
-        r[i] *= inv;
+    }
+    for (x, f) in r.iter_mut().zip(&inv) {
+        *x *= f;
     }
     let mut col = [0.0; N];
     for (j, c) in col.iter_mut().enumerate() {
