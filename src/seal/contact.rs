@@ -175,33 +175,35 @@ impl GwTable {
     }
     /// (F_{3/2}(t), F_{1/2}(t)) in one lookup: [`Self::f32`] and [`Self::f12`] to the bit.
     pub fn f32_f12(&self, t: f64) -> (f64, f64) {
-        if t >= TABLE_T_MAX {
-            return (gw_integral_tail(1.5, t), gw_integral_tail(0.5, t));
-        }
-        if !Self::inside(t) {
-            return (
-                gw_integral_quadrature(1.5, t),
-                gw_integral_quadrature(0.5, t),
-            );
-        }
-        Self::hermite2(
-            (self.f32, |k| -1.5 * self.f12[k]),
-            (self.f12, |k| -0.5 * self.fm12[k]),
+        self.pair(
+            (1.5, self.f32, |k| -1.5 * self.f12[k]),
+            (0.5, self.f12, |k| -0.5 * self.fm12[k]),
             t,
         )
     }
     /// (F_1(t), F_0(t)) in one lookup: [`Self::f1`] and [`Self::f0`] to the bit.
     pub fn f1_f0(&self, t: f64) -> (f64, f64) {
+        self.pair(
+            (1.0, self.f1, |k| -self.f0[k]),
+            (0.0, self.f0, |k| -self.phi[k]),
+            t,
+        )
+    }
+    /// F_a(t) and F_b(t) of orders a, b from their node values and slopes: the tail above
+    /// the table, the quadrature below it, one shared lookup inside it.
+    fn pair(
+        &self,
+        (na, va, da): (f64, &[f64], impl Fn(usize) -> f64),
+        (nb, vb, db): (f64, &[f64], impl Fn(usize) -> f64),
+        t: f64,
+    ) -> (f64, f64) {
         if t >= TABLE_T_MAX {
-            return (gw_integral_tail(1.0, t), gw_integral_tail(0.0, t));
+            return (gw_integral_tail(na, t), gw_integral_tail(nb, t));
         }
         if !Self::inside(t) {
-            return (
-                gw_integral_quadrature(1.0, t),
-                gw_integral_quadrature(0.0, t),
-            );
+            return (gw_integral_quadrature(na, t), gw_integral_quadrature(nb, t));
         }
-        Self::hermite2((self.f1, |k| -self.f0[k]), (self.f0, |k| -self.phi[k]), t)
+        Self::hermite2((va, da), (vb, db), t)
     }
     /// F_0(t) = P(Z > t).
     pub fn f0(&self, t: f64) -> f64 {
