@@ -460,4 +460,36 @@ mod tests {
             );
         }
     }
+
+    /// The paired lookups are the single ones to the bit, below the table (quadrature), in
+    /// it (on and between nodes), at its ends and above it (the tail): the coupled film uses
+    /// the pairs, the rest of the seal the singles, and the two must not tell different stories.
+    #[test]
+    fn paired_lookups_are_the_single_ones_to_the_bit() {
+        let tab = GwTable::get();
+        let a = Asperity::new(0.05, 9e6, 1.7e-6, 1e-5);
+        let sigma = 1.686e-6;
+        let mut ts = vec![-55.0, TABLE_T_MIN, TABLE_T_MAX, 12.5, 30.0];
+        ts.extend((0..=2000).map(|i| -41.0 + i as f64 * 0.0263));
+        ts.extend((0..50).map(|k| TABLE_T_MIN + (k * 37) as f64 * TABLE_STEP));
+        for t in ts {
+            let bits = |(x, y): (f64, f64)| (x.to_bits(), y.to_bits());
+            assert_eq!(
+                bits(tab.f32_f12(t)),
+                bits((tab.f32(t), tab.f12(t))),
+                "t={t}"
+            );
+            assert_eq!(bits(tab.f1_f0(t)), bits((tab.f1(t), tab.f0(t))), "t={t}");
+            assert_eq!(
+                bits(a.pressure_and_stiffness(t)),
+                bits((a.pressure(t), a.stiffness(t))),
+                "t={t}"
+            );
+            assert_eq!(
+                bits(gap_and_open_fraction(sigma, t)),
+                bits((expected_gap_m(sigma, t), open_fraction(t))),
+                "t={t}"
+            );
+        }
+    }
 }
