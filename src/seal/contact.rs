@@ -85,44 +85,46 @@ impl GwTable {
         &TABLE
     }
 
-    fn hermite(vals: &[f64], ders: impl Fn(usize) -> f64, t: f64) -> f64 {
+    /// The node k below t and the cubic Hermite weights (h00, h10, h01, h11) at t.
+    fn weights(t: f64, nodes: usize) -> (usize, [f64; 4]) {
         let x = (t - TABLE_T_MIN) / TABLE_STEP;
         // x ≥ 0 inside the table, where truncation is floor (and no libm call).
-        let k = (x as usize).min(vals.len() - 2);
+        let k = (x as usize).min(nodes - 2);
         let s = x - k as f64;
-        let (y0, y1) = (vals[k], vals[k + 1]);
-        let (d0, d1) = (ders(k) * TABLE_STEP, ders(k + 1) * TABLE_STEP);
         let s2 = s * s;
         let s3 = s2 * s;
-        (2.0 * s3 - 3.0 * s2 + 1.0) * y0
-            + (s3 - 2.0 * s2 + s) * d0
-            + (-2.0 * s3 + 3.0 * s2) * y1
-            + (s3 - s2) * d1
+        let w = [
+            2.0 * s3 - 3.0 * s2 + 1.0,
+            s3 - 2.0 * s2 + s,
+            -2.0 * s3 + 3.0 * s2,
+            s3 - s2,
+        ];
+        (k, w)
     }
 
-    /// Two interpolants at one t, sharing the node and the weights ([`Self::hermite`] each,
-    /// to the bit).
+    /// The interpolant between nodes k and k + 1 with weights `w`, from the node values and
+    /// slopes.
+    fn interpolate(k: usize, w: &[f64; 4], vals: &[f64], ders: impl Fn(usize) -> f64) -> f64 {
+        let (d0, d1) = (ders(k) * TABLE_STEP, ders(k + 1) * TABLE_STEP);
+        w[0] * vals[k] + w[1] * d0 + w[2] * vals[k + 1] + w[3] * d1
+    }
+
+    fn hermite(vals: &[f64], ders: impl Fn(usize) -> f64, t: f64) -> f64 {
+        let (k, w) = Self::weights(t, vals.len());
+        Self::interpolate(k, &w, vals, ders)
+    }
+
+    /// Two interpolants at one t, sharing the node and the weights.
     fn hermite2(
         (va, da): (&[f64], impl Fn(usize) -> f64),
         (vb, db): (&[f64], impl Fn(usize) -> f64),
         t: f64,
     ) -> (f64, f64) {
-        let x = (t - TABLE_T_MIN) / TABLE_STEP;
-        let k = (x as usize).min(va.len() - 2);
-        let s = x - k as f64;
-        let s2 = s * s;
-        let s3 = s2 * s;
-        let (h00, h10, h01, h11) = (
-            2.0 * s3 - 3.0 * s2 + 1.0,
-            s3 - 2.0 * s2 + s,
-            -2.0 * s3 + 3.0 * s2,
-            s3 - s2,
-        );
-        let one = |v: &[f64], d: &dyn Fn(usize) -> f64| {
-            let (d0, d1) = (d(k) * TABLE_STEP, d(k + 1) * TABLE_STEP);
-            h00 * v[k] + h10 * d0 + h01 * v[k + 1] + h11 * d1
-        };
-        (one(va, &da), one(vb, &db))
+        let (k, w) = Self::weights(t, va.len());
+        (
+            Self::interpolate(k, &w, va, da),
+            Self::interpolate(k, &w, vb, db),
+        )
     }
 
     fn inside(t: f64) -> bool {

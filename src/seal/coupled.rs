@@ -72,7 +72,7 @@ impl CoupledFilm<'_> {
             (ws.pc[k], ws.c[k]) = su.asp.pressure_and_stiffness(t);
             let stored = contact::gap_and_open_fraction(su.sigma, t);
             (ws.gap[k], ws.dgap[k]) =
-                film::flow_gap_with(su.sigma, t, su.floor, su.flow_model, stored);
+                film::flow_gap_with(su.sigma, t, su.floor, su.flow_model, || stored);
             ws.drho[k] = fluid::density_derivative(self.params, ws.pf[k]);
             if su.inv_dt > 0.0 {
                 (ws.gs[k], ws.dgs[k]) = stored;

@@ -64,23 +64,20 @@ pub fn roughness_realisation(p: &SealParams, n: usize) -> Vec<f64> {
 /// the floor's, g³ = σ³·c_e(t) + f³ (conductances of parallel paths add): f alone below the
 /// percolation threshold t = 0, where the open area does not connect.
 pub fn flow_gap(sigma: f64, t: f64, floor: f64, model: FlowModel) -> (f64, f64) {
-    flow_gap_with(
-        sigma,
-        t,
-        floor,
-        model,
-        contact::gap_and_open_fraction(sigma, t),
-    )
+    flow_gap_with(sigma, t, floor, model, || {
+        contact::gap_and_open_fraction(sigma, t)
+    })
 }
 
-/// [`flow_gap`] given the expected gap and the open fraction at t
-/// ([`contact::gap_and_open_fraction`]), for a caller that needs them too.
+/// [`flow_gap`] with the expected gap and the open fraction at t
+/// ([`contact::gap_and_open_fraction`]) from `stored`, for a caller that has them already
+/// (the percolation model does not ask for them).
 pub fn flow_gap_with(
     sigma: f64,
     t: f64,
     floor: f64,
     model: FlowModel,
-    (g, open): (f64, f64),
+    stored: impl FnOnce() -> (f64, f64),
 ) -> (f64, f64) {
     if model == FlowModel::Percolation {
         let (c, dc) = percolation::conductance(t);
@@ -89,6 +86,7 @@ pub fn flow_gap_with(
         // d g/dh = σ²·c_e'(t) / (3 g²) (t = h/σ)
         return (g, sigma * sigma * dc / (3.0 * g * g));
     }
+    let (g, open) = stored();
     if floor <= 0.0 {
         return (g, open);
     }

@@ -1103,9 +1103,12 @@ fn figures_json(
             "wall_s_2_workers": f.mc.wall_s_2,
             "wall_s_1_worker": f.mc.wall_s_1,
             "scaling_2_over_1": f.mc.scaling(),
-            "via": "in-process, variable-step master (AdaptiveParams::default), \
-                    the default tolerances, seed 22; a loop's CPU time: the median of 5 \
-                    loops after an untimed one",
+            "via": format!(
+                "in-process, variable-step master (AdaptiveParams::default), the default \
+                 tolerances, seed 22; a loop's CPU time: the median of {} loops after an \
+                 untimed one",
+                montecarlo::TIMED_LOOPS
+            ),
         },
         "long_trace": {
             "trace_s": f.trace.trace_s,

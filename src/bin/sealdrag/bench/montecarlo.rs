@@ -63,7 +63,7 @@ fn setup(adaptive: bool) -> Setup {
 }
 
 /// Timed loops of [`loop_cpu`], after one untimed loop.
-const TIMED_LOOPS: usize = 5;
+pub const TIMED_LOOPS: usize = 5;
 
 /// CPU seconds of one condition-2 loop in this thread: the median of [`TIMED_LOOPS`] loops
 /// after a first one, which pays what a process builds once. The same loop costs the same
