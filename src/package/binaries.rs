@@ -215,13 +215,15 @@ fn contains(hay: &[u8], needle: &[u8]) -> bool {
 
 /// Strip `bytes` with `objcopy` (GNU binutils, or mingw's for PE): the result keeps the
 /// dynamic exports and drops symbols and debug info; the debug info is written to
-/// `debug_dir/<name>.debug`.
+/// `debug_dir/<name>.debug`, through a temporary name and a rename: a command that packages
+/// beside another (`ensure_packaged` in two runs at once) or a reader never sees half a file.
 fn strip(bytes: &[u8], objcopy: &str, debug_dir: &Path, name: &str) -> anyhow::Result<Vec<u8>> {
     std::fs::create_dir_all(debug_dir)
         .with_context(|| format!("cannot create {}", debug_dir.display()))?;
     let tag = format!("{}.{}", std::process::id(), name);
     let input = debug_dir.join(format!(".{tag}.in"));
     let stripped = debug_dir.join(format!(".{tag}.stripped"));
+    let debug_tmp = debug_dir.join(format!(".{tag}.debug"));
     let debug = debug_dir.join(format!("{name}.debug"));
     std::fs::write(&input, bytes).with_context(|| format!("cannot write {}", input.display()))?;
     let run = |args: &[&std::ffi::OsStr]| -> anyhow::Result<()> {
@@ -245,8 +247,12 @@ fn strip(bytes: &[u8], objcopy: &str, debug_dir: &Path, name: &str) -> anyhow::R
     let result = run(&[
         "--only-keep-debug".as_ref(),
         input.as_os_str(),
-        debug.as_os_str(),
+        debug_tmp.as_os_str(),
     ])
+    .and_then(|_| {
+        std::fs::rename(&debug_tmp, &debug)
+            .with_context(|| format!("cannot write {}", debug.display()))
+    })
     .and_then(|_| {
         run(&[
             "--strip-all".as_ref(),
@@ -259,6 +265,7 @@ fn strip(bytes: &[u8], objcopy: &str, debug_dir: &Path, name: &str) -> anyhow::R
     });
     let _ = std::fs::remove_file(&input);
     let _ = std::fs::remove_file(&stripped);
+    let _ = std::fs::remove_file(&debug_tmp);
     result
 }
 
