@@ -514,10 +514,11 @@ fn multirate_film_stepping_follows_the_every_step_film() {
 /// three alternate within hundredths of a newton, every few steps. They are one film trend
 /// (`seal::multirate`, "at rest"): a change among them is no change of the film's mode, and
 /// the film is stepped at the lag its error control allows. By hand, each of the two holds
-/// of 200 steps then costs a restart after the driven slip (3 single-step solves), the climb
-/// of the lag to the 5 ms cap (lags of 2, 4, … 32 steps: 5 solves) and a solve per 50 steps
-/// after it (about 3): some 11 solved steps, 22 for both; the test allows 40. (When each
-/// change restarted the trend, the holds of the third stroke solved 67 steps.)
+/// of 200 steps then costs a restart after the driven slip (3 single-step solves) and the
+/// climb of the lag towards the 50 ms cap at rest (`film_lag_rest_max_s`; lags of 2, 4, …
+/// 64 steps, 126 steps in 6 solves, and one more by the end of the hold): some 10 solved
+/// steps, 20 for both; the test allows 40. (When each change restarted the trend, the holds
+/// of the third stroke solved 67 steps.)
 #[test]
 fn a_seal_at_rest_keeps_one_film_trend_whether_it_sticks_or_creeps() {
     let mut seal = SealDrag::new(SealParams::default()).unwrap();

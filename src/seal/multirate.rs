@@ -11,7 +11,7 @@
 //! * after each solve, the error of the extrapolation that the previous two solves would have
 //!   made (|q − q_pred|, measured, not modelled) sets the next lag by the usual step-size rule
 //!   Δ_next = Δ·safety·√(tol/err), grown by at most `growth` per solve and capped at
-//!   `max_lag_s`, with tol = `rel_tol`·|q| + `abs_tol_n`;
+//!   `max_lag_s` (`max_rest_lag_s` at rest, below), with tol = `rel_tol`·|q| + `abs_tol_n`;
 //! * a step may skip the solve only in the mode of the last three solves, and only while the
 //!   inputs stay within their tolerances of their own linear extrapolations: a jump of
 //!   pressure, temperature or of the speed that drives a slip (the piston's speed relative to
@@ -28,6 +28,12 @@
 //!   ([`Trend::creep_q_ahead`]), and only while its shear exceeds that by less than the
 //!   tolerance on `q`: a faster creep has a Couette part the trend does not know, and is
 //!   solved for its consistent speed (a step that would solve the lag at it breaks instead).
+//! * the cap of a slip bounds backward Euler's global error, which the local control does not
+//!   see (docs/physics.md, "Multi-rate film stepping"). At rest the film only squeezes under
+//!   the pressure, `q` is the breakaway that the stick test needs, and every input change or
+//!   approach of the shear to the breakaway forces a solve anyway; a longer cap
+//!   (`max_rest_lag_s`) leaves the answers within the tolerances of the every-step film while
+//!   most of an assessment's time is spent at rest.
 //!
 //! The first steps, every change of mode and every input jump solve the film in every step, so
 //! a fast transient is resolved at the step of the host; a slow one is stepped at up to
@@ -51,6 +57,9 @@ pub const LATTICE_SLACK: f64 = 1e-6;
 pub struct LagParams {
     /// Longest time between two film solves \[s\]; 0 = solve the film in every step.
     pub max_lag_s: f64,
+    /// Longest time between two film solves at rest (mode 0) \[s\]; 0 = solve the film in
+    /// every step at rest. With `max_lag_s` = 0 every step solves, whatever this is.
+    pub max_rest_lag_s: f64,
     /// Tolerance on the extrapolated `q`: `rel_tol`·|q| + `abs_tol_n` \[N\].
     pub rel_tol: f64,
     pub abs_tol_n: f64,
@@ -76,6 +85,7 @@ impl Default for LagParams {
     fn default() -> Self {
         Self {
             max_lag_s: 0.0,
+            max_rest_lag_s: 0.0,
             rel_tol: 1e-3,
             abs_tol_n: 1e-2,
             pressure_tol_pa: 5e3,
@@ -235,7 +245,12 @@ impl Trend {
             } else {
                 par.growth
             };
-            allowed_s = (dt_s * factor).min(par.max_lag_s);
+            let cap = if s.mode == 0 {
+                par.max_rest_lag_s
+            } else {
+                par.max_lag_s
+            };
+            allowed_s = (dt_s * factor).min(cap);
         }
         Trend {
             mode: s.mode,
@@ -461,19 +476,35 @@ mod tests {
     /// extrapolate or "solve" (take the exact q). Returns (largest extrapolation error over
     /// the tolerance at that q, solves).
     fn run(q: impl Fn(f64) -> f64, p: impl Fn(f64) -> f64, par: &LagParams) -> (f64, usize) {
+        run_in(1, q, p, par)
+    }
+
+    /// [`run`] in `mode` (0 at rest: no drive; ±1 a driven slip at 10 mm/s).
+    fn run_in(
+        mode: i8,
+        q: impl Fn(f64) -> f64,
+        p: impl Fn(f64) -> f64,
+        par: &LagParams,
+    ) -> (f64, usize) {
         let h = 1e-4;
+        let drive = 1e-2 * mode as f64;
+        let at = |q, p| Sample {
+            mode,
+            drive_mps: drive,
+            ..sample(q, p)
+        };
         let mut trend = Trend::default();
         let (mut lag, mut worst, mut solves) = (0.0, 0.0f64, 0);
         for k in 1..=20_000 {
             let t = k as f64 * h;
-            match trend.classify(1, lag + h, p(t), 23.0, 1e-2, par) {
+            match trend.classify(mode, lag + h, p(t), 23.0, drive, par) {
                 Verdict::Extrapolate(qe) => {
                     let tol = par.tolerance_n(q(t));
                     worst = worst.max((qe - q(t)).abs() / tol);
                     lag += h;
                 }
                 Verdict::Due | Verdict::Break => {
-                    trend = trend.after_solve(&sample(q(t), p(t)), lag + h, par);
+                    trend = trend.after_solve(&at(q(t), p(t)), lag + h, par);
                     lag = 0.0;
                     solves += 1;
                 }
@@ -494,6 +525,26 @@ mod tests {
         let (worst, solves) = run(|t| 40.0 + 15.0 * t, |t| 1e6 + 1e6 * t, &par);
         assert!(worst < 1e-6, "{worst}");
         assert!((390..=420).contains(&solves), "{solves}");
+    }
+
+    /// At rest the lag grows to `max_rest_lag_s`, a slip's to `max_lag_s`. By hand, for the
+    /// linear q of [`a_linear_q_runs_at_the_longest_lag`] over 2 s: three solves of one step
+    /// each, the lag doubling from 0.2 ms to the 50 ms cap (9 solves, 0.1 s), then one per
+    /// 50 ms (38): about 50 solves at rest, and the 400 of a slip at the 5 ms cap.
+    #[test]
+    fn a_seal_at_rest_runs_at_the_rest_cap() {
+        let par = LagParams {
+            max_lag_s: 5e-3,
+            max_rest_lag_s: 5e-2,
+            ..Default::default()
+        };
+        let q = |t| 40.0 + 15.0 * t;
+        let p = |t| 1e6 + 1e6 * t;
+        let (worst, at_rest) = run_in(0, q, p, &par);
+        assert!(worst < 1e-6, "{worst}");
+        assert!((45..=60).contains(&at_rest), "{at_rest}");
+        let (_, slip) = run_in(-1, q, p, &par);
+        assert!((390..=420).contains(&slip), "{slip}");
     }
 
     /// A manufactured q with curvature, q = 40 + 30·sin(2π·t/0.5 s) N (|q̈| up to 4.7e3 N/s²):

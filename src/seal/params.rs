@@ -86,11 +86,12 @@ impl SealParams {
     pub fn composite_roughness_m(&self) -> f64 {
         self.seal_roughness_m.hypot(self.piston_roughness_m)
     }
-    /// Controls of the multi-rate film stepping (`multirate.rs`): the two parameters, the rest
-    /// at their defaults.
+    /// Controls of the multi-rate film stepping (`multirate.rs`): the three parameters, the
+    /// others at their defaults.
     pub fn lag_params(&self) -> super::multirate::LagParams {
         super::multirate::LagParams {
             max_lag_s: self.film_lag_max_s,
+            max_rest_lag_s: self.film_lag_rest_max_s,
             rel_tol: self.film_lag_tolerance,
             ..Default::default()
         }
