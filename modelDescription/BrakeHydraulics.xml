@@ -7,7 +7,7 @@
   guid="@CONTENT_GUID@"
   description="Reference disc-brake hydraulics: pedal, master cylinder, line and hose, caliper piston, pads; braking and residual drag torque"
   author="sealdrag team"
-  version="0.6.1"
+  version="0.7.0"
   license="MIT"
   generationTool="sealdrag"
   variableNamingConvention="flat"

@@ -12,7 +12,7 @@
   guid="@CONTENT_GUID@"
   description="Piston/rectangular-seal mixed-lubrication contact with stick/slip rollback: friction on the caliper piston and seal retraction (disc-brake drag)"
   author="sealdrag team"
-  version="0.6.1"
+  version="0.7.0"
   license="MIT"
   generationTool="sealdrag"
   variableNamingConvention="flat"
