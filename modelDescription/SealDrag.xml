@@ -300,7 +300,7 @@
     <!-- 66 --><ScalarVariable name="seal_shear_stiffness_factor" valueReference="150" causality="parameter" variability="fixed" initial="exact" description="factor on the seal shear stiffness k_t, whether given (seal_shear_stiffness_n_per_m) or derived from G(T) and the geometry: the tolerance studies' handle on the stored rollback F_b/k_t">
       <Real unit="1" start="1" min="0.1" max="10"/>
     </ScalarVariable>
-    <!-- 67 --><ScalarVariable name="film_lag_rest_max_s" valueReference="151" causality="parameter" variability="fixed" initial="exact" description="longest time between two film solves while the seal is at rest (stuck, held at its limit, or creeping), where the film only squeezes under the pressure and every input change still forces a solve; 0 = solve the film in every step at rest (film_lag_max_s = 0 solves every step whatever this is)">
+    <!-- 67 --><ScalarVariable name="film_lag_rest_max_s" valueReference="151" causality="parameter" variability="fixed" initial="exact" description="longest time between two film solves while the seal is at rest (stuck, held at its limit, or creeping) and the pressure and temperature hold; while they move, the lag at rest is capped at the time they take to move by 5 kPa or 0.05 K, and never below film_lag_max_s; 0 = solve the film in every step at rest (film_lag_max_s = 0 solves every step whatever this is)">
       <Real unit="s" start="0.05" min="0" max="0.5"/>
     </ScalarVariable>
   </ModelVariables>

@@ -29,11 +29,11 @@
 //!   tolerance on `q`: a faster creep has a Couette part the trend does not know, and is
 //!   solved for its consistent speed (a step that would solve the lag at it breaks instead).
 //! * the cap of a slip bounds backward Euler's global error, which the local control does not
-//!   see (docs/physics.md, "Multi-rate film stepping"). At rest the film only squeezes under
-//!   the pressure, `q` is the breakaway that the stick test needs, and every input change or
-//!   approach of the shear to the breakaway forces a solve anyway; a longer cap
-//!   (`max_rest_lag_s`) leaves the answers within the tolerances of the every-step film while
-//!   most of an assessment's time is spent at rest.
+//!   see (docs/physics.md, "Multi-rate film stepping"). At rest the film is forced only by
+//!   the pressure (and the temperature). While they hold, it relaxes, and a lag of up to
+//!   `max_rest_lag_s` keeps the answers of the every-step film; while they move, its error
+//!   grows with the lag as in a slip, so the lag is capped at the time they take to move by
+//!   their tolerances ([`LagParams::rest_cap_s`]).
 //!
 //! The first steps, every change of mode and every input jump solve the film in every step, so
 //! a fast transient is resolved at the step of the host; a slow one is stepped at up to
@@ -75,6 +75,17 @@ pub struct LagParams {
 }
 
 impl LagParams {
+    /// The cap of a lag at rest, at these rates of the pressure \[Pa/s\] and temperature
+    /// \[K/s\]: `max_rest_lag_s` while the inputs hold, but no longer than they take to move
+    /// by their tolerances, and never below a slip's cap. A film at rest is forced by the
+    /// pressure alone (and the temperature); while they move, backward Euler's error grows with
+    /// the lag as in a slip.
+    pub fn rest_cap_s(&self, pressure_rate: f64, temperature_rate: f64) -> f64 {
+        let steady_s = (self.pressure_tol_pa / pressure_rate.abs())
+            .min(self.temperature_tol_k / temperature_rate.abs());
+        self.max_rest_lag_s.min(self.max_lag_s.max(steady_s))
+    }
+
     /// The tolerance on an extrapolated `q` of `q_n` \[N\].
     pub fn tolerance_n(&self, q_n: f64) -> f64 {
         self.rel_tol * q_n.abs() + self.abs_tol_n
@@ -236,6 +247,8 @@ impl Trend {
                 allowed_s: 0.0,
             };
         }
+        let pressure = self.pressure.after(s.pressure_pa, dt_s);
+        let temperature = self.temperature.after(s.temperature_c, dt_s);
         let mut allowed_s = 0.0;
         if self.solves >= 2 && par.max_lag_s > 0.0 {
             let err = (s.q_n - self.q.ahead(dt_s)).abs();
@@ -246,7 +259,7 @@ impl Trend {
                 par.growth
             };
             let cap = if s.mode == 0 {
-                par.max_rest_lag_s
+                par.rest_cap_s(pressure.rate_per_s, temperature.rate_per_s)
             } else {
                 par.max_lag_s
             };
@@ -257,8 +270,8 @@ impl Trend {
             solves: (self.solves + 1).min(3),
             q: self.q.after(s.q_n, dt_s),
             breakaway: self.breakaway.after(s.breakaway_n, dt_s),
-            pressure: self.pressure.after(s.pressure_pa, dt_s),
-            temperature: self.temperature.after(s.temperature_c, dt_s),
+            pressure,
+            temperature,
             drive: self.drive.after(s.drive_mps, dt_s),
             poiseuille: self.poiseuille.after(s.poiseuille_n, dt_s),
             allowed_s,
@@ -527,23 +540,30 @@ mod tests {
         assert!((390..=420).contains(&solves), "{solves}");
     }
 
-    /// At rest the lag grows to `max_rest_lag_s`, a slip's to `max_lag_s`. By hand, for the
-    /// linear q of [`a_linear_q_runs_at_the_longest_lag`] over 2 s: three solves of one step
-    /// each, the lag doubling from 0.2 ms to the 50 ms cap (9 solves, 0.1 s), then one per
-    /// 50 ms (38): about 50 solves at rest, and the 400 of a slip at the 5 ms cap.
+    /// At rest the lag grows to `max_rest_lag_s` while the pressure holds, to the time the
+    /// pressure takes to move by its 5 kPa tolerance while it ramps (never below a slip's
+    /// cap), and a slip's to `max_lag_s`. By hand, for the linear q of
+    /// [`a_linear_q_runs_at_the_longest_lag`] over 2 s: three solves of one step each, then
+    /// the lag doubling from 0.2 ms up to the cap and one solve per cap. At a held pressure
+    /// (cap 50 ms): 9 solves to 0.1 s, then 38, about 50. At 0.25 MPa/s (cap 20 ms): 7 solves
+    /// to 25 ms, then 99, about 110. In a slip (cap 5 ms): about 400.
     #[test]
-    fn a_seal_at_rest_runs_at_the_rest_cap() {
+    fn a_seal_at_rest_runs_at_the_rest_cap_while_the_pressure_holds() {
         let par = LagParams {
             max_lag_s: 5e-3,
             max_rest_lag_s: 5e-2,
             ..Default::default()
         };
         let q = |t| 40.0 + 15.0 * t;
-        let p = |t| 1e6 + 1e6 * t;
-        let (worst, at_rest) = run_in(0, q, p, &par);
+        let held = |_| 1e6;
+        let ramp = |t| 1e6 + 0.25e6 * t;
+        let (worst, at_rest) = run_in(0, q, held, &par);
         assert!(worst < 1e-6, "{worst}");
         assert!((45..=60).contains(&at_rest), "{at_rest}");
-        let (_, slip) = run_in(-1, q, p, &par);
+        let (worst, ramping) = run_in(0, q, ramp, &par);
+        assert!(worst < 1e-6, "{worst}");
+        assert!((100..=120).contains(&ramping), "{ramping}");
+        let (_, slip) = run_in(-1, q, held, &par);
         assert!((390..=420).contains(&slip), "{slip}");
     }
 
