@@ -24,7 +24,7 @@ fn setup(adaptive: bool) -> sealdrag::assess::Setup {
 /// release is where the seal sticks again, and the numerics do not fix that point to 0.1 µm
 /// (docs/cosim.md, "Where it is weaker"; `scripts/free_pad_gaps.sh` over the default map):
 /// halving the fixed step moves this gap by up to 0.13 µm, solving the film at every step
-/// (`film_lag_max_s = 0`) by up to 0.28 µm, the variable step by up to 0.19 µm. It is no
+/// (`film_lag_max_s = 0`) by up to 0.15 µm, the variable step by up to 0.18 µm. It is no
 /// margin of a verdict (a free pad is micrometres from the disc), but it is over the issue's
 /// 0.1 µm: the variable step stays opt-in.
 const FREE_PAD_GAP_TOLERANCE_M: f64 = 0.3e-6;
