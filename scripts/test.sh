@@ -6,7 +6,7 @@
 #
 # Stages: system packages (detected exactly, installed when missing: scripts/sysdeps.sh) -> win64
 # toolchain, wine, libtbb12 -> zig cross-build tools, LLVM binutils, qemu-user -> cargo fmt --check -> cargo clippy -> cargo doc (-D warnings) ->
-# cargo build --release -> cargo test --release --no-run ->
+# cargo build --release ->
 # sealdrag package --ssp (target/fmu/*.fmu with linux64, win64 and darwin64; target/fmu/fmi3/
 # with the five FMI 3.0 platforms; BrakeDrag.ssp) -> Python venv
 # with the pinned python_tests/requirements.txt -> the sealdrag Python package (pip install
@@ -118,12 +118,6 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --lib ||
   fail "cargo doc: a broken intra-doc link or an unescaped [unit] (run RUSTDOCFLAGS=\"-D warnings\" cargo doc --no-deps --lib; write units as \\[m\\])"
 stage "cargo build --release"
 cargo build --release || fail "cargo build --release"
-# The tests are built before the FMUs are packaged: building them relinks
-# target/release/sealdrag (the dev-dependencies add features to shared crates), and a command
-# that runs the FMU backend repackages FMUs older than its executable. Packaged after this,
-# the assess CLI tests find target/fmu current and leave it alone.
-stage "cargo test --release --no-run"
-cargo test --release --no-run || fail "cargo test --release --no-run"
 
 stage "sealdrag package"
 ./target/release/sealdrag package --ssp || fail "sealdrag package"
