@@ -3,10 +3,11 @@
 # Runs the default verdict map (seal squeeze x vehicle mass, 12 points x 3 conditions,
 # in-process) at the reference numerics (fixed 0.1 ms step, the film's multi-rate stepping
 # at its caps: 5 ms, 50 ms at rest) and at three other settings: the step halved, the film
-# solved at every step, and the variable-step master. For each it prints the largest difference of a free
-# pad's gap (a pad without force in the reference) from the reference, how many differ by
-# more than 0.1 um, and the largest difference of a drag torque beyond 1 % or 0.01 N m (the
-# variable-step master's agreement test, tests/cosim_adaptive.rs) as a multiple of that.
+# solved at every step, and the variable-step master. For each it prints the largest
+# difference of a free pad's gap (a pad without force in the reference) from the reference,
+# how many differ by more than 0.1 um, and the largest difference of a drag torque beyond 1 %
+# or 0.01 N m (the variable-step master's agreement test, tests/cosim_adaptive.rs) as a
+# multiple of that.
 #
 #   scripts/free_pad_gaps.sh            # about 2 minutes on 2 cores
 #   SEALDRAG=path/to/sealdrag scripts/free_pad_gaps.sh

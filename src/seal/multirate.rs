@@ -57,8 +57,9 @@ pub const LATTICE_SLACK: f64 = 1e-6;
 pub struct LagParams {
     /// Longest time between two film solves \[s\]; 0 = solve the film in every step.
     pub max_lag_s: f64,
-    /// Longest time between two film solves at rest (mode 0) \[s\]; 0 = solve the film in
-    /// every step at rest. With `max_lag_s` = 0 every step solves, whatever this is.
+    /// Longest time between two film solves at rest (mode 0) while the pressure and
+    /// temperature hold \[s\] ([`Self::rest_cap_s`]); 0 = solve the film in every step at
+    /// rest. With `max_lag_s` = 0 every step solves, whatever this is.
     pub max_rest_lag_s: f64,
     /// Tolerance on the extrapolated `q`: `rel_tol`·|q| + `abs_tol_n` \[N\].
     pub rel_tol: f64,
